@@ -14,6 +14,7 @@
 
 #include <complex.h>
 
+#include "grecosim/material.h"
 #include "grecosim/render.h"
 
 typedef enum gs_quad { GS_QUAD_SINC = 0, GS_QUAD_PLAIN = 1 } gs_quad;
@@ -153,6 +154,10 @@ typedef struct gs_rcs_row {
     gs_smatrix S;
 } gs_rcs_row;
 
+#define GS_EDGES_NONE 0
+#define GS_EDGES_MEC 1    /* equivalent edge currents on the model's edges */
+#define GS_EDGES_BITMAP 2 /* equivalent edge currents on edges found in the image */
+
 #define GS_COMPUTE_C 0
 #define GS_COMPUTE_OPENCL 1 /* include/grecosim/po_cl.h; one OpenCL context per worker thread */
 
@@ -171,6 +176,12 @@ typedef struct gs_rcs_job {
     int compute;               /* GS_COMPUTE_C or GS_COMPUTE_OPENCL: where the pixel sums run */
     int sweep_direct;          /* 1: the per-frequency direct sum even for a uniform sweep; 0: the
                                   recurrence of gs_po_integral_sweep from 4 frequencies on (C) */
+    /* ---- beyond plain PO (each 0/NULL by default: the PEC PO chain above) ---- */
+    const gs_material *mats;   /* indexed by the mesh's material id (mesh->nmats entries), or
+                                  NULL: every face PEC */
+    int bounces;               /* reflections traced: <= 1 PO only (default), 2.. multiple bounces */
+    int edge_mode;             /* GS_EDGES_NONE (0), GS_EDGES_MEC, GS_EDGES_BITMAP */
+    int go_check;              /* 1: also estimate GO (pi R1 R2) at the specular pixels */
     /* Called after each aspect with the number of aspects done and in all (from the worker
      * threads, one at a time); may be NULL. */
     void (*progress)(size_t done, size_t total, void *ud);
