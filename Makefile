@@ -1,7 +1,7 @@
 # grecosim build.  `make` builds build/grecosim and build/libgrecosim.a; `make test` runs every
 # test; `make run` runs the default job; `make bench` the benchmarks.
 #
-# Knobs:  WITH_PNG, WITH_OSMESA, WITH_OPENEXR, WITH_GLFW, WITH_OPENCL = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)
+# Knobs:  WITH_PNG, WITH_OSMESA, WITH_OPENEXR, WITH_GLFW, WITH_OPENCL, WITH_EMBREE = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)
 #         SANITIZE=address,undefined (separate build tree build/san-*)   DEVELOPER=1 or CI set: -Werror
 
 CC      ?= gcc
@@ -85,7 +85,23 @@ ifeq ($(HAVE_GLFW),yes)
 ALL_CFLAGS += -DGS_HAVE_GLFW=1 $(shell $(PKG_CONFIG) --cflags glfw3 gl 2>/dev/null)
 LDLIBS     += $(shell $(PKG_CONFIG) --libs glfw3 gl 2>/dev/null || echo -lglfw -lGL)
 endif
-FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL)
+# ---- Embree 3 (the tracer of the multiple reflections, src/greco/bvh_embree.c) ----
+# Debian's libembree-dev ships no pkg-config file: pkg-config embree3 where there is one, else a
+# test link against -lembree3.
+WITH_EMBREE ?= auto
+ifeq ($(WITH_EMBREE),auto)
+HAVE_EMBREE := $(shell $(PKG_CONFIG) --exists embree3 2>/dev/null && echo yes || \
+    (printf '\043include <embree3/rtcore.h>\nint main(void){return rtcNewDevice(0)==0;}\n' | \
+     $(CC) -x c -o /dev/null - -lembree3 >/dev/null 2>&1 && echo yes || echo no))
+else
+HAVE_EMBREE := $(WITH_EMBREE)
+endif
+ifeq ($(HAVE_EMBREE),yes)
+ALL_CFLAGS += -DGS_HAVE_EMBREE=1 $(shell $(PKG_CONFIG) --cflags embree3 2>/dev/null)
+LDLIBS     += $(shell $(PKG_CONFIG) --libs embree3 2>/dev/null || echo -lembree3)
+endif
+# ---- end Embree ----
+FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE)
 
 LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))

@@ -3,8 +3,9 @@
 # otherwise say what to install and carry on.  Never fails the build: everything installed here
 # is optional, and what needs a missing library is left out (its tests are skipped).
 # libpng: PNG images; OSMesa: the OpenGL reference renderer; OpenEXR: float images (OpenEXRCore);
-# GLFW + GL + Xvfb: the preview window and its tests without a display.
-PKGS="pkg-config libpng-dev libosmesa6-dev libopenexr-dev libglfw3-dev libgl-dev libgl1-mesa-dri xvfb xauth ocl-icd-opencl-dev opencl-headers pocl-opencl-icd"
+# GLFW + GL + Xvfb: the preview window and its tests without a display; Embree: the ray tracer of
+# the multiple reflections (the own BVH is used without it).
+PKGS="pkg-config libpng-dev libosmesa6-dev libopenexr-dev libglfw3-dev libgl-dev libgl1-mesa-dri xvfb xauth ocl-icd-opencl-dev opencl-headers pocl-opencl-icd libembree-dev"
 
 missing=""
 for p in $PKGS; do

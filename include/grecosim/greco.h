@@ -186,6 +186,12 @@ typedef struct gs_rcs_job {
      * threads, one at a time); may be NULL. */
     void (*progress)(size_t done, size_t total, void *ud);
     void *progress_ud;
+    /* ---- multiple reflections (include/grecosim/sbr.h; with bounces >= 2) ---- */
+    int tracer;                 /* gs_tracer_kind (bvh.h): 0 = GS_TRACER_AUTO (Embree where the build
+                                   has it, else the own BVH), GS_TRACER_BVH, GS_TRACER_EMBREE */
+    double rays_per_wavelength; /* launch density along each screen axis at the highest frequency;
+                                   <= 0: GS_SBR_RAYS_PER_WAVELENGTH */
+    /* ---- end multiple reflections ---- */
 } gs_rcs_job;
 
 /* Timing of the job, seconds of host time. */
@@ -196,6 +202,8 @@ typedef struct gs_rcs_times {
     int max_width, max_height; /* largest image */
     uint64_t sim_cycles;       /* cycle-level renderer: simulated cycles, all aspects */
     double sim_frame_s;        /* cycle-level renderer: simulated frame time, all aspects, s */
+    double trace_s;            /* multiple reflections: ray tracing, all aspects, s (the per-frequency
+                                  sums of their terms are in sum_s) */
 } gs_rcs_times;
 
 #define GS_MAX_THREADS 64

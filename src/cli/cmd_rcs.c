@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "grecosim/exr.h"
 #include "grecosim/io.h"
+#include "grecosim/sbr.h"
 #include "grecosim/sim.h"
 
 static cli_opt rcs_opts[] = {
@@ -28,6 +29,11 @@ static cli_opt rcs_opts[] = {
     {"compute", "c|opencl", "where the pixel sums run: c (default) or opencl (the first GPU, else the first device; GS_CL_PLATFORM, GS_CL_DEVICE pick one)", NULL, NULL},
     {"sweep-method", "fast|direct", "frequency sweeps: fast (phase recurrences over the uniform steps, within 1e-10 dB, default) or direct (every frequency summed anew)", NULL, NULL},
     {"threads", "N", "aspects rendered and summed in parallel (default: the number of cores; the rows are the same for any N)", NULL, NULL},
+    /* ---- multiple reflections ---- */
+    {"bounces", "N", "reflections traced: 1 = physical optics only (default), 2..16 adds rays bounced from the lit pixels (SBR, PO at every bounce from the second)", NULL, NULL},
+    {"tracer", "T", "ray tracer for --bounces >= 2: auto (Embree where the build has it, default), bvh (the own BVH) or embree", NULL, NULL},
+    {"ray-density", "R", "with --bounces >= 2: rays per wavelength along each screen axis at the highest frequency (default 10; each pixel launches ceil(R D/lambda)^2 rays, at most 16 x 16)", NULL, NULL},
+    /* ---- end multiple reflections ---- */
     {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency", NULL, NULL},
@@ -370,6 +376,38 @@ int cmd_rcs(cli_cmd *cmd)
             return cli_usage_error("--sweep-method: '%s' must be fast or direct", sm);
         }
     }
+    /* ---- multiple reflections ---- */
+    {
+        long nb;
+        double rd;
+        const char *ts = cli_get(cmd, "tracer");
+        if ((rc = cli_long(cmd, "bounces", 1, 1, GS_SBR_MAX_BOUNCES, &nb)) ||
+            (rc = cli_double(cmd, "ray-density", GS_SBR_RAYS_PER_WAVELENGTH, 1, &rd))) {
+            gs_mesh_release(&mesh);
+            return rc;
+        }
+        if (rd > 1000) {
+            gs_mesh_release(&mesh);
+            return cli_usage_error("--ray-density: %g is more than 1000 rays per wavelength", rd);
+        }
+        job.bounces = (int)nb;
+        job.rays_per_wavelength = rd;
+        if (!ts || strcmp(ts, "auto") == 0) {
+            job.tracer = GS_TRACER_AUTO;
+        } else if (strcmp(ts, "bvh") == 0) {
+            job.tracer = GS_TRACER_BVH;
+        } else if (strcmp(ts, "embree") == 0) {
+            job.tracer = GS_TRACER_EMBREE;
+            if (!gs_tracer_have_embree()) {
+                gs_mesh_release(&mesh);
+                return cli_usage_error("--tracer: this build has no Embree (install libembree-dev and rebuild)");
+            }
+        } else {
+            gs_mesh_release(&mesh);
+            return cli_usage_error("--tracer: '%s' must be auto, bvh or embree", ts);
+        }
+    }
+    /* ---- end multiple reflections ---- */
     job.mesh = &mesh;
     job.machine = &mach;
     job.req.ppw = ppw;
@@ -419,6 +457,11 @@ int cmd_rcs(cli_cmd *cmd)
             print_summary(rows, nrows, sel);
             printf("%zu aspects x %zu frequencies; image up to %d x %d px; %zu triangles\n",
                    job.theta_deg.n * job.phi_deg.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
+            if (job.bounces >= 2) /* ---- multiple reflections ---- */
+                printf("multiple reflections: up to %d bounces, tracer %s, %.3g s of ray tracing\n", job.bounces,
+                       gs_tracer_kind_name(job.tracer != GS_TRACER_AUTO ? (gs_tracer_kind)job.tracer
+                                           : gs_tracer_have_embree() ? GS_TRACER_EMBREE : GS_TRACER_BVH),
+                       tm.trace_s);
             if (job.render == gs_render_sim)
                 printf("simulated on %s: %.6g s of frame time per aspect on average (%llu cycles in all)\n", mach.name,
                        tm.sim_frame_s / (double)(job.theta_deg.n * job.phi_deg.n), (unsigned long long)tm.sim_cycles);

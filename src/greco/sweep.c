@@ -3,6 +3,7 @@
  */
 #include "grecosim/greco.h"
 #include "grecosim/po_cl.h"
+#include "grecosim/sbr.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -95,6 +96,7 @@ typedef struct rcs_worker {
     gs_edgefix ef;
     double complex *ipo;
     gs_cl *cl;         /* this worker's OpenCL context (GS_COMPUTE_OPENCL), opened on first use */
+    gs_sbr sbr;        /* multiple reflections: this worker's ray contributions (bounces >= 2) */
     gs_rcs_times tm;
     gs_status st;
     gs_err err;
@@ -107,6 +109,7 @@ typedef struct rcs_shared {
     size_t nf, naspect;
     gs_view_req req;
     gs_rcs_row *rows;
+    gs_tracer *tracer;     /* multiple reflections (bounces >= 2): shared, read-only */
     pthread_mutex_t lock;  /* guards next, done, stop and the progress callback */
     size_t next, done;
     int stop;
@@ -123,7 +126,7 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     gs_view v;
     gs_render_stats rs;
     int capped = 0;
-    double t0, t1, t2, t3, ppw;
+    double t0, t1, t2, t3, ppw, trace_dt = 0;
     gs_status st;
     gs_rcs_row *rows = sh->rows + a * nf;
 
@@ -186,10 +189,22 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
         rows[f].freq_hz = sh->freqs[f];
         gs_po_smatrix_pec(w->ipo[f], sh->freqs[f], &rows[f].S);
     }
+    /* ---- multiple reflections: bounces 2..N added to the rows' S (src/greco/sbr.c) ---- */
+    if (job->bounces >= 2) {
+        double tt = now_s();
+        if ((st = gs_sbr_trace(&w->sbr, sh->tracer, job->mesh, job->mats, &w->fb, &v, job->bounces,
+                               GS_C0 / sh->req.freq_hz, job->rays_per_wavelength, &w->err)))
+            return st;
+        trace_dt = now_s() - tt;
+        w->tm.trace_s += trace_dt;
+        for (f = 0; f < nf; f++)
+            gs_sbr_add(&w->sbr, sh->freqs[f], &rows[f].S);
+    }
+    /* ---- end multiple reflections ---- */
     t3 = now_s();
     w->tm.render_s += t1 - t0;
     w->tm.decode_s += t2 - t1;
-    w->tm.sum_s += t3 - t2;
+    w->tm.sum_s += t3 - t2 - trace_dt;
     return GS_OK;
 }
 
@@ -268,11 +283,20 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
     }
     sh.freqs = freqs;
     sh.req.freq_hz = gs_sweep_max(&job->freq_hz);
+    /* ---- multiple reflections: one tracer for every worker ---- */
+    if (job->bounces > GS_SBR_MAX_BOUNCES) {
+        st = gs_err_set(err, GS_ERR_ARG, "--bounces: %d is more than %d", job->bounces, GS_SBR_MAX_BOUNCES);
+        goto done;
+    }
+    if (job->bounces >= 2 && (st = gs_tracer_open(&sh.tracer, job->mesh, (gs_tracer_kind)job->tracer, err)))
+        goto done;
+    /* ---- end multiple reflections ---- */
     for (t = 0; t < nthr; t++) {
         w[t].sh = &sh;
         gs_po_frame_init(&w[t].pf);
         gs_rim_init(&w[t].rim);
         gs_edgefix_init(&w[t].ef);
+        gs_sbr_init(&w[t].sbr);
         w[t].tm.min_ppw = INFINITY;
         w[t].ipo = malloc(nf * sizeof *w[t].ipo);
         if (!w[t].ipo) {
@@ -306,6 +330,7 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         tm.capped |= w[t].tm.capped;
         tm.sim_cycles += w[t].tm.sim_cycles;
         tm.sim_frame_s += w[t].tm.sim_frame_s;
+        tm.trace_s += w[t].tm.trace_s;
         if (w[t].tm.min_ppw < tm.min_ppw)
             tm.min_ppw = w[t].tm.min_ppw;
         if (w[t].tm.max_width > tm.max_width)
@@ -331,9 +356,11 @@ done:
             gs_po_frame_release(&w[t].pf);
             gs_rim_release(&w[t].rim);
             gs_edgefix_release(&w[t].ef);
+            gs_sbr_release(&w[t].sbr);
             gs_frame_release(&w[t].fb);
         }
     free(w);
+    gs_tracer_close(sh.tracer);
     free(sh.rows);
     free(freqs);
     return st;

@@ -1,0 +1,399 @@
+/*
+ * Multiple reflections: shooting and bouncing rays seeded from the frame buffer, the PO integral
+ * over each ray tube's footprint at every bounce from the second on.  See include/grecosim/sbr.h
+ * for the formulas.
+ *
+ * Sources: H. Ling, R.-C. Chou and S.-W. Lee, "Shooting and bouncing rays: calculating the RCS of
+ * an arbitrarily shaped cavity", IEEE Trans. AP 37(2):194-205, 1989 (rays, tubes, polarisation
+ * through the bounces); the PO integral at each bounce point over the tube's footprint as in the
+ * SBR codes that followed it (Xpatch); J. M. Rius, M. Ferrando, L. Jofre, "GRECO: graphical
+ * electromagnetic computing for RCS prediction in real time", IEEE AP Magazine 35(2):7-17, 1993
+ * (the first bounce from the frame and z-buffer).  The far field of J and M in the project's
+ * normalisation (sigma = |S|^2, S = sqrt(4 pi) R e^{jkR} p . E_s for a unit incident field, time
+ * convention e^{+jwt}):  S_pq = -j k / (2 sqrt(pi)) p . Integral (eta J + M x r) e^{jk r.x} dS,
+ * with the plane wave of polarisation q arriving along -r with phase e^{jk r.x}.
+ */
+#include "grecosim/sbr.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Launch points and hit points are moved off their surface by this fraction of the mesh's
+ * bounding-box diagonal (plus a few depth steps at launch) before the next ray starts: far above
+ * the double-precision hit error and Embree's single-precision one, far below a wavelength. */
+#define GS_SBR_OFFSET_REL 1e-6
+/* Smallest |n . d| used for the footprint: grazing hits get a footprint of at most 1000 tubes. */
+#define GS_SBR_MIN_COS 1e-3
+/* A hit within a pixel of the launch point on a face whose normal is within acos(this) of the
+ * reverse of the launch normal is the launch surface seen from behind (see trace_ray). */
+#define GS_SBR_SELF_COS 0.9
+/* Largest tangent-plane slope for sub-pixel launch points (as in the PO decode). */
+#define GS_SBR_MAX_SLOPE 1000.0
+
+typedef struct cvec {
+    double complex x, y, z;
+} cvec;
+
+static cvec cv_real(gs_vec3 a)
+{
+    cvec r = {a.x, a.y, a.z};
+    return r;
+}
+
+static double complex cv_dot(gs_vec3 a, cvec b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+static cvec cv_add(cvec a, cvec b)
+{
+    cvec r = {a.x + b.x, a.y + b.y, a.z + b.z};
+    return r;
+}
+
+static cvec cv_scale_real(gs_vec3 a, double complex s)
+{
+    cvec r = {s * a.x, s * a.y, s * a.z};
+    return r;
+}
+
+/* a x b with a real. */
+static cvec cv_rcross(gs_vec3 a, cvec b)
+{
+    cvec r = {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+    return r;
+}
+
+/* a x b with b real. */
+static cvec cv_crossr(cvec a, gs_vec3 b)
+{
+    cvec r = {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+    return r;
+}
+
+static gs_vec3 mirror(gs_vec3 v, gs_vec3 n)
+{
+    return gs_v3_sub(v, gs_v3_scale(n, 2.0 * gs_v3_dot(n, v)));
+}
+
+void gs_sbr_init(gs_sbr *s)
+{
+    memset(s, 0, sizeof *s);
+}
+
+void gs_sbr_release(gs_sbr *s)
+{
+    free(s->path_m);
+    free(s->fx_m);
+    free(s->fy_m);
+    free(s->amp);
+    free(s->bounce);
+    gs_sbr_init(s);
+}
+
+static gs_status sbr_grow(gs_sbr *s, gs_err *err)
+{
+    size_t cap = s->cap ? 2 * s->cap : 4096;
+    double *p = realloc(s->path_m, cap * sizeof *p), *fx, *fy;
+    double complex *a;
+    unsigned char *b;
+    if (p)
+        s->path_m = p;
+    fx = p ? realloc(s->fx_m, cap * sizeof *fx) : NULL;
+    if (fx)
+        s->fx_m = fx;
+    fy = fx ? realloc(s->fy_m, cap * sizeof *fy) : NULL;
+    if (fy)
+        s->fy_m = fy;
+    a = fy ? realloc(s->amp, 4 * cap * sizeof *a) : NULL;
+    if (a)
+        s->amp = a;
+    b = a ? realloc(s->bounce, cap) : NULL;
+    if (!b)
+        return gs_err_set(err, GS_ERR_NOMEM, "multiple reflections: out of memory for %zu contributions", cap);
+    s->bounce = b;
+    s->cap = cap;
+    return GS_OK;
+}
+
+/* The state of one ray between bounces. */
+typedef struct ray_state {
+    gs_vec3 x;        /* the point it leaves from (on the surface), m */
+    gs_vec3 d;        /* unit direction */
+    gs_vec3 e1, e2;   /* the tube's axes, unit, across d */
+    cvec A[2];        /* field vectors for transmit V, H (unit incident field) */
+    double L;         /* length travelled from the launch point, m */
+} ray_state;
+
+/* Reflect the fields A (arriving along d) at the surface with unit normal n (n . d < 0) and
+ * material mat: B, the new direction *dr. */
+static void reflect(const gs_material *mat, gs_vec3 n, gs_vec3 d, const cvec A[2], cvec B[2], gs_vec3 *dr)
+{
+    double cos_ti = -gs_v3_dot(n, d);
+    gs_vec3 s = gs_v3_cross(d, n), p, mp;
+    double complex gte, gtm;
+    int q;
+    if (gs_v3_norm(s) < 1e-9) {
+        /* normal incidence: Gamma_TE = Gamma_TM, any s across n will do */
+        gs_vec3 a = fabs(n.x) < 0.9 ? gs_v3(1, 0, 0) : gs_v3(0, 1, 0);
+        s = gs_v3_cross(a, n);
+    }
+    s = gs_v3_unit(s);
+    p = gs_v3_cross(s, d);
+    mp = mirror(p, n);
+    gs_material_reflection(mat, cos_ti, &gte, &gtm);
+    for (q = 0; q < 2; q++)
+        B[q] = cv_add(cv_scale_real(s, gte * cv_dot(s, A[q])), cv_scale_real(mp, gtm * cv_dot(p, A[q])));
+    *dr = mirror(d, n);
+}
+
+static double clamp_slope(double s)
+{
+    return s > GS_SBR_MAX_SLOPE ? GS_SBR_MAX_SLOPE : s < -GS_SBR_MAX_SLOPE ? -GS_SBR_MAX_SLOPE : s;
+}
+
+typedef struct trace_ctx {
+    gs_sbr *s;
+    const gs_tracer *tr;
+    const gs_mesh *m;
+    const gs_material *mats;
+    const gs_view *v;
+    int bounces;
+    double delta;     /* tube side, m */
+    double eps;       /* surface offset, m */
+    gs_vec3 r, V, H;  /* radar direction and the polarisation basis */
+} trace_ctx;
+
+static const gs_material pec = {GS_MAT_PEC, 0, 0};
+
+static const gs_material *face_material(const trace_ctx *c, uint32_t f)
+{
+    if (!c->mats || !c->m->mat)
+        return &pec;
+    if (c->m->mat[f] >= c->m->nmats)
+        return &c->mats[0];
+    return &c->mats[c->m->mat[f]];
+}
+
+/* The ray from its launch state through bounces 2..N. */
+static gs_status trace_ray(trace_ctx *c, ray_state *ry, double x0r, gs_vec3 n_launch, double launch_eps,
+                           gs_err *err)
+{
+    const gs_mesh *m = c->m;
+    gs_vec3 off = n_launch;
+    double off_eps = launch_eps;
+    int b;
+    gs_status st;
+
+    for (b = 2; b <= c->bounces; b++) {
+        gs_ray_hit hit;
+        gs_vec3 org = gs_v3_add(ry->x, gs_v3_scale(off, off_eps)), x, ng, ns, dr, p[3];
+        const uint32_t *t;
+        const gs_material *mat;
+        cvec B[2];
+        double cosd;
+        int visible, q;
+
+        int retry;
+        for (retry = 0;; retry++) {
+            if (!gs_tracer_intersect(c->tr, org, ry->d, INFINITY, &hit))
+                return GS_OK;
+            x = gs_v3_add(org, gs_v3_scale(ry->d, hit.t));
+            t = m->tri[hit.face];
+            p[0] = m->pos[t[0]];
+            p[1] = m->pos[t[1]];
+            p[2] = m->pos[t[2]];
+            ng = gs_v3_unit(gs_v3_cross(gs_v3_sub(p[1], p[0]), gs_v3_sub(p[2], p[0])));
+            if (gs_v3_dot(ng, ry->d) > 0)
+                ng = gs_v3_scale(ng, -1.0); /* the side the ray arrives on (two-sided surfaces) */
+            /* a launch point a little below its own face (the frame's depth is not exact to
+             * the last micrometre: rasteriser snapping, float transforms) meets that face from
+             * behind at once; such a hit, within a pixel and on a face turned against the
+             * launch normal, is the launch surface itself: go on past it */
+            if (b > 2 || retry >= 4 || hit.t >= c->v->pixel_m || gs_v3_dot(ng, n_launch) > -GS_SBR_SELF_COS)
+                break;
+            org = gs_v3_add(x, gs_v3_scale(ry->d, c->eps));
+            c->s->self_hits++;
+        }
+        c->s->reached[b]++;
+        ry->L += gs_v3_norm(gs_v3_sub(x, ry->x));
+        ns = ng;
+        if (m->nrm) {
+            double w0 = 1.0 - hit.b1 - hit.b2;
+            gs_vec3 ni = gs_v3_add(gs_v3_add(gs_v3_scale(m->nrm[t[0]], w0), gs_v3_scale(m->nrm[t[1]], hit.b1)),
+                                   gs_v3_scale(m->nrm[t[2]], hit.b2));
+            ni = gs_v3_unit(ni);
+            if (gs_v3_dot(ni, ng) < 0)
+                ni = gs_v3_scale(ni, -1.0);
+            if (gs_v3_dot(ni, ry->d) < 0)
+                ns = ni; /* else the smooth normal turns from the ray: keep the facet's */
+        }
+        mat = face_material(c, hit.face);
+        reflect(mat, ns, ry->d, ry->A, B, &dr);
+        cosd = -gs_v3_dot(ns, ry->d);
+        /* the radar sees the hit if its side of the face looks at it and nothing is in between */
+        visible = gs_v3_dot(ng, c->r) > 0 &&
+                  !gs_tracer_occluded(c->tr, gs_v3_add(x, gs_v3_scale(ng, c->eps)), c->r, INFINITY);
+        if (visible) {
+            double dA = c->delta * c->delta / (cosd > GS_SBR_MIN_COS ? cosd : GS_SBR_MIN_COS);
+            gs_vec3 g = gs_v3_sub(c->r, dr);
+            double gd = gs_v3_dot(g, ry->d), nd = -(cosd > GS_SBR_MIN_COS ? cosd : GS_SBR_MIN_COS);
+            double a1 = gs_v3_dot(g, ry->e1) - gd * gs_v3_dot(ns, ry->e1) / nd;
+            double a2 = gs_v3_dot(g, ry->e2) - gd * gs_v3_dot(ns, ry->e2) / nd;
+            size_t i;
+            if (c->s->n == c->s->cap && (st = sbr_grow(c->s, err)))
+                return st;
+            i = c->s->n++;
+            c->s->path_m[i] = x0r + gs_v3_dot(c->r, x) - ry->L;
+            c->s->fx_m[i] = 0.5 * a1 * c->delta;
+            c->s->fy_m[i] = 0.5 * a2 * c->delta;
+            c->s->bounce[i] = (unsigned char)b;
+            for (q = 0; q < 2; q++) {
+                /* eta J = n x (d x A + d' x B), M = -n x (A + B); p . (eta J + M x r) */
+                cvec ej = cv_rcross(ns, cv_add(cv_rcross(ry->d, ry->A[q]), cv_rcross(dr, B[q])));
+                cvec mm = cv_rcross(ns, cv_add(ry->A[q], B[q]));
+                cvec tot = cv_add(ej, cv_crossr(mm, gs_v3_scale(c->r, -1.0)));
+                double complex av = cv_dot(c->V, tot) * dA, ah = cv_dot(c->H, tot) * dA;
+                if (q == 0) { /* transmit V */
+                    c->s->amp[4 * i + GS_POL_VV] = av;
+                    c->s->amp[4 * i + GS_POL_HV] = ah;
+                } else {      /* transmit H */
+                    c->s->amp[4 * i + GS_POL_VH] = av;
+                    c->s->amp[4 * i + GS_POL_HH] = ah;
+                }
+            }
+        } else {
+            c->s->hidden++;
+        }
+        if (b == c->bounces || gs_v3_dot(dr, ng) <= 0)
+            return GS_OK; /* the last bounce, or the smooth normal sends the ray into the face */
+        ry->A[0] = B[0];
+        ry->A[1] = B[1];
+        ry->e1 = mirror(ry->e1, ns);
+        ry->e2 = mirror(ry->e2, ns);
+        ry->d = dr;
+        ry->x = x;
+        off = ng;
+        off_eps = c->eps;
+    }
+    return GS_OK;
+}
+
+gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const gs_material *mats, const gs_frame *fb,
+                       const gs_view *v, int bounces, double lambda_min_m, double rays_per_wavelength, gs_err *err)
+{
+    trace_ctx c;
+    gs_vec3 lo, hi;
+    uint32_t zc = gs_frame_zclear(fb);
+    double depth_step = (v->hmax_m - v->hmin_m) / (double)zc, launch_eps, rpw, nsub_d;
+    int i, j, a, bb, nsub, need_face;
+    size_t b;
+    gs_status st;
+
+    s->n = 0;
+    s->rays = 0;
+    s->hidden = 0;
+    s->self_hits = 0;
+    for (b = 0; b <= GS_SBR_MAX_BOUNCES; b++)
+        s->reached[b] = 0;
+    if (bounces < 2 || bounces > GS_SBR_MAX_BOUNCES)
+        return gs_err_set(err, GS_ERR_ARG, "multiple reflections: %d bounces is outside 2..%d", bounces,
+                          GS_SBR_MAX_BOUNCES);
+    if (!(lambda_min_m > 0) || !isfinite(lambda_min_m))
+        return gs_err_set(err, GS_ERR_ARG, "multiple reflections: wavelength %g m is not positive", lambda_min_m);
+    rpw = rays_per_wavelength > 0 ? rays_per_wavelength : GS_SBR_RAYS_PER_WAVELENGTH;
+    nsub_d = ceil(rpw * v->pixel_m / lambda_min_m - 1e-9);
+    nsub = nsub_d < 1 ? 1 : nsub_d > GS_SBR_MAX_SUB ? GS_SBR_MAX_SUB : (int)nsub_d;
+    s->sub = nsub;
+    gs_mesh_bounds(m, &lo, &hi);
+    memset(&c, 0, sizeof c);
+    c.s = s;
+    c.tr = tr;
+    c.m = m;
+    c.mats = mats;
+    c.v = v;
+    c.bounces = bounces;
+    c.delta = v->pixel_m / nsub;
+    c.eps = GS_SBR_OFFSET_REL * gs_v3_norm(gs_v3_sub(hi, lo));
+    c.r = v->ez;
+    c.V = gs_v3_scale(v->ey, -1.0); /* theta-hat */
+    c.H = v->ex;                    /* phi-hat */
+    /* launch points sit on the z-buffer's quantised depth, sub-pixel ones on the decoded tangent
+     * plane (whose direction errs by up to 0.4 deg at 8 colour bits) */
+    launch_eps = c.eps + 4.0 * depth_step + (nsub > 1 ? 0.01 * v->pixel_m : 0.0);
+    need_face = mats && m->mat && m->nmats > 1;
+    for (j = 0; j < fb->height; j++)
+        for (i = 0; i < fb->width; i++) {
+            size_t pix = (size_t)j * fb->width + (size_t)i;
+            double nsc[3], h, px, py, sx, sy;
+            gs_vec3 n0;
+            if (fb->z[pix] == zc)
+                continue;
+            gs_hw_decode_normal(fb, pix, nsc);
+            if (!(nsc[2] > 0))
+                continue;
+            h = gs_view_height(v, fb, fb->z[pix]);
+            gs_view_pixel_xy(v, i, j, &px, &py);
+            sx = clamp_slope(nsc[0] / nsc[2]);
+            sy = clamp_slope(nsc[1] / nsc[2]);
+            n0 = gs_v3_add(gs_v3_add(gs_v3_scale(v->ex, nsc[0]), gs_v3_scale(v->ey, nsc[1])),
+                           gs_v3_scale(v->ez, nsc[2]));
+            for (bb = 0; bb < nsub; bb++)
+                for (a = 0; a < nsub; a++) {
+                    double al = ((a + 0.5) / nsub - 0.5) * v->pixel_m, be = ((bb + 0.5) / nsub - 0.5) * v->pixel_m;
+                    double hh = h - sx * al - sy * be;
+                    gs_vec3 o = gs_v3_add(gs_v3_add(gs_v3_scale(v->ex, px + al), gs_v3_scale(v->ey, py + be)),
+                                          gs_v3_scale(v->ez, hh));
+                    const gs_material *mat = mats ? &mats[0] : &pec; /* one material: no lookup */
+                    ray_state ry;
+                    cvec B[2];
+                    if (need_face) {
+                        /* which face the pixel shows: a ray from the radar side */
+                        gs_ray_hit ph;
+                        gs_vec3 top = gs_v3_add(o, gs_v3_scale(v->ez, v->hmax_m - hh + v->pixel_m));
+                        mat = gs_tracer_intersect(tr, top, gs_v3_scale(v->ez, -1.0), INFINITY, &ph)
+                                  ? face_material(&c, ph.face)
+                                  : &mats[0];
+                    }
+                    ry.x = o;
+                    ry.d = gs_v3_scale(v->ez, -1.0);
+                    ry.A[0] = cv_real(c.V);
+                    ry.A[1] = cv_real(c.H);
+                    ry.L = 0;
+                    reflect(mat, n0, ry.d, ry.A, B, &ry.d);
+                    ry.A[0] = B[0];
+                    ry.A[1] = B[1];
+                    ry.e1 = mirror(v->ex, n0);
+                    ry.e2 = mirror(v->ey, n0);
+                    s->rays++;
+                    if ((st = trace_ray(&c, &ry, gs_v3_dot(c.r, o), n0, launch_eps, err)))
+                        return st;
+                }
+        }
+    return GS_OK;
+}
+
+static double sinc(double u)
+{
+    if (fabs(u) < 1e-4)
+        return 1.0 - u * u / 6.0;
+    return sin(u) / u;
+}
+
+void gs_sbr_add(const gs_sbr *s, double freq_hz, gs_smatrix *S)
+{
+    double k = 2.0 * GS_PI * freq_hz / GS_C0;
+    double complex acc[GS_NPOL] = {0, 0, 0, 0}, c = -I * k / (2.0 * sqrt(GS_PI));
+    size_t i;
+    int p;
+    for (i = 0; i < s->n; i++) {
+        double ph = k * s->path_m[i], w = sinc(k * s->fx_m[i]) * sinc(k * s->fy_m[i]);
+        double complex e = w * (cos(ph) + I * sin(ph));
+        const double complex *a = s->amp + 4 * i;
+        for (p = 0; p < GS_NPOL; p++)
+            acc[p] += a[p] * e;
+    }
+    for (p = 0; p < GS_NPOL; p++)
+        S->s[p] += c * acc[p];
+}
