@@ -1,0 +1,62 @@
+/*
+ * Shared pieces of the multiple-reflection tests: one RCS sweep through gs_rcs_run with the
+ * default chain (16 pixels per wavelength, sinc quadrature, silhouette and sub-pixel edges) and
+ * a given bounce count, tracer and materials.
+ */
+#ifndef GRECOSIM_TEST_SBRTEST_H
+#define GRECOSIM_TEST_SBRTEST_H
+
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "grecosim/bvh.h"
+#include "grecosim/greco.h"
+
+/* theta, phi as START:STOP:STEP texts, one frequency.  Rows malloc'd (caller frees) or NULL
+ * after printing the error. */
+static inline gs_rcs_row *sbrt_run(const gs_mesh *m, const gs_machine *mach, const char *th, const char *ph, double f,
+                                   int bounces, int tracer, const gs_material *mats, size_t *n)
+{
+    gs_rcs_job job;
+    gs_rcs_row *rows = NULL;
+    gs_err err;
+    memset(&job, 0, sizeof job);
+    job.mesh = m;
+    job.machine = mach;
+    job.threads = 2;
+    if (gs_sweep_parse(th, "--theta", &job.theta_deg, &err) || gs_sweep_parse(ph, "--phi", &job.phi_deg, &err)) {
+        printf("sweep: %s\n", err.msg);
+        return NULL;
+    }
+    job.freq_hz.start = job.freq_hz.stop = f;
+    job.freq_hz.n = 1;
+    job.req.ppw = 16;
+    job.req.max_res = 4096;
+    job.req.margin_px = 2;
+    job.quad = GS_QUAD_SINC;
+    job.silhouette = 1;
+    job.edges = 1;
+    job.bounces = bounces;
+    job.tracer = tracer;
+    job.mats = mats;
+    if (gs_rcs_run(&job, &rows, n, NULL, &err)) {
+        printf("rcs: %s\n", err.msg);
+        return NULL;
+    }
+    return rows;
+}
+
+static inline double sbrt_db(double complex s)
+{
+    double p = creal(s) * creal(s) + cimag(s) * cimag(s);
+    return p > 0 ? 10.0 * log10(p) : -INFINITY;
+}
+
+static inline double sbrt_deg(double complex s)
+{
+    return atan2(cimag(s), creal(s)) * 180.0 / 3.14159265358979323846;
+}
+
+#endif
