@@ -366,6 +366,59 @@ static void density_test(const gs_machine *mach)
     gs_mesh_release(&m);
 }
 
+/* gs_sbr_add_sweep (recurrences) against gs_sbr_add (libm at every frequency) on a trihedral's
+ * contributions, 600 frequencies from 6 to 12 GHz (two reseeds of the recurrence). */
+static void sweep_test(const gs_machine *mach)
+{
+    gs_mesh m;
+    gs_view v;
+    gs_view_req req = {12e9, 16, 0, 4096, 2};
+    gs_frame fb = {0};
+    gs_err err;
+    gs_tracer *tr = NULL;
+    gs_sbr sb;
+    enum { NF = 600 };
+    static gs_rcs_row rows[NF];
+    size_t f, nonflat = 0, i;
+    double worst = 0, scale = 0, df = 6e9 / (NF - 1);
+    int p;
+    if (ph_target("trihedral:a=0.3", 12e9, &m))
+        return;
+    gs_sbr_init(&sb);
+    memset(rows, 0, sizeof rows);
+    if (gt_check(gs_view_fit(&v, &m, 1.0, 0.6, &req, NULL, &err) == GS_OK &&
+                     gs_render_fast(mach, &m, &v, &fb, NULL, &err) == GS_OK &&
+                     gs_tracer_open(&tr, &m, GS_TRACER_BVH, &err) == GS_OK &&
+                     gs_sbr_trace(&sb, tr, &m, NULL, &fb, &v, 3, PH_C0 / 12e9, 0, &err) == GS_OK &&
+                     gs_sbr_add_sweep(&sb, 6e9, df, NF, rows, &err) == GS_OK,
+                 "trihedral a=0.3 at (57.3, 34.4) deg: trace and sweep sum")) {
+        for (i = 0; i < sb.n; i++) {
+            nonflat += fabs(2 * PH_PI * 12e9 / PH_C0 * sb.fx_m[i]) >= 1e-4 || fabs(2 * PH_PI * 12e9 / PH_C0 * sb.fy_m[i]) >= 1e-4;
+            for (p = 0; p < GS_NPOL; p++)
+                scale += cabs(sb.amp[4 * i + p]);
+        }
+        for (f = 0; f < NF; f++) {
+            gs_smatrix S;
+            double freq = 6e9 + f * df;
+            memset(&S, 0, sizeof S);
+            gs_sbr_add(&sb, freq, &S);
+            for (p = 0; p < GS_NPOL; p++) {
+                double e = cabs(rows[f].S.s[p] - S.s[p]) / (2 * PH_PI * freq / PH_C0 / (2 * sqrt(PH_PI)) * scale);
+                if (e > worst)
+                    worst = e;
+            }
+        }
+        gt_check(worst < 1e-12 && nonflat > 0,
+                 "sweep recurrence vs libm per frequency: %zu contributions (%zu with a footprint factor), 600 frequencies, "
+                 "worst |dS| %.2e of the sum of |terms| (< 1e-12)",
+                 sb.n, nonflat, worst);
+    }
+    gs_sbr_release(&sb);
+    gs_tracer_close(tr);
+    gs_frame_release(&fb);
+    gs_mesh_release(&m);
+}
+
 int main(void)
 {
     gs_machine mach;
@@ -375,5 +428,6 @@ int main(void)
     trihedral_tests(&mach);
     plate_test(&mach);
     density_test(&mach);
+    sweep_test(&mach);
     return gt_finish("test_sbr");
 }

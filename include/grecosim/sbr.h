@@ -72,4 +72,12 @@ gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const g
 /* Add the contributions at frequency freq_hz to S (m). */
 void gs_sbr_add(const gs_sbr *s, double freq_hz, gs_smatrix *S);
 
+/* The same at f0_hz + i df_hz for i < nf, added to rows[i].S, by recurrences in the frequency index
+ * (e^{j k P} and the footprint sines advanced by one complex product per step, reseeded from libm
+ * every GS_SBR_SWEEP_RESEED steps): a complex multiply-add per contribution, frequency and
+ * polarisation instead of a sincos and two sines.  Relative rounding error per term about
+ * 1e-16 GS_SBR_SWEEP_RESEED.  GS_ERR_ARG for a frequency that is not positive, GS_ERR_NOMEM. */
+#define GS_SBR_SWEEP_RESEED 256
+gs_status gs_sbr_add_sweep(const gs_sbr *s, double f0_hz, double df_hz, size_t nf, gs_rcs_row *rows, gs_err *err);
+
 #endif

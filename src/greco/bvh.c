@@ -69,15 +69,19 @@ static void box_empty(double lo[3], double hi[3])
     }
 }
 
-static void box_grow(double lo[3], double hi[3], const double blo[3], const double bhi[3])
+/* min and max written so the compiler can use the branch-free minsd / maxsd (the build's time
+ * goes into these; mispredicted branches tripled it) */
+static inline double dmin(double a, double b) { return b < a ? b : a; }
+static inline double dmax(double a, double b) { return b > a ? b : a; }
+
+static inline void box_grow(double lo[3], double hi[3], const double blo[3], const double bhi[3])
 {
-    int k;
-    for (k = 0; k < 3; k++) {
-        if (blo[k] < lo[k])
-            lo[k] = blo[k];
-        if (bhi[k] > hi[k])
-            hi[k] = bhi[k];
-    }
+    lo[0] = dmin(lo[0], blo[0]);
+    lo[1] = dmin(lo[1], blo[1]);
+    lo[2] = dmin(lo[2], blo[2]);
+    hi[0] = dmax(hi[0], bhi[0]);
+    hi[1] = dmax(hi[1], bhi[1]);
+    hi[2] = dmax(hi[2], bhi[2]);
 }
 
 /* Split items[start, end) of node ni, recursively. */
@@ -216,12 +220,12 @@ gs_status gs_bvh_build(gs_bvh *b, const gs_mesh *m, gs_err *err)
             p[k] = m->pos[t[k]];
         if (!(gs_v3_norm(gs_v3_cross(gs_v3_sub(p[1], p[0]), gs_v3_sub(p[2], p[0]))) > 0))
             continue; /* no area: no ray can hit it */
-        it->lo[0] = fmin(p[0].x, fmin(p[1].x, p[2].x));
-        it->lo[1] = fmin(p[0].y, fmin(p[1].y, p[2].y));
-        it->lo[2] = fmin(p[0].z, fmin(p[1].z, p[2].z));
-        it->hi[0] = fmax(p[0].x, fmax(p[1].x, p[2].x));
-        it->hi[1] = fmax(p[0].y, fmax(p[1].y, p[2].y));
-        it->hi[2] = fmax(p[0].z, fmax(p[1].z, p[2].z));
+        it->lo[0] = dmin(p[0].x, dmin(p[1].x, p[2].x));
+        it->lo[1] = dmin(p[0].y, dmin(p[1].y, p[2].y));
+        it->lo[2] = dmin(p[0].z, dmin(p[1].z, p[2].z));
+        it->hi[0] = dmax(p[0].x, dmax(p[1].x, p[2].x));
+        it->hi[1] = dmax(p[0].y, dmax(p[1].y, p[2].y));
+        it->hi[2] = dmax(p[0].z, dmax(p[1].z, p[2].z));
         it->c[0] = (p[0].x + p[1].x + p[2].x) / 3.0;
         it->c[1] = (p[0].y + p[1].y + p[2].y) / 3.0;
         it->c[2] = (p[0].z + p[1].z + p[2].z) / 3.0;

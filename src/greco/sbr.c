@@ -381,6 +381,8 @@ static double sinc(double u)
     return sin(u) / u;
 }
 
+static double complex term_exact(const gs_sbr *s, size_t i, double k);
+
 void gs_sbr_add(const gs_sbr *s, double freq_hz, gs_smatrix *S)
 {
     double k = 2.0 * GS_PI * freq_hz / GS_C0;
@@ -388,12 +390,81 @@ void gs_sbr_add(const gs_sbr *s, double freq_hz, gs_smatrix *S)
     size_t i;
     int p;
     for (i = 0; i < s->n; i++) {
-        double ph = k * s->path_m[i], w = sinc(k * s->fx_m[i]) * sinc(k * s->fy_m[i]);
-        double complex e = w * (cos(ph) + I * sin(ph));
+        double complex e = term_exact(s, i, k);
         const double complex *a = s->amp + 4 * i;
         for (p = 0; p < GS_NPOL; p++)
             acc[p] += a[p] * e;
     }
     for (p = 0; p < GS_NPOL; p++)
         S->s[p] += c * acc[p];
+}
+
+/* One frequency's contribution weights, exact: e^{j k P} sinc(k fx) sinc(k fy). */
+static double complex term_exact(const gs_sbr *s, size_t i, double k)
+{
+    double ph = k * s->path_m[i], w = sinc(k * s->fx_m[i]) * sinc(k * s->fy_m[i]);
+    return w * (cos(ph) + I * sin(ph));
+}
+
+gs_status gs_sbr_add_sweep(const gs_sbr *s, double f0_hz, double df_hz, size_t nf, gs_rcs_row *rows, gs_err *err)
+{
+    double complex (*acc)[GS_NPOL];
+    double *k;
+    size_t i, f;
+    int p;
+    if (nf == 0)
+        return GS_OK;
+    if (!(f0_hz > 0) || !isfinite(f0_hz) || !isfinite(df_hz) || !(f0_hz + (double)(nf - 1) * df_hz > 0))
+        return gs_err_set(err, GS_ERR_ARG, "multiple reflections: sweep %g Hz + n x %g Hz is not positive", f0_hz, df_hz);
+    acc = calloc(nf, sizeof *acc);
+    k = malloc(nf * sizeof *k);
+    if (!acc || !k) {
+        free(acc);
+        free(k);
+        return gs_err_set(err, GS_ERR_NOMEM, "multiple reflections: out of memory for %zu frequencies", nf);
+    }
+    for (f = 0; f < nf; f++)
+        k[f] = 2.0 * GS_PI * (f0_hz + (double)f * df_hz) / GS_C0;
+    for (i = 0; i < s->n; i++) {
+        const double complex *a = s->amp + 4 * i;
+        double kmax = k[0] > k[nf - 1] ? k[0] : k[nf - 1], dk = k[1 < nf ? 1 : 0] - k[0];
+        double fx = s->fx_m[i], fy = s->fy_m[i];
+        /* the footprint factor is 1 to 2e-7 when |k f| < 1e-3 everywhere (a ray sent back), and
+         * 1 - u^2/6 is exact to 1e-14 there */
+        int flat = fabs(kmax * fx) < 1e-3 && fabs(kmax * fy) < 1e-3;
+        double complex z = 0, dz = cexp(I * dk * s->path_m[i]), zx = 0, dzx = cexp(I * dk * fx), zy = 0,
+                       dzy = cexp(I * dk * fy);
+        for (f = 0; f < nf; f++) {
+            double complex t;
+            if (f % GS_SBR_SWEEP_RESEED == 0) {
+                /* reseed the recurrences from libm */
+                z = cexp(I * k[f] * s->path_m[i]);
+                zx = cexp(I * k[f] * fx);
+                zy = cexp(I * k[f] * fy);
+            } else {
+                z *= dz;
+                zx *= dzx;
+                zy *= dzy;
+            }
+            if (flat) {
+                double ux = k[f] * fx, uy = k[f] * fy;
+                t = z * ((1.0 - ux * ux / 6.0) * (1.0 - uy * uy / 6.0));
+            } else {
+                double ux = k[f] * fx, uy = k[f] * fy;
+                double wx = fabs(ux) < 1e-3 ? 1.0 - ux * ux / 6.0 : cimag(zx) / ux;
+                double wy = fabs(uy) < 1e-3 ? 1.0 - uy * uy / 6.0 : cimag(zy) / uy;
+                t = z * (wx * wy);
+            }
+            for (p = 0; p < GS_NPOL; p++)
+                acc[f][p] += a[p] * t;
+        }
+    }
+    for (f = 0; f < nf; f++) {
+        double complex c = -I * k[f] / (2.0 * sqrt(GS_PI));
+        for (p = 0; p < GS_NPOL; p++)
+            rows[f].S.s[p] += c * acc[f][p];
+    }
+    free(acc);
+    free(k);
+    return GS_OK;
 }

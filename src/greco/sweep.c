@@ -197,8 +197,14 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
             return st;
         trace_dt = now_s() - tt;
         w->tm.trace_s += trace_dt;
-        for (f = 0; f < nf; f++)
-            gs_sbr_add(&w->sbr, sh->freqs[f], &rows[f].S);
+        if (!job->sweep_direct && nf >= 4) {
+            /* a uniform sweep: the phase and footprint recurrences */
+            if ((st = gs_sbr_add_sweep(&w->sbr, job->freq_hz.start, job->freq_hz.step, nf, rows, &w->err)))
+                return st;
+        } else {
+            for (f = 0; f < nf; f++)
+                gs_sbr_add(&w->sbr, sh->freqs[f], &rows[f].S);
+        }
     }
     /* ---- end multiple reflections ---- */
     t3 = now_s();
