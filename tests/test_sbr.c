@@ -393,7 +393,8 @@ static void sweep_test(const gs_machine *mach)
                      gs_sbr_add_sweep(&sb, 6e9, df, NF, rows, &err) == GS_OK,
                  "trihedral a=0.3 at (57.3, 34.4) deg: trace and sweep sum")) {
         for (i = 0; i < sb.n; i++) {
-            nonflat += fabs(2 * PH_PI * 12e9 / PH_C0 * sb.fx_m[i]) >= 1e-4 || fabs(2 * PH_PI * 12e9 / PH_C0 * sb.fy_m[i]) >= 1e-4;
+            /* the ones whose footprint factor the recurrence takes by sines, not the series */
+            nonflat += fabs(2 * PH_PI * 12e9 / PH_C0 * sb.fx_m[i]) > 0.05 || fabs(2 * PH_PI * 12e9 / PH_C0 * sb.fy_m[i]) > 0.05;
             for (p = 0; p < GS_NPOL; p++)
                 scale += cabs(sb.amp[4 * i + p]);
         }
@@ -409,7 +410,7 @@ static void sweep_test(const gs_machine *mach)
             }
         }
         gt_check(worst < 1e-12 && nonflat > 0,
-                 "sweep recurrence vs libm per frequency: %zu contributions (%zu with a footprint factor), 600 frequencies, "
+                 "sweep recurrence vs libm per frequency: %zu contributions (%zu with |k f| > 0.05, by sines), 600 frequencies, "
                  "worst |dS| %.2e of the sum of |terms| (< 1e-12)",
                  sb.n, nonflat, worst);
     }

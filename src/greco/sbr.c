@@ -406,9 +406,18 @@ static double complex term_exact(const gs_sbr *s, size_t i, double k)
     return w * (cos(ph) + I * sin(ph));
 }
 
+/* sinc(u) for |u| <= GS_SBR_SERIES_U by its series to u^4: the next term, u^6/5040, is below
+ * 4e-12 there. */
+#define GS_SBR_SERIES_U 0.05
+static double sinc_series(double u)
+{
+    double u2 = u * u;
+    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
+}
+
 gs_status gs_sbr_add_sweep(const gs_sbr *s, double f0_hz, double df_hz, size_t nf, gs_rcs_row *rows, gs_err *err)
 {
-    double complex (*acc)[GS_NPOL];
+    double *acc; /* nf x 8: re, im of each polarisation */
     double *k;
     size_t i, f;
     int p;
@@ -416,7 +425,7 @@ gs_status gs_sbr_add_sweep(const gs_sbr *s, double f0_hz, double df_hz, size_t n
         return GS_OK;
     if (!(f0_hz > 0) || !isfinite(f0_hz) || !isfinite(df_hz) || !(f0_hz + (double)(nf - 1) * df_hz > 0))
         return gs_err_set(err, GS_ERR_ARG, "multiple reflections: sweep %g Hz + n x %g Hz is not positive", f0_hz, df_hz);
-    acc = calloc(nf, sizeof *acc);
+    acc = calloc(8 * nf, sizeof *acc);
     k = malloc(nf * sizeof *k);
     if (!acc || !k) {
         free(acc);
@@ -427,42 +436,58 @@ gs_status gs_sbr_add_sweep(const gs_sbr *s, double f0_hz, double df_hz, size_t n
         k[f] = 2.0 * GS_PI * (f0_hz + (double)f * df_hz) / GS_C0;
     for (i = 0; i < s->n; i++) {
         const double complex *a = s->amp + 4 * i;
+        double ar[GS_NPOL], ai[GS_NPOL];
         double kmax = k[0] > k[nf - 1] ? k[0] : k[nf - 1], dk = k[1 < nf ? 1 : 0] - k[0];
-        double fx = s->fx_m[i], fy = s->fy_m[i];
-        /* the footprint factor is 1 to 2e-7 when |k f| < 1e-3 everywhere (a ray sent back), and
-         * 1 - u^2/6 is exact to 1e-14 there */
-        int flat = fabs(kmax * fx) < 1e-3 && fabs(kmax * fy) < 1e-3;
-        double complex z = 0, dz = cexp(I * dk * s->path_m[i]), zx = 0, dzx = cexp(I * dk * fx), zy = 0,
-                       dzy = cexp(I * dk * fy);
+        double P = s->path_m[i], fx = s->fx_m[i], fy = s->fy_m[i];
+        /* the footprint factor by its series wherever |k f| stays small (rays sent back toward
+         * the radar: almost all that matter); else sin(k f) by recurrence too */
+        int series = fabs(kmax * fx) <= GS_SBR_SERIES_U && fabs(kmax * fy) <= GS_SBR_SERIES_U;
+        double zr = 0, zi = 0, dzr = cos(dk * P), dzi = sin(dk * P);
+        double xr = 0, xi = 0, dxr = cos(dk * fx), dxi = sin(dk * fx);
+        double yr = 0, yi = 0, dyr = cos(dk * fy), dyi = sin(dk * fy);
+        for (p = 0; p < GS_NPOL; p++) {
+            ar[p] = creal(a[p]);
+            ai[p] = cimag(a[p]);
+        }
         for (f = 0; f < nf; f++) {
-            double complex t;
+            double w, tr, ti, *ac = acc + 8 * f;
             if (f % GS_SBR_SWEEP_RESEED == 0) {
                 /* reseed the recurrences from libm */
-                z = cexp(I * k[f] * s->path_m[i]);
-                zx = cexp(I * k[f] * fx);
-                zy = cexp(I * k[f] * fy);
+                zr = cos(k[f] * P), zi = sin(k[f] * P);
+                if (!series)
+                    xr = cos(k[f] * fx), xi = sin(k[f] * fx), yr = cos(k[f] * fy), yi = sin(k[f] * fy);
             } else {
-                z *= dz;
-                zx *= dzx;
-                zy *= dzy;
+                double t = zr * dzr - zi * dzi;
+                zi = zr * dzi + zi * dzr;
+                zr = t;
+                if (!series) {
+                    t = xr * dxr - xi * dxi;
+                    xi = xr * dxi + xi * dxr;
+                    xr = t;
+                    t = yr * dyr - yi * dyi;
+                    yi = yr * dyi + yi * dyr;
+                    yr = t;
+                }
             }
-            if (flat) {
-                double ux = k[f] * fx, uy = k[f] * fy;
-                t = z * ((1.0 - ux * ux / 6.0) * (1.0 - uy * uy / 6.0));
+            if (series) {
+                w = sinc_series(k[f] * fx) * sinc_series(k[f] * fy);
             } else {
                 double ux = k[f] * fx, uy = k[f] * fy;
-                double wx = fabs(ux) < 1e-3 ? 1.0 - ux * ux / 6.0 : cimag(zx) / ux;
-                double wy = fabs(uy) < 1e-3 ? 1.0 - uy * uy / 6.0 : cimag(zy) / uy;
-                t = z * (wx * wy);
+                w = (fabs(ux) <= GS_SBR_SERIES_U ? sinc_series(ux) : xi / ux) *
+                    (fabs(uy) <= GS_SBR_SERIES_U ? sinc_series(uy) : yi / uy);
             }
-            for (p = 0; p < GS_NPOL; p++)
-                acc[f][p] += a[p] * t;
+            tr = w * zr;
+            ti = w * zi;
+            for (p = 0; p < GS_NPOL; p++) {
+                ac[2 * p] += ar[p] * tr - ai[p] * ti;
+                ac[2 * p + 1] += ar[p] * ti + ai[p] * tr;
+            }
         }
     }
     for (f = 0; f < nf; f++) {
         double complex c = -I * k[f] / (2.0 * sqrt(GS_PI));
         for (p = 0; p < GS_NPOL; p++)
-            rows[f].S.s[p] += c * acc[f][p];
+            rows[f].S.s[p] += c * (acc[8 * f + 2 * p] + I * acc[8 * f + 2 * p + 1]);
     }
     free(acc);
     free(k);
