@@ -5,7 +5,7 @@
  *    PO sums, and with --bounces 2 or 3 the rays and their sums) with 1, 2 and 3 bounces, for
  *    the triangular trihedral (a = 0.3 m) at boresight and the EMCC almond at (90, 30) deg, at
  *    one frequency (10 GHz; almond 9.92 GHz) and at 64 (6..10 GHz; almond 6..9.92), with each
- *    tracer.  Medians of REPS runs, the ratios from the same run:
+ *    tracer.  Medians of REPS (9) runs, the ratios from the same run:
  *      bench_sbr case=NAME nfreq=N tracer=T b1_ms=.. b2_ms=.. b3_ms=.. ratio2=.. ratio3=.. trace3_ms=..
  *    ratioB = bB_ms / b1_ms; trace3_ms: the ray tracing part of b3 (gs_rcs_times.trace_s).
  * 2. The tracers alone: gs_sbr_trace on one rendered frame (3 bounces), own BVH against Embree,
@@ -26,7 +26,7 @@
 
 #include "benchutil.h"
 
-#define REPS 5
+#define REPS 9
 
 static void fail(const char *what, const gs_err *err)
 {
