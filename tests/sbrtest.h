@@ -16,8 +16,9 @@
 
 /* theta, phi as START:STOP:STEP texts, one frequency.  Rows malloc'd (caller frees) or NULL
  * after printing the error. */
-static inline gs_rcs_row *sbrt_run(const gs_mesh *m, const gs_machine *mach, const char *th, const char *ph, double f,
-                                   int bounces, int tracer, const gs_material *mats, size_t *n)
+static inline gs_rcs_row *sbrt_run_threads(const gs_mesh *m, const gs_machine *mach, const char *th, const char *ph,
+                                           double f, int bounces, int tracer, const gs_material *mats, int threads,
+                                           size_t *n)
 {
     gs_rcs_job job;
     gs_rcs_row *rows = NULL;
@@ -25,7 +26,7 @@ static inline gs_rcs_row *sbrt_run(const gs_mesh *m, const gs_machine *mach, con
     memset(&job, 0, sizeof job);
     job.mesh = m;
     job.machine = mach;
-    job.threads = 2;
+    job.threads = threads;
     if (gs_sweep_parse(th, "--theta", &job.theta_deg, &err) || gs_sweep_parse(ph, "--phi", &job.phi_deg, &err)) {
         printf("sweep: %s\n", err.msg);
         return NULL;
@@ -46,6 +47,12 @@ static inline gs_rcs_row *sbrt_run(const gs_mesh *m, const gs_machine *mach, con
         return NULL;
     }
     return rows;
+}
+
+static inline gs_rcs_row *sbrt_run(const gs_mesh *m, const gs_machine *mach, const char *th, const char *ph, double f,
+                                   int bounces, int tracer, const gs_material *mats, size_t *n)
+{
+    return sbrt_run_threads(m, mach, th, ph, f, bounces, tracer, mats, 2, n);
 }
 
 static inline double sbrt_db(double complex s)

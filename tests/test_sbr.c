@@ -286,6 +286,23 @@ static void trihedral_tests(const gs_machine *mach)
     }
 }
 
+/* Rows with bounces are the same bit for bit on 1 and 2 threads (each aspect traces its own rays). */
+static void threads_test(const gs_machine *mach)
+{
+    gs_mesh m;
+    gs_rcs_row *a, *b;
+    size_t na = 0, nb = 0;
+    if (ph_target("trihedral:a=0.3", 10e9, &m))
+        return;
+    a = sbrt_run_threads(&m, mach, "45:65:10", "30:60:15", 10e9, 3, GS_TRACER_BVH, NULL, 1, &na);
+    b = sbrt_run_threads(&m, mach, "45:65:10", "30:60:15", 10e9, 3, GS_TRACER_BVH, NULL, 2, &nb);
+    gt_check(a && b && na == 9 && nb == 9 && memcmp(a, b, na * sizeof *a) == 0,
+             "trihedral, 3 bounces, 9 aspects: the rows of 1 and 2 threads are bit-identical");
+    free(a);
+    free(b);
+    gs_mesh_release(&m);
+}
+
 static void plate_test(const gs_machine *mach)
 {
     gs_mesh m;
@@ -428,6 +445,7 @@ int main(void)
     material_tests(&mach);
     trihedral_tests(&mach);
     plate_test(&mach);
+    threads_test(&mach);
     density_test(&mach);
     sweep_test(&mach);
     return gt_finish("test_sbr");
