@@ -6,6 +6,10 @@
  *   from image theory (two mirrors through the z axis: zero path, E_r = R_z(pi) E_i: +90 deg VV,
  *   -90 deg HH); the total (PO + double bounce) against the coherent sum of the two plates' PO
  *   closed forms (with their phases) and the double bounce at small phi, where both matter;
+ * - a 0.3 x 1 m dihedral off the plane normal to its edge (theta 72..108, phi 20..50), where the
+ *   double bounce leaves off the retro direction: against PO on each face lit by the GO
+ *   reflection from the other, integrated here (within 0.5 dB and 5 deg where within 20 dB of the
+ *   strongest);
  * - the same dihedral with impedance and resistive faces: the double-bounce term is the PEC one
  *   times Gamma(t1) Gamma(t2) (TE for VV, TM for HH; formulas of REFERENCES section 2 written here);
  * - triangular and square trihedrals (a = 1.5 m, 3 GHz) at boresight with 3 bounces within 0.5 dB
@@ -144,6 +148,106 @@ static void dihedral_tests(const gs_machine *mach)
     }
     free(r2);
 done:
+    gs_mesh_release(&m);
+}
+
+/* An independent double-bounce reference for the PEC 90 deg dihedral at any aspect: physical
+ * optics on each face illuminated by the geometrical-optics reflection of the incident wave from
+ * the other face (the image plane wave, only where its ray comes through the other face's finite
+ * extent), integrated over the face: the width coordinate u by the midpoint rule (nu samples),
+ * the lit interval in z in closed form.  S_pq (m), co- or cross-polar (recv p, transmit q). */
+static double complex dihedral_db_ref(double a, double b, double theta_deg, double phi_deg, int recv_h, int send_h, int nu)
+{
+    double t = theta_deg * PH_PI / 180, p = phi_deg * PH_PI / 180, k = 2 * PH_PI / lambda_m();
+    gs_vec3 r = gs_v3(sin(t) * cos(p), sin(t) * sin(p), cos(t));
+    gs_vec3 V = gs_v3(cos(t) * cos(p), cos(t) * sin(p), -sin(t)), H = gs_v3(-sin(p), cos(p), 0);
+    gs_vec3 q = send_h ? H : V, pr = recv_h ? H : V;
+    double complex sum = 0;
+    int path, i;
+    for (path = 0; path < 2; path++) {
+        /* first face's normal n1, second face's n2; the second face spans u along n1 */
+        gs_vec3 n1 = path ? gs_v3(1, 0, 0) : gs_v3(0, 1, 0), n2 = path ? gs_v3(0, 1, 0) : gs_v3(1, 0, 0);
+        double c1 = gs_v3_dot(n1, r), c2 = gs_v3_dot(n2, r), umax, du;
+        gs_vec3 rp, d1, A, vec;
+        if (c1 <= 0 || c2 <= 0)
+            continue;
+        rp = gs_v3_sub(r, gs_v3_scale(n1, 2 * c1));                /* the image wave comes from rp */
+        d1 = gs_v3_scale(rp, -1);                                  /* and travels along d1 */
+        A = gs_v3_scale(gs_v3_sub(q, gs_v3_scale(n1, 2 * gs_v3_dot(n1, q))), -1); /* E = -M1(q) */
+        /* PEC: eta J = 2 n2 x (d1 x A) = 2 [d1 (n2.A) - A (n2.d1)] */
+        vec = gs_v3_scale(gs_v3_sub(gs_v3_scale(d1, gs_v3_dot(n2, A)), gs_v3_scale(A, gs_v3_dot(n2, d1))), 2);
+        /* a point u n1 + z ez of face 2 traces back along rp to face 1 at distance t = u / c1,
+         * at width t c2 (<= b) and height z + t rp_z (within +-a/2) */
+        umax = b * c1 / c2;
+        if (umax > b)
+            umax = b;
+        du = umax / nu;
+        for (i = 0; i < nu; i++) {
+            double u = (i + 0.5) * du, tt = u / c1, zlo = -a / 2, zhi = a / 2, kz = k * (rp.z + r.z);
+            double complex zint;
+            if (zlo < -a / 2 - tt * rp.z)
+                zlo = -a / 2 - tt * rp.z;
+            if (zhi > a / 2 - tt * rp.z)
+                zhi = a / 2 - tt * rp.z;
+            if (zhi <= zlo)
+                continue;
+            /* the phase e^{j k (rp + r).x}, x = u n1 + z ez */
+            zint = fabs(kz) < 1e-12 ? (zhi - zlo) : (cexp(I * kz * zhi) - cexp(I * kz * zlo)) / (I * kz);
+            sum += gs_v3_dot(pr, vec) * cexp(I * k * gs_v3_dot(gs_v3_add(rp, r), gs_v3_scale(n1, u))) * zint * du;
+        }
+    }
+    return -I * k / (2 * sqrt(PH_PI)) * sum;
+}
+
+/* The double-bounce term of a small-edged dihedral over elevation and azimuth (where the exit
+ * ray is not sent straight back and the footprint factor and the path phase do the work)
+ * against dihedral_db_ref. */
+static void dihedral_aspect_test(const gs_machine *mach)
+{
+    const double a = 0.3, b = 1.0;
+    gs_mesh m;
+    gs_rcs_row *r2, *r1;
+    size_t n2 = 0, n1 = 0, i;
+    int pol, bad = 0, cnt = 0;
+    double worst = 0, worst_ph = 0, wt = 0, wp = 0, top = -INFINITY;
+    if (ph_target("dihedral:a=0.3,b=1", F_HZ, &m))
+        return;
+    r2 = sbrt_run(&m, mach, "72:108:4", "20:50:15", F_HZ, 2, GS_TRACER_BVH, NULL, &n2);
+    r1 = sbrt_run(&m, mach, "72:108:4", "20:50:15", F_HZ, 1, GS_TRACER_BVH, NULL, &n1);
+    if (!gt_check(r2 && r1 && n2 == 30 && n1 == 30, "dihedral 0.3 x 1 m: 30 aspects ran"))
+        goto done;
+    for (i = 0; i < n2; i++)
+        for (pol = 0; pol < 2; pol++) {
+            double d = sbrt_db(dihedral_db_ref(a, b, r2[i].theta_deg, r2[i].phi_deg, pol, pol, 4000));
+            if (d > top)
+                top = d;
+        }
+    for (i = 0; i < n2; i++)
+        for (pol = 0; pol < 2; pol++) {
+            double complex ref = dihedral_db_ref(a, b, r2[i].theta_deg, r2[i].phi_deg, pol, pol, 4000);
+            double complex got = r2[i].S.s[pol] - r1[i].S.s[pol];
+            double e = sbrt_db(got) - sbrt_db(ref), eph = remainder(sbrt_deg(got) - sbrt_deg(ref), 360);
+            if (sbrt_db(ref) < top - 20)
+                continue;
+            cnt++;
+            printf("     dihedral 0.3 x 1 %s theta %5.1f phi %4.1f: double bounce %8.3f dBsm %7.2f deg, PO-GO reference %8.3f dBsm %7.2f deg, "
+                   "err %+.3f dB %+.2f deg\n",
+                   pol ? "HH" : "VV", r2[i].theta_deg, r2[i].phi_deg, sbrt_db(got), sbrt_deg(got), sbrt_db(ref), sbrt_deg(ref), e,
+                   eph);
+            if (fabs(e) > 0.5 || fabs(eph) > 5)
+                bad++;
+            if (fabs(e) > fabs(worst))
+                worst = e, wt = r2[i].theta_deg, wp = r2[i].phi_deg;
+            if (fabs(eph) > fabs(worst_ph))
+                worst_ph = eph;
+        }
+    gt_check(cnt >= 20 && bad == 0,
+             "dihedral 0.3 x 1 m double bounce at theta 72..108, phi 20..50 (%d values within 20 dB of %.2f dBsm) against "
+             "PO on GO-lit faces: worst %+.3f dB at (%g, %g) (<= 0.5), phase %+.2f deg (<= 5)",
+             cnt, top, worst, wt, wp, worst_ph);
+done:
+    free(r2);
+    free(r1);
     gs_mesh_release(&m);
 }
 
@@ -442,6 +546,7 @@ int main(void)
     gs_machine mach;
     gs_machine_default(&mach);
     dihedral_tests(&mach);
+    dihedral_aspect_test(&mach);
     material_tests(&mach);
     trihedral_tests(&mach);
     plate_test(&mach);
