@@ -9,7 +9,7 @@
  * - a 0.3 x 1 m dihedral off the plane normal to its edge (theta 72..108, phi 20..50), where the
  *   double bounce leaves off the retro direction: against PO on each face lit by the GO
  *   reflection from the other, integrated here (within 0.5 dB and 5 deg where within 20 dB of the
- *   strongest);
+ *   strongest), and its cross-polar terms (within 1.5 dB where within 10 dB of their strongest);
  * - the same dihedral with impedance and resistive faces: the double-bounce term is the PEC one
  *   times Gamma(t1) Gamma(t2) (TE for VV, TM for HH; formulas of REFERENCES section 2 written here);
  * - triangular and square trihedrals (a = 1.5 m, 3 GHz) at boresight with 3 bounces within 0.5 dB
@@ -241,6 +241,42 @@ static void dihedral_aspect_test(const gs_machine *mach)
             if (fabs(eph) > fabs(worst_ph))
                 worst_ph = eph;
         }
+    {
+        /* cross-polar: GO through the two mirrors gives none (E_out = R_z(pi) E_in); PO on the
+         * second face gives some off the retro direction, from the current along d1, about 26 dB
+         * under the co-polar term here and not reciprocal (VH strong, HV weak, in the reference
+         * as in the rays).  The launch direction errs by up to 2 x 0.0039 rad (8-bit normals)
+         * against the 0.035 rad of the aspect's 2 deg off the edge's normal plane that makes the
+         * term, about 15 % of its amplitude (1.3 dB): hence 1.5 dB here, not 0.5 (measured:
+         * 0.71 dB at 8 colour bits, 0.078 dB with the machine at 12) */
+        double cworst = 0, ctop = -INFINITY;
+        int ccnt = 0, cbad = 0, hv;
+        for (i = 0; i < n2; i++)
+            for (hv = 0; hv < 2; hv++) {
+                double d = sbrt_db(dihedral_db_ref(a, b, r2[i].theta_deg, r2[i].phi_deg, hv == 0, hv == 1, 4000));
+                if (d > ctop)
+                    ctop = d;
+            }
+        for (i = 0; i < n2; i++)
+            for (hv = 0; hv < 2; hv++) {
+                double complex ref = dihedral_db_ref(a, b, r2[i].theta_deg, r2[i].phi_deg, hv == 0, hv == 1, 4000);
+                double complex got = r2[i].S.s[hv == 0 ? GS_POL_HV : GS_POL_VH] - r1[i].S.s[hv == 0 ? GS_POL_HV : GS_POL_VH];
+                double e = sbrt_db(got) - sbrt_db(ref);
+                if (sbrt_db(ref) < ctop - 10)
+                    continue;
+                ccnt++;
+                printf("     dihedral 0.3 x 1 %s theta %5.1f phi %4.1f: double bounce %8.3f dBsm, reference %8.3f dBsm, err %+.3f dB\n",
+                       hv == 0 ? "HV" : "VH", r2[i].theta_deg, r2[i].phi_deg, sbrt_db(got), sbrt_db(ref), e);
+                if (fabs(e) > 1.5)
+                    cbad++;
+                if (fabs(e) > fabs(cworst))
+                    cworst = e;
+            }
+        gt_check(ccnt >= 8 && cbad == 0,
+                 "dihedral 0.3 x 1 m cross-polar double bounce (HV, VH): %d values within 10 dB of the strongest, %.2f dBsm "
+                 "(co-polar %.2f), worst %+.3f dB (<= 1.5)",
+                 ccnt, ctop, top, cworst);
+    }
     gt_check(cnt >= 20 && bad == 0,
              "dihedral 0.3 x 1 m double bounce at theta 72..108, phi 20..50 (%d values within 20 dB of %.2f dBsm) against "
              "PO on GO-lit faces: worst %+.3f dB at (%g, %g) (<= 0.5), phase %+.2f deg (<= 5)",
