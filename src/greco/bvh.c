@@ -268,15 +268,19 @@ gs_status gs_bvh_build(gs_bvh *b, const gs_mesh *m, gs_err *err)
 
 /* ------------------------------------------------------------------ queries ---- */
 
-int gs_ray_triangle(const double v[9], gs_vec3 org, gs_vec3 dir, double tmin, double tmax, double *t_out,
-                    double *b1_out, double *b2_out)
+/* The per-ray part of the watertight test: the axis permutation and the shear. */
+typedef struct wt_ray {
+    double o[3];
+    int kx, ky, kz;
+    double sx, sy, sz;
+} wt_ray;
+
+/* 0 for a direction of zero length (no triangle can be hit). */
+static int wt_setup(wt_ray *r, gs_vec3 org, gs_vec3 dir)
 {
-    double d[3] = {dir.x, dir.y, dir.z}, o[3] = {org.x, org.y, org.z};
+    double d[3] = {dir.x, dir.y, dir.z};
     double ad[3] = {fabs(d[0]), fabs(d[1]), fabs(d[2])};
     int kz = ad[0] > ad[1] ? (ad[0] > ad[2] ? 0 : 2) : (ad[1] > ad[2] ? 1 : 2), kx, ky;
-    double sx, sy, sz, A[3], B[3], C[3], ax, ay, bx, by, cx, cy, U, V, W, det, T, t;
-    int k;
-
     kx = kz + 1 == 3 ? 0 : kz + 1;
     ky = kx + 1 == 3 ? 0 : kx + 1;
     if (d[kz] < 0) {
@@ -286,20 +290,35 @@ int gs_ray_triangle(const double v[9], gs_vec3 org, gs_vec3 dir, double tmin, do
     }
     if (d[kz] == 0)
         return 0;
-    sx = d[kx] / d[kz];
-    sy = d[ky] / d[kz];
-    sz = 1.0 / d[kz];
+    r->o[0] = org.x;
+    r->o[1] = org.y;
+    r->o[2] = org.z;
+    r->kx = kx;
+    r->ky = ky;
+    r->kz = kz;
+    r->sx = d[kx] / d[kz];
+    r->sy = d[ky] / d[kz];
+    r->sz = 1.0 / d[kz];
+    return 1;
+}
+
+static inline int wt_hit(const wt_ray *r, const double v[9], double tmin, double tmax, double *t_out, double *b1_out,
+                         double *b2_out)
+{
+    const int kx = r->kx, ky = r->ky, kz = r->kz;
+    double A[3], B[3], C[3], ax, ay, bx, by, cx, cy, U, V, W, det, T, t;
+    int k;
     for (k = 0; k < 3; k++) {
-        A[k] = v[k] - o[k];
-        B[k] = v[3 + k] - o[k];
-        C[k] = v[6 + k] - o[k];
+        A[k] = v[k] - r->o[k];
+        B[k] = v[3 + k] - r->o[k];
+        C[k] = v[6 + k] - r->o[k];
     }
-    ax = A[kx] - sx * A[kz];
-    ay = A[ky] - sy * A[kz];
-    bx = B[kx] - sx * B[kz];
-    by = B[ky] - sy * B[kz];
-    cx = C[kx] - sx * C[kz];
-    cy = C[ky] - sy * C[kz];
+    ax = A[kx] - r->sx * A[kz];
+    ay = A[ky] - r->sy * A[kz];
+    bx = B[kx] - r->sx * B[kz];
+    by = B[ky] - r->sy * B[kz];
+    cx = C[kx] - r->sx * C[kz];
+    cy = C[ky] - r->sy * C[kz];
     U = cx * by - cy * bx;
     V = ax * cy - ay * cx;
     W = bx * ay - by * ax;
@@ -308,7 +327,7 @@ int gs_ray_triangle(const double v[9], gs_vec3 org, gs_vec3 dir, double tmin, do
     det = U + V + W;
     if (det == 0)
         return 0;
-    T = U * (sz * A[kz]) + V * (sz * B[kz]) + W * (sz * C[kz]);
+    T = U * (r->sz * A[kz]) + V * (r->sz * B[kz]) + W * (r->sz * C[kz]);
     t = T / det;
     if (!(t > tmin && t < tmax))
         return 0;
@@ -316,6 +335,15 @@ int gs_ray_triangle(const double v[9], gs_vec3 org, gs_vec3 dir, double tmin, do
     *b1_out = V / det;
     *b2_out = W / det;
     return 1;
+}
+
+int gs_ray_triangle(const double v[9], gs_vec3 org, gs_vec3 dir, double tmin, double tmax, double *t_out,
+                    double *b1_out, double *b2_out)
+{
+    wt_ray r;
+    if (!wt_setup(&r, org, dir))
+        return 0;
+    return wt_hit(&r, v, tmin, tmax, t_out, b1_out, b2_out);
 }
 
 /* Inverse direction for the slab test: a zero component becomes a huge one of its sign, so
@@ -357,7 +385,9 @@ static int traverse(const gs_bvh *b, gs_vec3 org, gs_vec3 dir, double tmin, doub
     double o[3] = {org.x, org.y, org.z}, inv[3], dv[3] = {dir.x, dir.y, dir.z};
     double best = tmax;
 
-    if (b->ntris == 0)
+    wt_ray wr;
+
+    if (b->ntris == 0 || !wt_setup(&wr, org, dir))
         return 0;
     inv_dir(dir, inv);
     stack[sp++] = 0;
@@ -369,7 +399,7 @@ static int traverse(const gs_bvh *b, gs_vec3 org, gs_vec3 dir, double tmin, doub
             uint32_t i;
             for (i = nd->first; i < nd->first + nd->count; i++) {
                 double t, b1, b2;
-                if (gs_ray_triangle(b->tri[i], org, dir, tmin, best, &t, &b1, &b2)) {
+                if (wt_hit(&wr, b->tri[i], tmin, best, &t, &b1, &b2)) {
                     found = 1;
                     if (any)
                         return 1;

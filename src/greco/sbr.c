@@ -72,6 +72,18 @@ static cvec cv_crossr(cvec a, gs_vec3 b)
     return r;
 }
 
+/* Inline copies of gs_v3_norm / gs_v3_unit for the per-ray loop (the library's are out of line). */
+static inline double v3_norm(gs_vec3 a)
+{
+    return sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+}
+
+static inline gs_vec3 v3_unit(gs_vec3 a)
+{
+    double n = v3_norm(a);
+    return n > 0 ? gs_v3_scale(a, 1.0 / n) : gs_v3(0, 0, 0);
+}
+
 static gs_vec3 mirror(gs_vec3 v, gs_vec3 n)
 {
     return gs_v3_sub(v, gs_v3_scale(n, 2.0 * gs_v3_dot(n, v)));
@@ -134,12 +146,12 @@ static void reflect(const gs_material *mat, gs_vec3 n, gs_vec3 d, const cvec A[2
     gs_vec3 s = gs_v3_cross(d, n), p, mp;
     double complex gte, gtm;
     int q;
-    if (gs_v3_norm(s) < 1e-9) {
+    if (v3_norm(s) < 1e-9) {
         /* normal incidence: Gamma_TE = Gamma_TM, any s across n will do */
         gs_vec3 a = fabs(n.x) < 0.9 ? gs_v3(1, 0, 0) : gs_v3(0, 1, 0);
         s = gs_v3_cross(a, n);
     }
-    s = gs_v3_unit(s);
+    s = v3_unit(s);
     p = gs_v3_cross(s, d);
     mp = mirror(p, n);
     gs_material_reflection(mat, cos_ti, &gte, &gtm);
@@ -204,7 +216,7 @@ static gs_status trace_ray(trace_ctx *c, ray_state *ry, double x0r, gs_vec3 n_la
             p[0] = m->pos[t[0]];
             p[1] = m->pos[t[1]];
             p[2] = m->pos[t[2]];
-            ng = gs_v3_unit(gs_v3_cross(gs_v3_sub(p[1], p[0]), gs_v3_sub(p[2], p[0])));
+            ng = v3_unit(gs_v3_cross(gs_v3_sub(p[1], p[0]), gs_v3_sub(p[2], p[0])));
             if (gs_v3_dot(ng, ry->d) > 0)
                 ng = gs_v3_scale(ng, -1.0); /* the side the ray arrives on (two-sided surfaces) */
             /* a launch point a little below its own face (the frame's depth is not exact to
@@ -217,13 +229,13 @@ static gs_status trace_ray(trace_ctx *c, ray_state *ry, double x0r, gs_vec3 n_la
             c->s->self_hits++;
         }
         c->s->reached[b]++;
-        ry->L += gs_v3_norm(gs_v3_sub(x, ry->x));
+        ry->L += v3_norm(gs_v3_sub(x, ry->x));
         ns = ng;
         if (m->nrm) {
             double w0 = 1.0 - hit.b1 - hit.b2;
             gs_vec3 ni = gs_v3_add(gs_v3_add(gs_v3_scale(m->nrm[t[0]], w0), gs_v3_scale(m->nrm[t[1]], hit.b1)),
                                    gs_v3_scale(m->nrm[t[2]], hit.b2));
-            ni = gs_v3_unit(ni);
+            ni = v3_unit(ni);
             if (gs_v3_dot(ni, ng) < 0)
                 ni = gs_v3_scale(ni, -1.0);
             if (gs_v3_dot(ni, ry->d) < 0)
@@ -315,7 +327,7 @@ gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const g
     c.v = v;
     c.bounces = bounces;
     c.delta = v->pixel_m / nsub;
-    c.eps = GS_SBR_OFFSET_REL * gs_v3_norm(gs_v3_sub(hi, lo));
+    c.eps = GS_SBR_OFFSET_REL * v3_norm(gs_v3_sub(hi, lo));
     c.r = v->ez;
     c.V = gs_v3_scale(v->ey, -1.0); /* theta-hat */
     c.H = v->ex;                    /* phi-hat */
