@@ -14,7 +14,8 @@
  *   times Gamma(t1) Gamma(t2) (TE for VV, TM for HH; formulas of REFERENCES section 2 written here);
  * - triangular and square trihedrals (a = 1.5 m, 3 GHz) at boresight with 3 bounces within 0.5 dB
  *   of 4 pi a^4 / (3 lambda^2) and 12 pi a^4 / lambda^2, triple-bounce phase +90 deg;
- * - the triangular trihedral's angular law within 1 dB over +-15 deg of boresight in theta and phi;
+ * - the triangular trihedral's angular law within 1 dB over +-15 deg of boresight in theta and phi,
+ *   and on the ring 15 deg from boresight;
  * - a plate alone: 3 bounces give the rows of 1 bit for bit, and no ray contributes;
  * - the ray density rule: at 4 pixels per wavelength each pixel launches ceil(10/4)^2 = 9 rays
  *   and the dihedral peak still holds. */
@@ -421,6 +422,39 @@ static void trihedral_tests(const gs_machine *mach)
                          c == 0 ? "theta" : "phi", worst, worst_t, worst_p);
                 free(r3);
             }
+        }
+        if (s == 0) {
+            /* and a ring 15 deg from boresight in 8 directions around it */
+            double worst = 0, wt = 0, wp = 0;
+            int k, bad = 0, ran = 0;
+            gs_vec3 b0 = gs_v3_unit(gs_v3(1, 1, 1)), u = gs_v3_unit(gs_v3(-1, 1, 0)), w = gs_v3_cross(b0, u);
+            for (k = 0; k < 8; k++) {
+                double ang = k * PH_PI / 4, c15 = cos(15 * PH_PI / 180), s15 = sin(15 * PH_PI / 180);
+                gs_vec3 d = gs_v3_add(gs_v3_scale(b0, c15),
+                                      gs_v3_scale(gs_v3_add(gs_v3_scale(u, cos(ang)), gs_v3_scale(w, sin(ang))), s15));
+                double td = acos(d.z) * 180 / PH_PI, pd = atan2(d.y, d.x) * 180 / PH_PI;
+                char ts[32], ps[32];
+                snprintf(ts, sizeof ts, "%.10g", td);
+                snprintf(ps, sizeof ps, "%.10g", pd);
+                r3 = sbrt_run(&m, mach, ts, ps, F_HZ, 3, GS_TRACER_BVH, NULL, &n3);
+                if (!r3)
+                    continue;
+                ran++;
+                for (pol = 0; pol < 2; pol++) {
+                    double law = trihedral_law(a, td, pd), e = sbrt_db(r3[0].S.s[pol]) - ph_db(law);
+                    printf("     triangular trihedral %s 15 deg off boresight at (%.3f, %.3f): %8.3f dBsm, law %8.3f, err %+.3f\n",
+                           pol ? "HH" : "VV", td, pd, sbrt_db(r3[0].S.s[pol]), ph_db(law), e);
+                    if (fabs(e) > 1)
+                        bad++;
+                    if (fabs(e) > fabs(worst))
+                        worst = e, wt = td, wp = pd;
+                }
+                free(r3);
+            }
+            gt_check(ran == 8 && bad == 0,
+                     "triangular trihedral angular law on the ring 15 deg from boresight (8 directions, VV, HH): worst %+.3f dB at "
+                     "(%.2f, %.2f) (|err| <= 1)",
+                     worst, wt, wp);
         }
         gs_mesh_release(&m);
     }
