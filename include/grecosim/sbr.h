@@ -6,8 +6,13 @@
  * bvh.h: the own BVH or Embree) for bounces 2..N.  Each ray carries, per transmitted polarisation
  * (V, H), a complex field vector, reflected at every hit with the hit face's material
  * (gs_material_reflection: E_r = Gamma_TE (E.s) s + Gamma_TM (E.p_i) M(p_i)) about the hit
- * triangle's interpolated vertex normal, and its ray tube: the pixel's square (side delta) carried
- * through the mirrors as two axes e1, e2 across the ray.
+ * triangle's interpolated vertex normal, and its ray tube: the pixel's square (side delta) as two
+ * ray differentials (Igehy, SIGGRAPH 1999: position dP and direction dD per edge), transferred
+ * from surface to surface and reflected with the derivative of the smooth normal (from the mesh's
+ * vertex normals; at the launch point from the face a ray from the radar meets there), so the
+ * tube spreads or focuses on curved surfaces: the field scales as sqrt(delta^2 / cross-section),
+ * and each caustic passed (a sign change of the cross-section beyond the mirrors') turns it by
+ * e^{+j pi/2}.  On flat faces the tube keeps its section.
  *
  * The radiated field: at each hit of bounce b >= 2 (the PO integral over the ray tube's footprint
  * on the hit face, so the last bounce of every ray is integrated as PO and so is every earlier
@@ -15,10 +20,11 @@
  * facing the ray,
  *     eta J = n x (d x A + d' x B),   M = -n x (A + B),
  *     S_pq += -j k / (2 sqrt(pi)) p . (eta J + M x r) dA e^{j k P} sinc(k a1 delta/2) sinc(k a2 delta/2)
- * with the footprint dA = delta^2 / |n . d|, the path phase P = r.x_0 + r.x_b - L (x_0 the launch
- * point, x_b the hit, L the ray's length from x_0 to x_b: for one bounce this is the 2 r.x of the
- * PO phase e^{j 2 k h}) and the exact integral of the phase over the parallelogram footprint,
- * a_i = g.e_i - (g.d)(n.e_i)/(n.d), g = r - d'.  For a PEC at the first bounce this is
+ * with the footprint dA = |dP_1 x dP_2| (delta^2 / |n . d| on a flat face) times the spreading
+ * factor, the path phase P = r.x_0 + r.x_b - L (x_0 the launch point, x_b the hit, L the ray's
+ * length from x_0 to x_b: for one bounce this is the 2 r.x of the PO phase e^{j 2 k h}) and the
+ * exact integral of the phase over the parallelogram footprint, a_i delta = g . dP_i, g = r - d.
+ * For a PEC at the first bounce this is
  * -j (2 sqrt(pi)/lambda) D^2 per pixel, the PO of greco.h, so the terms add coherently.  A hit
  * that the radar cannot see (its face turned away from r, or a shadow ray toward r blocked)
  * radiates nothing, but its reflection is still traced.
@@ -51,6 +57,7 @@ typedef struct gs_sbr {
     double *fx_m, *fy_m;       /* n footprint sinc arguments per unit k, m: sinc(k fx) sinc(k fy) */
     double complex *amp;       /* 4 n amplitudes, m^2, indexed [4 i + gs_pol]: p . (eta J + M x r) dA */
     unsigned char *bounce;     /* n bounce numbers (2..) */
+    uint32_t *face;            /* n mesh faces hit (where each term radiates from) */
     /* the last trace */
     size_t rays;               /* rays launched */
     int sub;                   /* rays per pixel side (nsub) */

@@ -101,6 +101,7 @@ void gs_sbr_release(gs_sbr *s)
     free(s->fy_m);
     free(s->amp);
     free(s->bounce);
+    free(s->face);
     gs_sbr_init(s);
 }
 
@@ -110,6 +111,7 @@ static gs_status sbr_grow(gs_sbr *s, gs_err *err)
     double *p = realloc(s->path_m, cap * sizeof *p), *fx, *fy;
     double complex *a;
     unsigned char *b;
+    uint32_t *fc;
     if (p)
         s->path_m = p;
     fx = p ? realloc(s->fx_m, cap * sizeof *fx) : NULL;
@@ -122,9 +124,12 @@ static gs_status sbr_grow(gs_sbr *s, gs_err *err)
     if (a)
         s->amp = a;
     b = a ? realloc(s->bounce, cap) : NULL;
-    if (!b)
+    if (b)
+        s->bounce = b;
+    fc = b ? realloc(s->face, cap * sizeof *fc) : NULL;
+    if (!fc)
         return gs_err_set(err, GS_ERR_NOMEM, "multiple reflections: out of memory for %zu contributions", cap);
-    s->bounce = b;
+    s->face = fc;
     s->cap = cap;
     return GS_OK;
 }
@@ -133,10 +138,50 @@ static gs_status sbr_grow(gs_sbr *s, gs_err *err)
 typedef struct ray_state {
     gs_vec3 x;        /* the point it leaves from (on the surface), m */
     gs_vec3 d;        /* unit direction */
-    gs_vec3 e1, e2;   /* the tube's axes, unit, across d */
-    cvec A[2];        /* field vectors for transmit V, H (unit incident field) */
+    gs_vec3 dp[2];    /* the tube's edges: position differentials at x (on the surface), m */
+    gs_vec3 dd[2];    /* and direction differentials (across d), dimensionless */
+    cvec A[2];        /* field vectors for transmit V, H (unit incident field, no spreading) */
     double L;         /* length travelled from the launch point, m */
+    double side;      /* signed cross-section at the last surface, times (-1)^reflections, m^2 */
+    int refl;         /* reflections so far */
+    int caustics;     /* caustics passed (sign changes of side) */
 } ray_state;
+
+/* Derivative of the unit shading normal along the surface displacement dpv on face t (vertex
+ * normals nrm, interpolated linearly and renormalised); sgn = -1 where the normal was turned to
+ * face the ray.  Zero for faces whose vertex normals agree (flat faces). */
+static gs_vec3 normal_derivative(const gs_mesh *m, const uint32_t *t, double b1, double b2, gs_vec3 dpv, double sgn)
+{
+    gs_vec3 p0 = m->pos[t[0]], e1 = gs_v3_sub(m->pos[t[1]], p0), e2 = gs_v3_sub(m->pos[t[2]], p0);
+    gs_vec3 n0 = m->nrm[t[0]], dn1 = gs_v3_sub(m->nrm[t[1]], n0), dn2 = gs_v3_sub(m->nrm[t[2]], n0), mm, dm, nu;
+    double a = gs_v3_dot(e1, e1), b = gs_v3_dot(e1, e2), c = gs_v3_dot(e2, e2), det = a * c - b * b, len;
+    double p1 = gs_v3_dot(e1, dpv), p2 = gs_v3_dot(e2, dpv), db1, db2;
+    if (gs_v3_dot(dn1, dn1) == 0 && gs_v3_dot(dn2, dn2) == 0)
+        return gs_v3(0, 0, 0);
+    if (!(fabs(det) > 0))
+        return gs_v3(0, 0, 0);
+    db1 = (c * p1 - b * p2) / det;
+    db2 = (a * p2 - b * p1) / det;
+    mm = gs_v3_add(n0, gs_v3_add(gs_v3_scale(dn1, b1), gs_v3_scale(dn2, b2)));
+    len = v3_norm(mm);
+    if (!(len > 0))
+        return gs_v3(0, 0, 0);
+    nu = gs_v3_scale(mm, 1.0 / len);
+    dm = gs_v3_add(gs_v3_scale(dn1, db1), gs_v3_scale(dn2, db2));
+    return gs_v3_scale(gs_v3_sub(dm, gs_v3_scale(nu, gs_v3_dot(nu, dm))), sgn / len);
+}
+
+/* The direction differentials after reflection about n (unit) with normal differentials dn[]:
+ * R = d - 2 (d.n) n, dR = dD - 2 [(d.n) dN + (dD.n + d.dN) n] (Igehy, "Tracing ray
+ * differentials", SIGGRAPH 1999). */
+static void reflect_differentials(gs_vec3 d, gs_vec3 n, const gs_vec3 dn[2], gs_vec3 dd[2])
+{
+    int i;
+    for (i = 0; i < 2; i++)
+        dd[i] = gs_v3_sub(dd[i], gs_v3_scale(gs_v3_add(gs_v3_scale(dn[i], gs_v3_dot(d, n)),
+                                                       gs_v3_scale(n, gs_v3_dot(dd[i], n) + gs_v3_dot(d, dn[i]))),
+                                             2.0));
+}
 
 /* Reflect the fields A (arriving along d) at the surface with unit normal n (n . d < 0) and
  * material mat: B, the new direction *dr. */
@@ -204,7 +249,7 @@ static gs_status trace_ray(trace_ctx *c, ray_state *ry, double x0r, gs_vec3 n_la
         const uint32_t *t;
         const gs_material *mat;
         cvec B[2];
-        double cosd;
+        double cosd, nsgn, spread;
         int visible, q;
 
         int retry;
@@ -229,44 +274,70 @@ static gs_status trace_ray(trace_ctx *c, ray_state *ry, double x0r, gs_vec3 n_la
             c->s->self_hits++;
         }
         c->s->reached[b]++;
-        ry->L += v3_norm(gs_v3_sub(x, ry->x));
+        {
+            double tt = v3_norm(gs_v3_sub(x, ry->x));
+            ry->L += tt;
+            /* the tube's edges carried to the facet: dP' = dP + t dD - d ((dP + t dD).n_g / (d.n_g)) */
+            for (q = 0; q < 2; q++) {
+                gs_vec3 w = gs_v3_add(ry->dp[q], gs_v3_scale(ry->dd[q], tt));
+                ry->dp[q] = gs_v3_sub(w, gs_v3_scale(ry->d, gs_v3_dot(w, ng) / gs_v3_dot(ry->d, ng)));
+            }
+        }
         ns = ng;
+        nsgn = 0;
         if (m->nrm) {
             double w0 = 1.0 - hit.b1 - hit.b2;
             gs_vec3 ni = gs_v3_add(gs_v3_add(gs_v3_scale(m->nrm[t[0]], w0), gs_v3_scale(m->nrm[t[1]], hit.b1)),
                                    gs_v3_scale(m->nrm[t[2]], hit.b2));
+            double sg = 1.0;
             ni = v3_unit(ni);
             if (gs_v3_dot(ni, ng) < 0)
-                ni = gs_v3_scale(ni, -1.0);
+                ni = gs_v3_scale(ni, -1.0), sg = -1.0;
             if (gs_v3_dot(ni, ry->d) < 0)
-                ns = ni; /* else the smooth normal turns from the ray: keep the facet's */
+                ns = ni, nsgn = sg; /* else the smooth normal turns from the ray: keep the facet's */
         }
         mat = face_material(c, hit.face);
         reflect(mat, ns, ry->d, ry->A, B, &dr);
         cosd = -gs_v3_dot(ns, ry->d);
+        /* the tube's cross-section here, its spreading since the launch (energy conserved along the
+         * tube: |E| ~ sqrt(delta^2 / area)) and the caustics passed (a sign change of the area
+         * beyond the mirror's: each multiplies the field by e^{+j pi/2}) */
+        {
+            double sec = gs_v3_dot(gs_v3_cross(ry->dp[0], ry->dp[1]), ry->d), side = (ry->refl & 1) ? -sec : sec;
+            double a0 = c->delta * c->delta, asec = fabs(sec) > 1e-6 * a0 ? fabs(sec) : 1e-6 * a0;
+            if ((side > 0) != (ry->side > 0))
+                ry->caustics++;
+            ry->side = side;
+            spread = sqrt(a0 / asec);
+        }
         /* the radar sees the hit if its side of the face looks at it and nothing is in between */
         visible = gs_v3_dot(ng, c->r) > 0 &&
                   !gs_tracer_occluded(c->tr, gs_v3_add(x, gs_v3_scale(ng, c->eps)), c->r, INFINITY);
         if (visible) {
-            double dA = c->delta * c->delta / (cosd > GS_SBR_MIN_COS ? cosd : GS_SBR_MIN_COS);
-            gs_vec3 g = gs_v3_sub(c->r, dr);
-            double gd = gs_v3_dot(g, ry->d), nd = -(cosd > GS_SBR_MIN_COS ? cosd : GS_SBR_MIN_COS);
-            double a1 = gs_v3_dot(g, ry->e1) - gd * gs_v3_dot(ns, ry->e1) / nd;
-            double a2 = gs_v3_dot(g, ry->e2) - gd * gs_v3_dot(ns, ry->e2) / nd;
+            /* the footprint is the parallelogram of the tube's edges on the facet; over it the phase
+             * is k (r - d) . u, the arriving wave's and the radiated one's (r - d' would do on a flat
+             * face, not where the smooth normal differs from the facet's) */
+            double dA = v3_norm(gs_v3_cross(ry->dp[0], ry->dp[1])) * spread;
+            double complex turn = ry->caustics & 2 ? -1.0 : 1.0;
+            gs_vec3 g = gs_v3_sub(c->r, ry->d);
             size_t i;
+            (void)cosd;
+            if (ry->caustics & 1)
+                turn *= I;
             if (c->s->n == c->s->cap && (st = sbr_grow(c->s, err)))
                 return st;
             i = c->s->n++;
             c->s->path_m[i] = x0r + gs_v3_dot(c->r, x) - ry->L;
-            c->s->fx_m[i] = 0.5 * a1 * c->delta;
-            c->s->fy_m[i] = 0.5 * a2 * c->delta;
+            c->s->fx_m[i] = 0.5 * gs_v3_dot(g, ry->dp[0]);
+            c->s->fy_m[i] = 0.5 * gs_v3_dot(g, ry->dp[1]);
             c->s->bounce[i] = (unsigned char)b;
+            c->s->face[i] = hit.face;
             for (q = 0; q < 2; q++) {
                 /* eta J = n x (d x A + d' x B), M = -n x (A + B); p . (eta J + M x r) */
                 cvec ej = cv_rcross(ns, cv_add(cv_rcross(ry->d, ry->A[q]), cv_rcross(dr, B[q])));
                 cvec mm = cv_rcross(ns, cv_add(ry->A[q], B[q]));
                 cvec tot = cv_add(ej, cv_crossr(mm, gs_v3_scale(c->r, -1.0)));
-                double complex av = cv_dot(c->V, tot) * dA, ah = cv_dot(c->H, tot) * dA;
+                double complex av = cv_dot(c->V, tot) * dA * turn, ah = cv_dot(c->H, tot) * dA * turn;
                 if (q == 0) { /* transmit V */
                     c->s->amp[4 * i + GS_POL_VV] = av;
                     c->s->amp[4 * i + GS_POL_HV] = ah;
@@ -282,8 +353,15 @@ static gs_status trace_ray(trace_ctx *c, ray_state *ry, double x0r, gs_vec3 n_la
             return GS_OK; /* the last bounce, or the smooth normal sends the ray into the face */
         ry->A[0] = B[0];
         ry->A[1] = B[1];
-        ry->e1 = mirror(ry->e1, ns);
-        ry->e2 = mirror(ry->e2, ns);
+        {
+            gs_vec3 dn[2] = {gs_v3(0, 0, 0), gs_v3(0, 0, 0)};
+            if (nsgn != 0) {
+                dn[0] = normal_derivative(m, t, hit.b1, hit.b2, ry->dp[0], nsgn);
+                dn[1] = normal_derivative(m, t, hit.b1, hit.b2, ry->dp[1], nsgn);
+            }
+            reflect_differentials(ry->d, ns, dn, ry->dd);
+        }
+        ry->refl++;
         ry->d = dr;
         ry->x = x;
         off = ng;
@@ -299,7 +377,7 @@ gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const g
     gs_vec3 lo, hi;
     uint32_t zc = gs_frame_zclear(fb);
     double depth_step = (v->hmax_m - v->hmin_m) / (double)zc, launch_eps, rpw, nsub_d;
-    int i, j, a, bb, nsub, need_face;
+    int i, j, a, bb, nsub, need_face, smooth;
     size_t b;
     gs_status st;
 
@@ -335,6 +413,16 @@ gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const g
      * plane (whose direction errs by up to 0.4 deg at 8 colour bits) */
     launch_eps = c.eps + 4.0 * depth_step + (nsub > 1 ? 0.01 * v->pixel_m : 0.0);
     need_face = mats && m->mat && m->nmats > 1;
+    /* a mesh with vertex normals that differ within some face is curved: the launch tubes spread */
+    smooth = 0;
+    if (m->nrm) {
+        size_t f;
+        for (f = 0; f < m->nfaces && !smooth; f++) {
+            const uint32_t *tf = m->tri[f];
+            gs_vec3 a0 = m->nrm[tf[0]], a1 = m->nrm[tf[1]], a2 = m->nrm[tf[2]];
+            smooth = a0.x != a1.x || a0.y != a1.y || a0.z != a1.z || a0.x != a2.x || a0.y != a2.y || a0.z != a2.z;
+        }
+    }
     for (j = 0; j < fb->height; j++)
         for (i = 0; i < fb->width; i++) {
             size_t pix = (size_t)j * fb->width + (size_t)i;
@@ -368,16 +456,43 @@ gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const g
                                   ? face_material(&c, ph.face)
                                   : &mats[0];
                     }
+                    gs_vec3 d0 = gs_v3_scale(v->ez, -1.0), dn[2] = {gs_v3(0, 0, 0), gs_v3(0, 0, 0)};
+                    int q;
                     ry.x = o;
-                    ry.d = gs_v3_scale(v->ez, -1.0);
+                    ry.d = d0;
                     ry.A[0] = cv_real(c.V);
                     ry.A[1] = cv_real(c.H);
                     ry.L = 0;
+                    /* the tube: the square delta x delta across the incident plane wave, on the
+                     * pixel's tangent plane; its spreading from the launch surface's curvature,
+                     * taken from the mesh under the launch point (smooth meshes) */
+                    ry.dp[0] = gs_v3_scale(v->ex, c.delta);
+                    ry.dp[1] = gs_v3_scale(v->ey, c.delta);
+                    for (q = 0; q < 2; q++) {
+                        ry.dp[q] = gs_v3_sub(ry.dp[q], gs_v3_scale(d0, gs_v3_dot(ry.dp[q], n0) / gs_v3_dot(d0, n0)));
+                        ry.dd[q] = gs_v3(0, 0, 0);
+                    }
+                    ry.side = -c.delta * c.delta;
+                    ry.refl = 0;
+                    ry.caustics = 0;
+                    if (smooth) {
+                        gs_ray_hit ph;
+                        gs_vec3 top = gs_v3_add(o, gs_v3_scale(v->ez, v->hmax_m - hh + v->pixel_m));
+                        if (gs_tracer_intersect(tr, top, d0, INFINITY, &ph)) {
+                            const uint32_t *tf = m->tri[ph.face];
+                            gs_vec3 nf = gs_v3_add(gs_v3_add(gs_v3_scale(m->nrm[tf[0]], 1.0 - ph.b1 - ph.b2),
+                                                             gs_v3_scale(m->nrm[tf[1]], ph.b1)),
+                                                   gs_v3_scale(m->nrm[tf[2]], ph.b2));
+                            double sg = gs_v3_dot(nf, n0) < 0 ? -1.0 : 1.0;
+                            dn[0] = normal_derivative(m, tf, ph.b1, ph.b2, ry.dp[0], sg);
+                            dn[1] = normal_derivative(m, tf, ph.b1, ph.b2, ry.dp[1], sg);
+                        }
+                    }
                     reflect(mat, n0, ry.d, ry.A, B, &ry.d);
+                    reflect_differentials(d0, n0, dn, ry.dd);
+                    ry.refl = 1;
                     ry.A[0] = B[0];
                     ry.A[1] = B[1];
-                    ry.e1 = mirror(v->ex, n0);
-                    ry.e2 = mirror(v->ey, n0);
                     s->rays++;
                     if ((st = trace_ray(&c, &ry, gs_v3_dot(c.r, o), n0, launch_eps, err)))
                         return st;
