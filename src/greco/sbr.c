@@ -145,6 +145,9 @@ typedef struct ray_state {
     double side;      /* signed cross-section at the last surface, times (-1)^reflections, m^2 */
     int refl;         /* reflections so far */
     int caustics;     /* caustics passed (sign changes of side) */
+    int launch_dn;    /* 1: the launch surface's normal derivative is still to be applied to dd
+                         (done only for rays that hit something: most leave the target) */
+    gs_vec3 n0, top;  /* launch normal, and a point on the radar's side above the launch point */
 } ray_state;
 
 /* Derivative of the unit shading normal along the surface displacement dpv on face t (vertex
@@ -274,6 +277,23 @@ static gs_status trace_ray(trace_ctx *c, ray_state *ry, double x0r, gs_vec3 n_la
             c->s->self_hits++;
         }
         c->s->reached[b]++;
+        if (ry->launch_dn) {
+            /* the spreading from the launch surface: the face under the launch point, from a ray
+             * from the radar's side */
+            gs_ray_hit ph;
+            gs_vec3 dn[2] = {gs_v3(0, 0, 0), gs_v3(0, 0, 0)}, d0 = gs_v3_scale(c->r, -1.0);
+            ry->launch_dn = 0;
+            if (gs_tracer_intersect(c->tr, ry->top, d0, INFINITY, &ph)) {
+                const uint32_t *tf = m->tri[ph.face];
+                gs_vec3 nf = gs_v3_add(gs_v3_add(gs_v3_scale(m->nrm[tf[0]], 1.0 - ph.b1 - ph.b2),
+                                                 gs_v3_scale(m->nrm[tf[1]], ph.b1)),
+                                       gs_v3_scale(m->nrm[tf[2]], ph.b2));
+                double sg = gs_v3_dot(nf, ry->n0) < 0 ? -1.0 : 1.0;
+                dn[0] = normal_derivative(m, tf, ph.b1, ph.b2, ry->dp[0], sg);
+                dn[1] = normal_derivative(m, tf, ph.b1, ph.b2, ry->dp[1], sg);
+                reflect_differentials(d0, ry->n0, dn, ry->dd);
+            }
+        }
         {
             double tt = v3_norm(gs_v3_sub(x, ry->x));
             ry->L += tt;
@@ -475,21 +495,11 @@ gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const g
                     ry.side = -c.delta * c.delta;
                     ry.refl = 0;
                     ry.caustics = 0;
-                    if (smooth) {
-                        gs_ray_hit ph;
-                        gs_vec3 top = gs_v3_add(o, gs_v3_scale(v->ez, v->hmax_m - hh + v->pixel_m));
-                        if (gs_tracer_intersect(tr, top, d0, INFINITY, &ph)) {
-                            const uint32_t *tf = m->tri[ph.face];
-                            gs_vec3 nf = gs_v3_add(gs_v3_add(gs_v3_scale(m->nrm[tf[0]], 1.0 - ph.b1 - ph.b2),
-                                                             gs_v3_scale(m->nrm[tf[1]], ph.b1)),
-                                                   gs_v3_scale(m->nrm[tf[2]], ph.b2));
-                            double sg = gs_v3_dot(nf, n0) < 0 ? -1.0 : 1.0;
-                            dn[0] = normal_derivative(m, tf, ph.b1, ph.b2, ry.dp[0], sg);
-                            dn[1] = normal_derivative(m, tf, ph.b1, ph.b2, ry.dp[1], sg);
-                        }
-                    }
+                    ry.launch_dn = smooth;
+                    ry.n0 = n0;
+                    ry.top = gs_v3_add(o, gs_v3_scale(v->ez, v->hmax_m - hh + v->pixel_m));
                     reflect(mat, n0, ry.d, ry.A, B, &ry.d);
-                    reflect_differentials(d0, n0, dn, ry.dd);
+                    reflect_differentials(d0, n0, dn, ry.dd); /* a plane wave: dd = 0 until launch_dn */
                     ry.refl = 1;
                     ry.A[0] = B[0];
                     ry.A[1] = B[1];
