@@ -81,6 +81,10 @@ typedef struct gs_rim {
     double *dh_m;      /* n height differences end to end, m (phase varies along the segment) */
     double *w;         /* n weights dl / R (image-plane length over radius), dimensionless */
     size_t hidden;     /* segments found but occluded in the z-buffer */
+    /* ---- for materials (issue 8 section 1): per segment ---- */
+    int32_t *face;     /* n faces of the mesh the segments lie on */
+    double *ox, *oy;   /* n unit outward normals in the image plane (screen x, y) */
+    double *kap;       /* n normal-section curvatures 1/R along r, 1/m */
 } gs_rim;
 
 void gs_rim_init(gs_rim *rim);
@@ -88,6 +92,8 @@ void gs_rim_release(gs_rim *rim);
 gs_status gs_rim_extract(gs_rim *rim, const gs_mesh *m, const gs_view *v, const gs_frame *fb, gs_err *err);
 /* Add the silhouette term at each frequency to I (m^2). */
 void gs_rim_integral(const gs_rim *rim, const double *freq_hz, size_t nfreq, double complex *I_acc);
+/* The term (m^2) of segment s that gs_rim_integral adds at frequency f. */
+double complex gs_rim_term(const gs_rim *rim, double freq_hz, size_t s);
 
 /* ---- model edges in the pixel image ----
  *
@@ -112,6 +118,7 @@ typedef struct gs_edgefix {
     double *h0, *gx, *gy; /* n planes: h = h0 + gx (x - cx) + gy (y - cy), m */
     double *area;      /* n areas, m^2 */
     double *sign;      /* n signs: +1 add, -1 take away */
+    int32_t *face;     /* n faces of the mesh whose planes the polygons lie in (materials) */
 } gs_edgefix;
 
 void gs_edgefix_init(gs_edgefix *ef);
@@ -119,6 +126,8 @@ void gs_edgefix_release(gs_edgefix *ef);
 gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v, const gs_frame *fb, gs_err *err);
 /* Add the corrections at each frequency to I (m^2). */
 void gs_edgefix_integral(const gs_edgefix *ef, const double *freq_hz, size_t nfreq, double complex *I_acc);
+/* The correction (m^2) of polygon i that gs_edgefix_integral adds at frequency f. */
+double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i);
 
 /* The contribution (m^2) of entry i of pf to the PO integral at frequency f (the terms that
  * gs_po_integral sums: D^2 e^{j 2 k h} times the quadrature and window weights). */
@@ -219,5 +228,30 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs
 #define GS_PO_SWEEP_RESEED 1024
 gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
                                double complex *I_out, gs_err *err);
+
+/* ---- materials: the polarimetric PO sum (issue 8 section 1; src/greco/po_mat.c) ----
+ *
+ * With non-PEC materials (job->mats) each covered pixel's PO term is weighted by the 2 x 2
+ * polarimetric weight of gs_material_po_weight at its decoded normal and its face's material
+ * (from the material ID pass, include/grecosim/idpass.h, when the model has more than one
+ * distinct material): S_pq = -j (2 sqrt(pi) / lambda) sum of W_pq x term.  The silhouette term
+ * is weighted by the mean of W over its endpoint integral (incidence cosines j t kap / (2 k),
+ * Gauss-Laguerre in t), the sub-pixel edge polygons by W at their face's plane.  Summed directly
+ * per frequency in C (no sweep recurrence, no OpenCL).  docs/conventions.md, "Materials". */
+typedef struct gs_po_mat gs_po_mat;
+/* Per-worker state for mesh with materials mats (mesh->nmats entries). */
+gs_status gs_po_mat_open(gs_po_mat **pm, const gs_mesh *mesh, const gs_material *mats, gs_err *err);
+void gs_po_mat_close(gs_po_mat *pm);
+/* Distinct materials among the faces (1: no ID pass). */
+int gs_po_mat_classes(const gs_po_mat *pm);
+/* The scattering matrices rows[f].S (only S is written) of one aspect: fb, pf (decoded from fb),
+ * rim and ef (NULL when off) as the PEC chain has them; render, mach and v draw the ID pass. */
+gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn render, const gs_view *v,
+                           const gs_frame *fb, const gs_po_frame *pf, gs_quad quad, const gs_rim *rim,
+                           const gs_edgefix *ef, const double *freq_hz, size_t nfreq, gs_rcs_row *rows,
+                           gs_err *err);
+/* Gauss-Laguerre rule for the weight t e^{-t} on [0, inf): n nodes t[] and weights w[] (sum 1). */
+void gs_po_mat_laguerre(int n, double *t, double *w);
+#define GS_PO_MAT_LAGUERRE 8
 
 #endif

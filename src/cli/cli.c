@@ -59,6 +59,38 @@ void cli_help(const cli_cmd *cmd)
     printf("  %-24s %s\n", "--help", "show this help");
 }
 
+/* ---- repeatable flags: a metavariable ending in "..." (cli.h); the values of every occurrence,
+ * in order, pointing into argv ---- */
+#define CLI_REPEAT_MAX 256
+static const cli_opt *repeat_opt[CLI_REPEAT_MAX];
+static const char *repeat_val[CLI_REPEAT_MAX];
+static int repeat_n;
+
+static int is_repeatable(const cli_opt *o)
+{
+    size_t n = o->arg ? strlen(o->arg) : 0;
+    return n > 3 && strcmp(o->arg + n - 3, "...") == 0;
+}
+
+int cli_get_all(const cli_cmd *cmd, const char *name, const char **out, int max)
+{
+    const cli_opt *o;
+    int i, n = 0;
+    for (o = cmd->opts; o->name; o++)
+        if (strcmp(o->name, name) == 0)
+            break;
+    if (!o->name)
+        return 0;
+    for (i = 0; i < repeat_n; i++)
+        if (repeat_opt[i] == o) {
+            if (n < max)
+                out[n] = repeat_val[i];
+            n++;
+        }
+    return n;
+}
+/* ---- end repeatable flags ---- */
+
 int cli_parse(cli_cmd *cmd, int argc, char **argv)
 {
     int i;
@@ -85,8 +117,26 @@ int cli_parse(cli_cmd *cmd, int argc, char **argv)
                 break;
         if (!o->name)
             return cli_usage_error("%s: unknown flag '--%s' (see 'grecosim %s --help')", cmd->name, name, cmd->name);
-        if (o->value)
+        if (o->value && !is_repeatable(o))
             return cli_usage_error("%s: --%s given twice", cmd->name, name);
+        if (is_repeatable(o)) {
+            const char *val;
+            if (eq)
+                val = eq + 1;
+            else if (i + 1 >= argc)
+                return cli_usage_error("%s: --%s needs a value (%s)", cmd->name, name, o->arg);
+            else
+                val = argv[++i];
+            if (!*val)
+                return cli_usage_error("%s: --%s: empty value", cmd->name, name);
+            if (repeat_n == CLI_REPEAT_MAX)
+                return cli_usage_error("%s: more than %d repeated flags", cmd->name, CLI_REPEAT_MAX);
+            repeat_opt[repeat_n] = o;
+            repeat_val[repeat_n++] = val;
+            if (!o->value)
+                o->value = val;
+            continue;
+        }
         if (!o->arg) {
             if (eq)
                 return cli_usage_error("%s: --%s takes no value", cmd->name, name);

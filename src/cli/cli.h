@@ -14,7 +14,8 @@
 /* One flag of a command: "--name ARG", described by help (with unit and default). */
 typedef struct cli_opt {
     const char *name;   /* without the leading "--" */
-    const char *arg;    /* metavariable ("N FILE": the flag takes two values), or NULL for a switch */
+    const char *arg;    /* metavariable ("N FILE": the flag takes two values; ending in "...": the
+                           flag may be repeated, cli_get_all), or NULL for a switch */
     const char *help;
     const char *value;  /* parsed value (switch: "1"), NULL if absent */
     const char *value2; /* the second value of a two-value flag */
@@ -35,6 +36,9 @@ int cli_parse(cli_cmd *cmd, int argc, char **argv);
 void cli_help(const cli_cmd *cmd);
 const char *cli_get(const cli_cmd *cmd, const char *name);
 const char *cli_get2(const cli_cmd *cmd, const char *name); /* second value of a two-value flag */
+/* Every value of a repeatable flag in command-line order: stores up to max in out, returns how
+ * many were given (cli_get gives the first). */
+int cli_get_all(const cli_cmd *cmd, const char *name, const char **out, int max);
 
 /* Print "grecosim: msg" and return the exit code for the status. */
 int cli_fail(gs_status st, const gs_err *err);

@@ -30,8 +30,12 @@ static cli_opt rcs_opts[] = {
     {"threads", "N", "aspects rendered and summed in parallel (default: the number of cores; the rows are the same for any N)", NULL, NULL},
     {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
-    {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency", NULL, NULL},
+    {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
     {"quiet", NULL, "with --out: print nothing but errors and warnings", NULL, NULL},
+    /* ---- materials (issue 8 section 1) ---- */
+    {"material", "NAME=KIND...", "material of the model's faces named NAME (OBJ usemtl; 'default': faces without one), repeatable; KIND: pec, impedance:eta=RE[+IMj] (Z_s/eta_0) or resistive:rs=R (R_s/eta_0); other faces PEC (docs/conventions.md, Materials)", NULL, NULL},
+    {"materials", "FILE", "material file: one 'NAME = KIND' per line, # comments; --material entries override it", NULL, NULL},
+    /* ---- end materials ---- */
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_rcs = {"rcs",
@@ -258,6 +262,47 @@ static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS
         printf("(every %zu-th of %zu rows)\n", step, nrows);
 }
 
+/* ---- materials ----
+ * --materials FILE, then every --material (which override the file's entries), resolved against
+ * the model's material names: a --material NAME the model lacks is an error (a typo would
+ * silently leave those faces PEC); a file's entry the model lacks is a warning (one file may
+ * describe the materials of several models); a named material of the model with no entry is PEC,
+ * with a warning when any material was given. *mats stays NULL when no material is given. */
+static int load_materials(const cli_cmd *cmd, const gs_mesh *mesh, gs_material **mats)
+{
+    gs_mat_specs specs;
+    gs_err err = {{0}};
+    gs_status st;
+    const char *vals[256], *file = cli_get(cmd, "materials");
+    int n = cli_get_all(cmd, "material", vals, 256), i;
+    size_t k;
+    *mats = NULL;
+    if (n == 0 && !file)
+        return 0;
+    if (n > 256)
+        return cli_usage_error("--material: given %d times (at most 256)", n);
+    gs_mat_specs_init(&specs);
+    for (i = 0; i < n; i++)
+        if ((st = gs_mat_specs_add(&specs, vals[i], &err)))
+            goto fail;
+    if (file && (st = gs_mat_specs_load(&specs, file, &err)))
+        goto fail;
+    if ((st = gs_mat_specs_resolve(&specs, mesh, mats, &err)))
+        goto fail;
+    for (k = 0; k < specs.n; k++)
+        if (!specs.v[k].used)
+            cli_warn("%s: material '%s' is not in the model (ignored)", specs.v[k].origin, specs.v[k].name);
+    for (k = 1; k < mesh->nmats; k++)
+        if (gs_mat_specs_find(&specs, mesh->mat_names[k]) < 0)
+            cli_warn("material '%s' of the model has no --material or --materials entry: PEC", mesh->mat_names[k]);
+    gs_mat_specs_release(&specs);
+    return 0;
+fail:
+    gs_mat_specs_release(&specs);
+    return cli_fail(st, &err);
+}
+/* ---- end materials ---- */
+
 int cmd_rcs(cli_cmd *cmd)
 {
     gs_rcs_job job;
@@ -276,6 +321,7 @@ int cmd_rcs(cli_cmd *cmd)
     int wrote_exr = 0;
     cli_progress prog;
     gs_outfile of;
+    gs_material *mats = NULL;
 
     memset(&job, 0, sizeof job);
     gs_mesh_init(&mesh);
@@ -370,6 +416,13 @@ int cmd_rcs(cli_cmd *cmd)
             return cli_usage_error("--sweep-method: '%s' must be fast or direct", sm);
         }
     }
+    /* ---- materials ---- */
+    if ((rc = load_materials(cmd, &mesh, &mats))) {
+        gs_mesh_release(&mesh);
+        return rc;
+    }
+    job.mats = mats;
+    /* ---- end materials ---- */
     job.mesh = &mesh;
     job.machine = &mach;
     job.req.ppw = ppw;
@@ -382,6 +435,7 @@ int cmd_rcs(cli_cmd *cmd)
     st = gs_rcs_run(&job, &rows, &nrows, &tm, &err);
     cli_progress_end(&prog);
     if (st) {
+        free(mats);
         gs_mesh_release(&mesh);
         return cli_fail(st, &err);
     }
@@ -437,6 +491,7 @@ done:
     if (rc != CLI_EXIT_OK && wrote_exr)
         remove(exr);
     free(rows);
+    free(mats);
     gs_mesh_release(&mesh);
     return rc;
 }

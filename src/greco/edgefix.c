@@ -18,6 +18,7 @@
 typedef struct ef_plane {
     double h0, gx, gy; /* h = h0 + gx x + gy y in screen metres (absolute) */
     int ok;
+    int32_t face;      /* the mesh face (materials) */
 } ef_plane;
 
 void gs_edgefix_init(gs_edgefix *ef) { memset(ef, 0, sizeof *ef); }
@@ -33,12 +34,13 @@ void gs_edgefix_release(gs_edgefix *ef)
     free(ef->gy);
     free(ef->area);
     free(ef->sign);
+    free(ef->face);
     gs_edgefix_init(ef);
 }
 
 static ef_plane face_plane(const gs_mesh *m, size_t f, const gs_view *v)
 {
-    ef_plane pl = {0, 0, 0, 0};
+    ef_plane pl = {0, 0, 0, 0, (int32_t)f};
     gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
     gs_vec3 n = gs_v3_unit(gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(c, a)));
     double nx = gs_v3_dot(n, v->ex), ny = gs_v3_dot(n, v->ey), nz = gs_v3_dot(n, v->ez);
@@ -116,6 +118,7 @@ static gs_status push(gs_edgefix *ef, size_t *cap, const double *poly, int nv, c
         GROW(gy, 1);
         GROW(area, 1);
         GROW(sign, 1);
+        GROW(face, 1);
 #undef GROW
         *cap = nc;
     }
@@ -134,6 +137,7 @@ static gs_status push(gs_edgefix *ef, size_t *cap, const double *poly, int nv, c
     ef->gy[i] = pl->gy;
     ef->area[i] = fabs(area);
     ef->sign[i] = sign;
+    ef->face[i] = pl->face;
     return GS_OK;
 }
 
@@ -308,4 +312,32 @@ void gs_edgefix_integral(const gs_edgefix *ef, const double *freq_hz, size_t nfr
         }
         I_acc[f] += acc;
     }
+}
+
+double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i)
+{
+    /* the body of gs_edgefix_integral's loop, for one polygon */
+    double k2 = 4.0 * GS_PI * freq_hz / GS_C0;
+    const double *xy = ef->xy + i * 2 * GS_EDGEFIX_MAXV;
+    double ax = k2 * ef->gx[i], ay = k2 * ef->gy[i], a2 = ax * ax + ay * ay, diam2 = 0;
+    double complex base = cexp(I * k2 * ef->h0[i]), sum = 0;
+    int nv = ef->nv[i], v;
+    for (v = 0; v < nv; v++) {
+        double d2 = xy[2 * v] * xy[2 * v] + xy[2 * v + 1] * xy[2 * v + 1];
+        if (d2 > diam2)
+            diam2 = d2;
+    }
+    if (a2 * diam2 < 1e-8) {
+        sum = ef->area[i];
+    } else {
+        for (v = 0; v < nv; v++) {
+            const double *p = xy + 2 * v, *q = xy + 2 * ((v + 1) % nv);
+            double ex = q[0] - p[0], ey = q[1] - p[1], mx = 0.5 * (p[0] + q[0]), my = 0.5 * (p[1] + q[1]);
+            double an = ax * ey - ay * ex, u = 0.5 * (ax * ex + ay * ey);
+            double sn = fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : sin(u) / u;
+            sum += an * sn * cexp(I * (ax * mx + ay * my));
+        }
+        sum /= I * a2;
+    }
+    return ef->sign[i] * base * sum;
 }

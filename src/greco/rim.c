@@ -18,6 +18,8 @@ void gs_rim_init(gs_rim *rim)
     rim->n = 0;
     rim->hidden = 0;
     rim->h_m = rim->dh_m = rim->w = NULL;
+    rim->face = NULL;
+    rim->ox = rim->oy = rim->kap = NULL;
 }
 
 void gs_rim_release(gs_rim *rim)
@@ -25,6 +27,10 @@ void gs_rim_release(gs_rim *rim)
     free(rim->h_m);
     free(rim->dh_m);
     free(rim->w);
+    free(rim->face);
+    free(rim->ox);
+    free(rim->oy);
+    free(rim->kap);
     gs_rim_init(rim);
 }
 
@@ -127,11 +133,34 @@ gs_status gs_rim_extract(gs_rim *rim, const gs_mesh *m, const gs_view *v, const 
                 return gs_err_set(err, GS_ERR_NOMEM, "silhouette: out of memory");
             }
             rim->w = w;
+            {
+                /* materials: the segment's face, in-plane normal and curvature */
+                int32_t *fc = realloc(rim->face, nc * sizeof *fc);
+                double *ox, *oy, *kp;
+                if (fc)
+                    rim->face = fc;
+                ox = fc ? realloc(rim->ox, nc * sizeof *ox) : NULL;
+                if (ox)
+                    rim->ox = ox;
+                oy = ox ? realloc(rim->oy, nc * sizeof *oy) : NULL;
+                if (oy)
+                    rim->oy = oy;
+                kp = oy ? realloc(rim->kap, nc * sizeof *kp) : NULL;
+                if (!kp) {
+                    gs_rim_release(rim);
+                    return gs_err_set(err, GS_ERR_NOMEM, "silhouette: out of memory");
+                }
+                rim->kap = kp;
+            }
             cap = nc;
         }
         rim->h_m[rim->n] = gs_v3_dot(mid, v->ez);
         rim->dh_m[rim->n] = gs_v3_dot(d, v->ez);
         rim->w[rim->n] = hypot(gs_v3_dot(d, v->ex), gs_v3_dot(d, v->ey)) * kap;
+        rim->face[rim->n] = (int32_t)f;
+        rim->ox[rim->n] = out_x;
+        rim->oy[rim->n] = out_y;
+        rim->kap[rim->n] = kap;
         rim->n++;
     }
     return GS_OK;
@@ -151,4 +180,12 @@ void gs_rim_integral(const gs_rim *rim, const double *freq_hz, size_t nfreq, dou
         }
         I_acc[f] -= (re + I * im) / (4.0 * k * k);
     }
+}
+
+double complex gs_rim_term(const gs_rim *rim, double freq_hz, size_t s)
+{
+    double k = 2.0 * GS_PI * freq_hz / GS_C0;
+    double u = k * rim->dh_m[s], q = fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : sin(u) / u;
+    double ph = 2.0 * k * rim->h_m[s];
+    return -(rim->w[s] * q * cos(ph) + I * (rim->w[s] * q * sin(ph))) / (4.0 * k * k);
 }

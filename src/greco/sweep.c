@@ -95,6 +95,7 @@ typedef struct rcs_worker {
     gs_edgefix ef;
     double complex *ipo;
     gs_cl *cl;         /* this worker's OpenCL context (GS_COMPUTE_OPENCL), opened on first use */
+    gs_po_mat *mat;    /* materials: this worker's polarimetric sum, opened on first use */
     gs_rcs_times tm;
     gs_status st;
     gs_err err;
@@ -110,6 +111,7 @@ typedef struct rcs_shared {
     pthread_mutex_t lock;  /* guards next, done, stop and the progress callback */
     size_t next, done;
     int stop;
+    int mat_on;            /* materials: some face is not PEC (the polarimetric sum) */
 } rcs_shared;
 
 /* The whole chain for aspect a: view, frame, decode, model terms, sums, rows. */
@@ -152,6 +154,22 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     if (st)
         return st;
     t2 = now_s();
+    /* ---- materials (issue 8 section 1): the polarimetric sum instead of the PEC one ---- */
+    if (sh->mat_on) {
+        if (!w->mat && (st = gs_po_mat_open(&w->mat, job->mesh, job->mats, &w->err)))
+            return st;
+        if ((st = gs_po_mat_aspect(w->mat, job->machine, sh->render, &v, &w->fb, &w->pf, job->quad,
+                                   job->silhouette && model ? &w->rim : NULL, job->edges && model ? &w->ef : NULL,
+                                   sh->freqs, nf, rows, &w->err)))
+            return st;
+        for (f = 0; f < nf; f++) {
+            rows[f].theta_deg = th;
+            rows[f].phi_deg = ph;
+            rows[f].freq_hz = sh->freqs[f];
+        }
+        goto rows_filled;
+    }
+    /* ---- end materials ---- */
     if (job->compute == GS_COMPUTE_OPENCL) {
         if (!w->cl) {
             /* platform and device discovery is not safe to run in two threads at once */
@@ -186,6 +204,7 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
         rows[f].freq_hz = sh->freqs[f];
         gs_po_smatrix_pec(w->ipo[f], sh->freqs[f], &rows[f].S);
     }
+rows_filled:
     t3 = now_s();
     w->tm.render_s += t1 - t0;
     w->tm.decode_s += t2 - t1;
@@ -268,6 +287,13 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
     }
     sh.freqs = freqs;
     sh.req.freq_hz = gs_sweep_max(&job->freq_hz);
+    /* ---- materials ---- */
+    sh.mat_on = gs_materials_active(job->mesh, job->mats);
+    if (sh.mat_on && job->compute == GS_COMPUTE_OPENCL) {
+        st = gs_err_set(err, GS_ERR_ARG, "--compute opencl: non-PEC materials are summed in C only (use --compute c)");
+        goto done;
+    }
+    /* ---- end materials ---- */
     for (t = 0; t < nthr; t++) {
         w[t].sh = &sh;
         gs_po_frame_init(&w[t].pf);
@@ -328,6 +354,7 @@ done:
             free(w[t].ipo);
             if (w[t].cl)
                 gs_cl_close(w[t].cl);
+            gs_po_mat_close(w[t].mat);
             gs_po_frame_release(&w[t].pf);
             gs_rim_release(&w[t].rim);
             gs_edgefix_release(&w[t].ef);
