@@ -5,6 +5,8 @@
  *     principal planes), normal and oblique incidence, phi = 0 and 90, several eta (real,
  *     complex, reactive) and sheet resistances; within 0.5 dB wherever the reference is no more
  *     than 25 dB below its peak (the PEC plate test's criterion), phase within 0.1 rad near the peak;
+ *     and from 0 to 60 deg every 5 deg, sidelobes included, S / S_PEC of the same frame against
+ *     -Gamma_TM (VV) and -Gamma_TE (HH) within 0.01;
  *   - a tilted plate seen off its principal planes: S_HV / S_VV and S_HH / S_VV against the ratios
  *     of the polarimetric weight W = -(Gamma_TE s s^T + Gamma_TM p p^T) built here from world vectors;
  *   - spheres: a direct numerical PO surface integral over the lit hemisphere with the local
@@ -112,6 +114,14 @@ static void plate_case(const gs_mesh *m, const tmat *tm, double f, double a, dou
         char fs[32];
         gs_rcs_row *rows;
         snprintf(fs, sizeof fs, "%.10g", f);
+        {
+            /* only where some polarisation's reference is within 25 dB of its peak */
+            int need = 0;
+            for (pol = 0; pol < 2; pol++)
+                need |= ph_db(p2((2 * sqrt(PH_PI) / lambda) * g[pol] * iref)) >= ph_db(peak[pol]) - 25;
+            if (!need)
+                continue;
+        }
         rows = run(m, mats, t, phi, fs, &nr);
         if (!rows || nr != 1) {
             gt_check(0, "plate %s: chain failed", tm->label);
@@ -141,6 +151,44 @@ static void plate_case(const gs_mesh *m, const tmat *tm, double f, double a, dou
         if (rows[0].S.s[GS_POL_HV] != rows[0].S.s[GS_POL_VH])
             bad++;
         free(rows);
+    }
+    {
+        /* oblique incidence out to 60 deg, sidelobes and all: on a flat plate every pixel has
+         * the same weight, so S(material) / S(PEC) from one frame is -Gamma at the plate's
+         * incidence (VV: TM, HH: TE) whatever the PO integral's own error */
+        double wr = 0, wr_t = 0;
+        int nrat = 0, badr = 0;
+        for (t = 0; t <= 60 + 1e-9; t += 5) {
+            double tr = t * PH_PI / 180, c = cos(tr);
+            double complex g[2] = {ref_tm(tm, c), ref_te(tm, c)};
+            size_t n1 = 0, n2 = 0;
+            char fs[32];
+            gs_rcs_row *rm, *rp;
+            snprintf(fs, sizeof fs, "%.10g", f);
+            rm = run(m, mats, t, phi, fs, &n1);
+            rp = run(m, NULL, t, phi, fs, &n2);
+            if (rm && rp && n1 == 1 && n2 == 1)
+                for (pol = 0; pol < 2; pol++) {
+                    gs_pol q = pol == 0 ? GS_POL_VV : GS_POL_HH;
+                    double e;
+                    if (cabs(rp[0].S.s[q]) == 0)
+                        continue;
+                    e = cabs(rm[0].S.s[q] / rp[0].S.s[q] + g[pol]);
+                    nrat++;
+                    if (e > 0.01)
+                        badr++;
+                    if (e > wr)
+                        wr = e, wr_t = t;
+                }
+            else
+                badr++;
+            free(rm);
+            free(rp);
+        }
+        gt_check(nrat >= 24 && badr == 0,
+                 "plate %gx%g f=%g GHz phi=%g %s, theta 0..60 every 5 deg, VV and HH: S/S_PEC against -Gamma_TM, -Gamma_TE "
+                 "worst |err| %.4f at th=%g (<= 0.01)",
+                 a, b, f / 1e9, phi, tm->label, wr, wr_t);
     }
     if (wdb[0] > *worst)
         *worst = wdb[0];
