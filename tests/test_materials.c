@@ -11,6 +11,12 @@
 #include "physics.h"
 #include "testutil.h"
 
+/* LeakSanitizer (SANITIZE=address): Mesa 22.3's OSMesa keeps allocations past
+ * OSMesaDestroyContext (as tests/test_osmesa.c says); suppress leaks whose stack runs through
+ * libOSMesa and nothing else.  Unused in builds without the sanitizer. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libOSMesa.so\n"; }
+
 /* ---- complex 3-vectors for the field computation ---- */
 typedef struct cv3 {
     double complex x, y, z;

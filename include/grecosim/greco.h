@@ -250,6 +250,9 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn
                            const gs_frame *fb, const gs_po_frame *pf, gs_quad quad, const gs_rim *rim,
                            const gs_edgefix *ef, const double *freq_hz, size_t nfreq, gs_rcs_row *rows,
                            gs_err *err);
+/* The renderer's counts for the last aspect's ID pass (all zero without one): the cycle-level
+ * renderer's simulated cycles and frame time of the second frame. */
+void gs_po_mat_id_stats(const gs_po_mat *pm, gs_render_stats *rs);
 /* Gauss-Laguerre rule for the weight t e^{-t} on [0, inf): n nodes t[] and weights w[] (sum 1). */
 void gs_po_mat_laguerre(int n, double *t, double *w);
 #define GS_PO_MAT_LAGUERRE 8

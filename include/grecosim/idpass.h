@@ -28,6 +28,7 @@ typedef struct gs_idpass {
     int *cell;             /* ngrid*ngrid: class of grid point (a, b), or -1 */
     int (*code)[2];        /* nclass grid points (a, b) */
     int nclass;
+    gs_render_stats stats; /* the renderer's counts for the last ID frame */
 } gs_idpass;
 
 void gs_idpass_init(gs_idpass *ip);

@@ -153,6 +153,14 @@ void gs_po_mat_close(gs_po_mat *pm)
 
 int gs_po_mat_classes(const gs_po_mat *pm) { return pm->nclass; }
 
+void gs_po_mat_id_stats(const gs_po_mat *pm, gs_render_stats *rs)
+{
+    if (pm->nclass > 1)
+        *rs = pm->ip.stats;
+    else
+        memset(rs, 0, sizeof *rs);
+}
+
 static gs_status grow(double complex **a, size_t *cap, size_t n, gs_err *err)
 {
     double complex *p;

@@ -162,6 +162,9 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
                                    job->silhouette && model ? &w->rim : NULL, job->edges && model ? &w->ef : NULL,
                                    sh->freqs, nf, rows, &w->err)))
             return st;
+        gs_po_mat_id_stats(w->mat, &rs); /* the ID pass is a second frame on the machine */
+        w->tm.sim_cycles += rs.sim_cycles;
+        w->tm.sim_frame_s += rs.sim_frame_s;
         for (f = 0; f < nf; f++) {
             rows[f].theta_deg = th;
             rows[f].phi_deg = ph;

@@ -115,7 +115,6 @@ gs_status gs_idpass_render(gs_idpass *ip, const gs_machine *m, const gs_mesh *me
                            int nclass, const gs_view *v, gs_renderer_fn render, gs_err *err)
 {
     gs_vec3 *dir = NULL;
-    gs_render_stats rs;
     gs_status st;
     size_t f;
     int cap = gs_idpass_capacity(m->colour_bits), c, k;
@@ -148,7 +147,8 @@ gs_status gs_idpass_render(gs_idpass *ip, const gs_machine *m, const gs_mesh *me
             ip->mesh.nrm[3 * f + (size_t)k] = dir[cl];
     }
     free(dir);
-    return render(m, &ip->mesh, v, &ip->fb, &rs, err);
+    memset(&ip->stats, 0, sizeof ip->stats);
+    return render(m, &ip->mesh, v, &ip->fb, &ip->stats, err);
 }
 
 int gs_idpass_class(const gs_idpass *ip, size_t pix)
