@@ -337,6 +337,85 @@ static void sphere_case(const tmat *tm, double a, double f0, double th, double p
     gs_mesh_release(&m);
 }
 
+/* A cylinder (axis z, radius a, length l) with its x > 0 faces in material tm and the others
+ * PEC (the tessellation has generators in x = 0, so the material boundary is straight), seen
+ * broadside from phi: against the direct numerical PO integral over the lit side with each
+ * point's own material, I_pq = l integral a (n . r) W_pq e^{j 2 k h} dalpha (the end caps are
+ * edge-on).  Runs the ID pass on a curved target, with silhouette segments on both materials. */
+static void half_cylinder_case(const tmat *tm, double a, double l, double f0, double ph_deg, double *worst)
+{
+    char spec[64], fs[64];
+    gs_mesh m;
+    gs_material *mats;
+    gs_rcs_row *rows;
+    uint16_t id;
+    tmat pec = {"pec", 0, 0, 0};
+    size_t nr = 0, i, f;
+    double wdb = 0, wf = 0, f1 = f0 * 1.1, df = (f1 - f0) / 8, ph = ph_deg * PH_PI / 180;
+    int bad = 0;
+    gs_vec3 r = gs_radar_dir(PH_PI / 2, ph), V = gs_theta_hat(PH_PI / 2, ph), H = gs_phi_hat(PH_PI / 2, ph);
+    snprintf(spec, sizeof spec, "cylinder:r=%g,l=%g", a, l);
+    if (ph_target(spec, f1, &m))
+        return;
+    gs_mesh_material(&m, "half", &id);
+    for (f = 0; f < m.nfaces; f++)
+        if (m.pos[m.tri[f][0]].x + m.pos[m.tri[f][1]].x + m.pos[m.tri[f][2]].x > 0)
+            m.mat[f] = id;
+    mats = calloc(m.nmats, sizeof *mats);
+    mats[id] = to_material(tm);
+    snprintf(fs, sizeof fs, "%.10g:%.10g:%.10g", f0, f1, df);
+    rows = run(&m, mats, 90, ph_deg, fs, &nr);
+    for (i = 0; rows && i < nr; i++) {
+        double fr = rows[i].freq_hz, k = 2 * PH_PI * fr / PH_C0, lambda = PH_C0 / fr;
+        double complex Iq[3] = {0, 0, 0}, sref[3];
+        int p, seg;
+        /* lit: sin(alpha + phi) > 0, alpha from the +y axis toward +x (x = a sin alpha); the
+         * material changes at alpha = 0, so Simpson on each side of it */
+        for (seg = 0; seg < 2; seg++) {
+            double lo = seg == 0 ? -ph : 0, hi = seg == 0 ? 0 : PH_PI - ph;
+            const int n = 8000;
+            int j;
+            if (hi <= lo)
+                continue;
+            for (j = 0; j <= n; j++) {
+                double al = lo + (hi - lo) * j / n, wgt = (j == 0 || j == n) ? 1 : (j % 2 ? 4 : 2);
+                gs_vec3 nn = gs_v3(sin(al), cos(al), 0);
+                double c = gs_v3_dot(nn, r);
+                double complex W[3];
+                if (c <= 0)
+                    continue;
+                ref_weight(seg == 1 ? tm : &pec, nn, r, V, H, W);
+                for (p = 0; p < 3; p++)
+                    Iq[p] += wgt * (hi - lo) / (3.0 * n) * l * a * c * W[p] * cexp(I * 2 * k * a * c);
+            }
+        }
+        for (p = 0; p < 3; p++)
+            sref[p] = -I * (2 * sqrt(PH_PI) / lambda) * Iq[p];
+        for (p = 0; p < 2; p++) {
+            double e = ph_db(p2(rows[i].S.s[p])) - ph_db(p2(sref[p]));
+            if (fabs(e) > wdb)
+                wdb = fabs(e), wf = fr;
+            if (fabs(e) > 0.5)
+                bad++;
+        }
+        if (p2(rows[i].S.s[GS_POL_HV]) > 1e-3 * p2(sref[0]))
+            bad++;
+        if (i == 0)
+            printf("info half cylinder %s phi=%g f=%.4g GHz: VV %.4f (ref %.4f), HH %.4f (ref %.4f) dBsm\n", tm->label, ph_deg,
+                   fr / 1e9, ph_db(p2(rows[i].S.s[0])), ph_db(p2(sref[0])), ph_db(p2(rows[i].S.s[1])),
+                   ph_db(p2(sref[1])));
+    }
+    if (wdb > *worst)
+        *worst = wdb;
+    gt_check(rows && nr == 9 && bad == 0,
+             "cylinder r=%g l=%g half PEC, half (x > 0) %s, theta 90 phi %g, %.3g..%.3g GHz: VV and HH worst |err| %.3f dB at "
+             "%.4g GHz against the numerical PO integral with each point's material (<= 0.5), cross-pol below -30 dB",
+             a, l, tm->label, ph_deg, f0 / 1e9, f1 / 1e9, wdb, wf / 1e9);
+    free(rows);
+    free(mats);
+    gs_mesh_release(&m);
+}
+
 int main(void)
 {
     static const tmat plate_mats[] = {
@@ -352,7 +431,7 @@ int main(void)
                                        {"resistive rs=0.05", 1, 0, 0.05}};
     gs_mesh m;
     size_t i;
-    double worst_plate = 0, worst_sphere = 0;
+    double worst_plate = 0, worst_sphere = 0, worst_half = 0;
 
     /* the reference integral reproduces the exact PO of a PEC sphere (REFERENCES section 3) */
     {
@@ -381,6 +460,10 @@ int main(void)
         sphere_case(&sphere_mats[i], 0.5, 3e9, 0, 0, &worst_sphere);
     sphere_case(&sphere_mats[1], 0.3, 10e9, 37, 121, &worst_sphere);
     sphere_case(&sphere_mats[3], 0.3, 10e9, 143, -70, &worst_sphere);
-    printf("worst plate error %.4f dB, worst sphere error %.4f dB\n", worst_plate, worst_sphere);
+    half_cylinder_case(&sphere_mats[1], 0.3, 0.8, 3e9, 90, &worst_half);
+    half_cylinder_case(&sphere_mats[3], 0.3, 0.8, 3e9, 60, &worst_half);
+    half_cylinder_case(&plate_mats[2], 0.3, 0.8, 3e9, 20, &worst_half);
+    printf("worst plate error %.4f dB, worst sphere error %.4f dB, worst two-material cylinder error %.4f dB\n", worst_plate,
+           worst_sphere, worst_half);
     return gt_finish("test_po_materials");
 }
