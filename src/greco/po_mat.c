@@ -30,6 +30,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A material boundary: an edge shared by faces of two classes. */
+typedef struct seam_edge {
+    gs_vec3 a, b;              /* end points, m */
+    int32_t face[2];
+} seam_edge;
+
 struct gs_po_mat {
     const gs_mesh *mesh;
     int nclass;                /* distinct materials among the faces */
@@ -41,6 +47,13 @@ struct gs_po_mat {
     double complex *ew;        /* 3 weights per edge polygon */
     size_t ewcap;
     double lt[GS_PO_MAT_LAGUERRE], lw[GS_PO_MAT_LAGUERRE];
+    /* material boundaries that are no edge of the model (nclass > 1) */
+    size_t nseam;
+    seam_edge *seam;
+    gs_edgefix sp;             /* this aspect's boundary correction polygons */
+    size_t spcap;
+    double complex *sw;        /* 3 weights per polygon */
+    size_t swcap;
 };
 
 void gs_po_mat_laguerre(int n, double *t, double *w)
@@ -94,6 +107,337 @@ static int same_material(const gs_material *a, const gs_material *b)
     return 1;
 }
 
+/* ---- material boundaries to sub-pixel accuracy ----
+ *
+ * A boundary between two materials that is no edge of the model (edges are corrected by
+ * gs_edgefix, each polygon with its face's weight) is left on the pixel grid by the ID pass: a
+ * pixel takes the material of the face at its centre.  As gs_edgefix does for edges, every pixel
+ * the boundary crosses gets the part on the other face's side, clipped to the boundary's slab,
+ * integrated exactly over that face's plane with weight W(other) - W(pixel's), both at that
+ * plane's normal. */
+
+static gs_status grow(double complex **a, size_t *cap, size_t n, gs_err *err);
+
+typedef struct half_edge {
+    double key[6];             /* the end points, lexicographically ordered */
+    int32_t face;
+} half_edge;
+
+static int cmp_vec(const gs_vec3 *a, const gs_vec3 *b)
+{
+    if (a->x != b->x)
+        return a->x < b->x ? -1 : 1;
+    if (a->y != b->y)
+        return a->y < b->y ? -1 : 1;
+    if (a->z != b->z)
+        return a->z < b->z ? -1 : 1;
+    return 0;
+}
+
+static int cmp_half(const void *pa, const void *pb)
+{
+    const half_edge *a = pa, *b = pb;
+    int k;
+    for (k = 0; k < 6; k++)
+        if (a->key[k] != b->key[k])
+            return a->key[k] < b->key[k] ? -1 : 1;
+    return a->face < b->face ? -1 : a->face > b->face;
+}
+
+static int cmp_pair(const void *pa, const void *pb)
+{
+    const int32_t *a = pa, *b = pb;
+    if (a[0] != b[0])
+        return a[0] < b[0] ? -1 : 1;
+    return a[1] < b[1] ? -1 : a[1] > b[1];
+}
+
+static gs_status find_seams(gs_po_mat *pm, gs_err *err)
+{
+    const gs_mesh *m = pm->mesh;
+    size_t nh = 3 * m->nfaces, i, f, npair = 0, cap = 0;
+    half_edge *h = malloc((nh ? nh : 1) * sizeof *h);
+    int32_t(*pairs)[2] = malloc((m->nedges ? m->nedges : 1) * sizeof *pairs);
+    if (!h || !pairs) {
+        free(h);
+        free(pairs);
+        return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory");
+    }
+    /* the model's own two-face edges (creases): gs_edgefix corrects those */
+    for (i = 0; i < m->nedges; i++)
+        if (m->edges[i].face[1] >= 0) {
+            int32_t a = m->edges[i].face[0], b = m->edges[i].face[1];
+            pairs[npair][0] = a < b ? a : b;
+            pairs[npair][1] = a < b ? b : a;
+            npair++;
+        }
+    qsort(pairs, npair, sizeof *pairs, cmp_pair);
+    for (f = 0; f < m->nfaces; f++) {
+        int k;
+        for (k = 0; k < 3; k++) {
+            const gs_vec3 *p = &m->pos[m->tri[f][k]], *q = &m->pos[m->tri[f][(k + 1) % 3]];
+            half_edge *e = &h[3 * f + (size_t)k];
+            if (cmp_vec(p, q) > 0) {
+                const gs_vec3 *t = p;
+                p = q;
+                q = t;
+            }
+            e->key[0] = p->x, e->key[1] = p->y, e->key[2] = p->z;
+            e->key[3] = q->x, e->key[4] = q->y, e->key[5] = q->z;
+            e->face = (int32_t)f;
+        }
+    }
+    qsort(h, nh, sizeof *h, cmp_half);
+    for (i = 0; i + 1 < nh; i++) {
+        int32_t fa = h[i].face, fb = h[i + 1].face, key[2];
+        if (memcmp(h[i].key, h[i + 1].key, sizeof h[i].key) != 0)
+            continue;
+        if (pm->face_class[fa] == pm->face_class[fb])
+            continue;
+        key[0] = fa < fb ? fa : fb;
+        key[1] = fa < fb ? fb : fa;
+        if (npair && bsearch(key, pairs, npair, sizeof *pairs, cmp_pair))
+            continue;
+        if (pm->nseam == cap) {
+            size_t nc = cap ? 2 * cap : 64;
+            seam_edge *ns = realloc(pm->seam, nc * sizeof *ns);
+            if (!ns) {
+                free(h);
+                free(pairs);
+                return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory");
+            }
+            pm->seam = ns;
+            cap = nc;
+        }
+        pm->seam[pm->nseam].a = gs_v3(h[i].key[0], h[i].key[1], h[i].key[2]);
+        pm->seam[pm->nseam].b = gs_v3(h[i].key[3], h[i].key[4], h[i].key[5]);
+        pm->seam[pm->nseam].face[0] = fa;
+        pm->seam[pm->nseam].face[1] = fb;
+        pm->nseam++;
+        i++; /* this pair is used */
+    }
+    free(h);
+    free(pairs);
+    return GS_OK;
+}
+
+/* Screen plane of face f: h = h0 + gx x + gy y; 0 if edge-on. */
+static int face_plane(const gs_mesh *m, size_t f, const gs_view *v, double *h0, double *gx, double *gy, double n[3])
+{
+    gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
+    gs_vec3 nn = gs_v3_unit(gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(c, a)));
+    double nx = gs_v3_dot(nn, v->ex), ny = gs_v3_dot(nn, v->ey), nz = gs_v3_dot(nn, v->ez), len;
+    if (fabs(nz) < 1e-3)
+        return 0;
+    *h0 = gs_v3_dot(nn, a) / nz;
+    *gx = -nx / nz;
+    *gy = -ny / nz;
+    /* the normal toward the radar */
+    len = sqrt(1 + *gx * *gx + *gy * *gy);
+    n[0] = -*gx / len;
+    n[1] = -*gy / len;
+    n[2] = 1 / len;
+    return 1;
+}
+
+static double side_of(const double a[2], const double b[2], double x, double y)
+{
+    return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
+}
+
+/* Clip polygon (n vertices) by a x + b y + c >= 0; returns the new count (at most 8). */
+static int clip_half(double *poly, int n, double a, double b, double c)
+{
+    double out[2 * (GS_EDGEFIX_MAXV + 4)];
+    int i, k = 0;
+    for (i = 0; i < n; i++) {
+        const double *p = poly + 2 * i, *q = poly + 2 * ((i + 1) % n);
+        double dp = a * p[0] + b * p[1] + c, dq = a * q[0] + b * q[1] + c;
+        if (dp >= 0 && k < GS_EDGEFIX_MAXV + 3) {
+            out[2 * k] = p[0];
+            out[2 * k + 1] = p[1];
+            k++;
+        }
+        if ((dp >= 0) != (dq >= 0) && k < GS_EDGEFIX_MAXV + 3) {
+            double t = dp / (dp - dq);
+            out[2 * k] = p[0] + t * (q[0] - p[0]);
+            out[2 * k + 1] = p[1] + t * (q[1] - p[1]);
+            k++;
+        }
+    }
+    if (k > GS_EDGEFIX_MAXV)
+        k = 0;
+    memcpy(poly, out, sizeof(double) * 2 * (size_t)k);
+    return k;
+}
+
+/* Append polygon poly (nv vertices, absolute screen metres) on plane (h0, gx, gy) with weights W
+ * to pm->sp / pm->sw. */
+static gs_status seam_push(gs_po_mat *pm, const double *poly, int nv, double h0, double gx, double gy,
+                           const double complex W[3], gs_err *err)
+{
+    gs_edgefix *e = &pm->sp;
+    double cx = 0, cy = 0, area = 0;
+    size_t i;
+    int k;
+    for (k = 0; k < nv; k++) {
+        const double *p = poly + 2 * k, *q = poly + 2 * ((k + 1) % nv);
+        double cr = p[0] * q[1] - q[0] * p[1];
+        area += cr;
+        cx += (p[0] + q[0]) * cr;
+        cy += (p[1] + q[1]) * cr;
+    }
+    if (fabs(area) < 1e-300)
+        return GS_OK;
+    cx /= 3 * area;
+    cy /= 3 * area;
+    area *= 0.5;
+    if (e->n == pm->spcap) {
+        size_t nc = pm->spcap ? 2 * pm->spcap : 256;
+        int ok = 1;
+#define SEAM_GROW(field, per)                                                                      \
+    do {                                                                                           \
+        void *q_ = ok ? realloc(e->field, nc * (per) * sizeof *e->field) : NULL;                   \
+        if (q_)                                                                                    \
+            e->field = q_;                                                                         \
+        else                                                                                       \
+            ok = 0;                                                                                \
+    } while (0)
+        SEAM_GROW(xy, 2 * GS_EDGEFIX_MAXV);
+        SEAM_GROW(nv, 1);
+        SEAM_GROW(cx, 1);
+        SEAM_GROW(cy, 1);
+        SEAM_GROW(h0, 1);
+        SEAM_GROW(gx, 1);
+        SEAM_GROW(gy, 1);
+        SEAM_GROW(area, 1);
+        SEAM_GROW(sign, 1);
+        SEAM_GROW(face, 1);
+#undef SEAM_GROW
+        if (!ok || grow(&pm->sw, &pm->swcap, nc, err))
+            return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory for boundary polygons");
+        pm->spcap = nc;
+    }
+    i = e->n++;
+    for (k = 0; k < nv; k++) {
+        int src = area > 0 ? k : nv - 1 - k;
+        e->xy[i * 2 * GS_EDGEFIX_MAXV + 2 * (size_t)k] = poly[2 * src] - cx;
+        e->xy[i * 2 * GS_EDGEFIX_MAXV + 2 * (size_t)k + 1] = poly[2 * src + 1] - cy;
+    }
+    e->nv[i] = (unsigned char)nv;
+    e->cx[i] = cx;
+    e->cy[i] = cy;
+    e->h0[i] = h0 + gx * cx + gy * cy;
+    e->gx[i] = gx;
+    e->gy[i] = gy;
+    e->area[i] = fabs(area);
+    e->sign[i] = 1.0;
+    e->face[i] = -1;
+    for (k = 0; k < 3; k++)
+        pm->sw[3 * i + (size_t)k] = W[k];
+    return GS_OK;
+}
+
+static gs_status seam_extract(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, gs_err *err)
+{
+    const gs_mesh *m = pm->mesh;
+    double D = v->pixel_m, zstep = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
+    size_t s;
+    gs_status st;
+    pm->sp.n = 0;
+    for (s = 0; s < pm->nseam; s++) {
+        const seam_edge *se = &pm->seam[s];
+        double A[2], B[2], len, pl[2][3], nrm[2][3], tx, ty;
+        int fside[2], ok[2], k, cls[2];
+        long i, j, i0, i1, j0, j1;
+        A[0] = gs_v3_dot(se->a, v->ex);
+        A[1] = gs_v3_dot(se->a, v->ey);
+        B[0] = gs_v3_dot(se->b, v->ex);
+        B[1] = gs_v3_dot(se->b, v->ey);
+        len = hypot(B[0] - A[0], B[1] - A[1]);
+        if (!(len > 1e-6 * D))
+            continue;
+        tx = (B[0] - A[0]) / len;
+        ty = (B[1] - A[1]) / len;
+        for (k = 0; k < 2; k++) {
+            size_t f = (size_t)se->face[k];
+            double best = 0;
+            int c;
+            cls[k] = pm->face_class[f];
+            ok[k] = face_plane(m, f, v, &pl[k][0], &pl[k][1], &pl[k][2], nrm[k]);
+            for (c = 0; c < 3; c++) {
+                gs_vec3 p = m->pos[m->tri[f][c]];
+                double sd = side_of(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
+                if (fabs(sd) > fabs(best))
+                    best = sd;
+            }
+            fside[k] = best > 0 ? 1 : -1;
+        }
+        /* a fold seen edge-on or both faces on one side: no boundary in the image to place */
+        if (!ok[0] || !ok[1] || fside[0] == fside[1])
+            continue;
+        i0 = (long)floor((fmin(A[0], B[0]) - v->x0_m) / D) - 1;
+        i1 = (long)floor((fmax(A[0], B[0]) - v->x0_m) / D) + 1;
+        j0 = (long)floor((fmin(A[1], B[1]) - v->y0_m) / D) - 1;
+        j1 = (long)floor((fmax(A[1], B[1]) - v->y0_m) / D) + 1;
+        if (i0 < 0)
+            i0 = 0;
+        if (j0 < 0)
+            j0 = 0;
+        if (i1 >= fb->width)
+            i1 = fb->width - 1;
+        if (j1 >= fb->height)
+            j1 = fb->height - 1;
+        for (j = j0; j <= j1; j++)
+            for (i = i0; i <= i1; i++) {
+                double x0 = v->x0_m + (double)i * D, y0 = v->y0_m + (double)j * D, xc = x0 + 0.5 * D, yc = y0 + 0.5 * D;
+                double s1 = side_of(A, B, x0, y0), s2 = side_of(A, B, x0 + D, y0), s3 = side_of(A, B, x0 + D, y0 + D),
+                       s4 = side_of(A, B, x0, y0 + D);
+                size_t p = (size_t)j * (size_t)fb->width + (size_t)i;
+                double poly[2 * (GS_EDGEFIX_MAXV + 4)], hp, tol, nxl, nyl;
+                double complex Wo[3], Wp[3], dW[3];
+                int owner, other, cp, n, q;
+                if ((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0))
+                    continue;
+                if (!gs_frame_covered(fb, p))
+                    continue;
+                cp = gs_idpass_class(&pm->ip, p);
+                if (cp == cls[0])
+                    owner = 0;
+                else if (cp == cls[1])
+                    owner = 1;
+                else
+                    continue; /* something else shows here */
+                other = 1 - owner;
+                /* the pixel must show the owner's plane (not a nearer or farther surface) */
+                hp = gs_view_height(v, fb, fb->z[p]);
+                tol = 8.0 * zstep + 0.01 * D * (1 + hypot(pl[owner][1], pl[owner][2])) + D * 0.5 *
+                      (fabs(pl[owner][1] - pl[other][1]) + fabs(pl[owner][2] - pl[other][2]));
+                if (fabs(hp - (pl[owner][0] + pl[owner][1] * xc + pl[owner][2] * yc)) > tol)
+                    continue;
+                poly[0] = x0, poly[1] = y0, poly[2] = x0 + D, poly[3] = y0;
+                poly[4] = x0 + D, poly[5] = y0 + D, poly[6] = x0, poly[7] = y0 + D;
+                n = clip_half(poly, 4, tx, ty, -(tx * A[0] + ty * A[1]));
+                n = clip_half(poly, n, -tx, -ty, tx * B[0] + ty * B[1]);
+                if (n < 3)
+                    continue;
+                /* the part on the other face's side */
+                nxl = -(B[1] - A[1]) * fside[other];
+                nyl = (B[0] - A[0]) * fside[other];
+                n = clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
+                if (n < 3)
+                    continue;
+                gs_material_po_weight(&pm->cls[cls[other]], nrm[other], Wo);
+                gs_material_po_weight(&pm->cls[cls[owner]], nrm[other], Wp);
+                for (q = 0; q < 3; q++)
+                    dW[q] = Wo[q] - Wp[q];
+                if ((st = seam_push(pm, poly, n, pl[other][0], pl[other][1], pl[other][2], dW, err)))
+                    return st;
+            }
+    }
+    return GS_OK;
+}
+
 gs_status gs_po_mat_open(gs_po_mat **out, const gs_mesh *mesh, const gs_material *mats, gs_err *err)
 {
     gs_po_mat *pm = calloc(1, sizeof *pm);
@@ -135,6 +479,11 @@ gs_status gs_po_mat_open(gs_po_mat **out, const gs_mesh *mesh, const gs_material
     }
     free(map);
     gs_po_mat_laguerre(GS_PO_MAT_LAGUERRE, pm->lt, pm->lw);
+    gs_edgefix_init(&pm->sp);
+    if (pm->nclass > 1 && find_seams(pm, err)) {
+        gs_po_mat_close(pm);
+        return GS_ERR_NOMEM;
+    }
     *out = pm;
     return GS_OK;
 }
@@ -148,6 +497,9 @@ void gs_po_mat_close(gs_po_mat *pm)
     free(pm->face_class);
     free(pm->w);
     free(pm->ew);
+    free(pm->seam);
+    gs_edgefix_release(&pm->sp);
+    free(pm->sw);
     free(pm);
 }
 
@@ -196,6 +548,8 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn
     if (pm->nclass > 1 && (pm->ip.fb.width != fb->width || pm->ip.fb.height != fb->height))
         return gs_err_set(err, GS_ERR_INTERNAL, "material ID pass: frame %dx%d, GRECO frame %dx%d", pm->ip.fb.width,
                           pm->ip.fb.height, fb->width, fb->height);
+    if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef && (st = seam_extract(pm, v, fb, err)))
+        return st;
     if ((st = grow(&pm->w, &pm->wcap, pf->n, err)))
         return st;
     for (i = 0; i < pf->n; i++) {
@@ -276,6 +630,16 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn
             }
             for (q = 0; q < 3; q++)
                 Ipq[q] += eacc[q];
+        }
+        if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef) {
+            double complex sacc[3] = {0, 0, 0};
+            for (i = 0; i < pm->sp.n; i++) {
+                double complex term = gs_edgefix_term(&pm->sp, freq_hz[f], i);
+                for (q = 0; q < 3; q++)
+                    sacc[q] += pm->sw[3 * i + (size_t)q] * term;
+            }
+            for (q = 0; q < 3; q++)
+                Ipq[q] += sacc[q];
         }
         co = -I * (2.0 * sqrt(GS_PI) / lambda);
         rows[f].S.s[GS_POL_VV] = co * Ipq[0];
