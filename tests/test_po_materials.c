@@ -14,7 +14,11 @@
  *     frequency sweep (the ripple comes from the silhouette end of the integral), within 0.05 dB.
  *     Measured when this was written: 0.020 dB at worst; weighting the silhouette term by W at
  *     grazing incidence (c = 0) instead of its endpoint mean gives up to 0.074 dB on these cases
- *     (eta = 0.05, 0.02+0.02j), leaving it unweighted (PEC) up to 0.42 dB. */
+ *     (eta = 0.05, 0.02+0.02j), leaving it unweighted (PEC) up to 0.42 dB;
+ *   - a cylinder half PEC, half impedance or resistive (the material ID pass on a curved target)
+ *     against the direct PO integral with each point's material, within 0.1 dB.  Measured when
+ *     written: 0.060 dB at worst; with the material boundary left on the pixel grid 0.62 dB
+ *     (phi 20), with it placed but not carried through the silhouette band 0.49 dB. */
 #include <complex.h>
 
 #include "physics.h"
@@ -342,7 +346,7 @@ static void sphere_case(const tmat *tm, double a, double f0, double th, double p
  * broadside from phi: against the direct numerical PO integral over the lit side with each
  * point's own material, I_pq = l integral a (n . r) W_pq e^{j 2 k h} dalpha (the end caps are
  * edge-on).  Runs the ID pass on a curved target, with silhouette segments on both materials. */
-static void half_cylinder_case(const tmat *tm, double a, double l, double f0, double ph_deg, double *worst)
+static void half_cylinder_case(const tmat *tm, double a, double l, double f0, double ph_deg, double tol_db, double *worst)
 {
     char spec[64], fs[64];
     gs_mesh m;
@@ -395,7 +399,7 @@ static void half_cylinder_case(const tmat *tm, double a, double l, double f0, do
             double e = ph_db(p2(rows[i].S.s[p])) - ph_db(p2(sref[p]));
             if (fabs(e) > wdb)
                 wdb = fabs(e), wf = fr;
-            if (fabs(e) > 0.5)
+            if (fabs(e) > tol_db)
                 bad++;
         }
         if (p2(rows[i].S.s[GS_POL_HV]) > 1e-3 * p2(sref[0]))
@@ -405,12 +409,19 @@ static void half_cylinder_case(const tmat *tm, double a, double l, double f0, do
                    fr / 1e9, ph_db(p2(rows[i].S.s[0])), ph_db(p2(sref[0])), ph_db(p2(rows[i].S.s[1])),
                    ph_db(p2(sref[1])));
     }
-    if (wdb > *worst)
+    if (wdb > *worst && tol_db > 0)
         *worst = wdb;
-    gt_check(rows && nr == 9 && bad == 0,
-             "cylinder r=%g l=%g half PEC, half (x > 0) %s, theta 90 phi %g, %.3g..%.3g GHz: VV and HH worst |err| %.3f dB at "
-             "%.4g GHz against the numerical PO integral with each point's material (<= 0.5), cross-pol below -30 dB",
-             a, l, tm->label, ph_deg, f0 / 1e9, f1 / 1e9, wdb, wf / 1e9);
+    if (tol_db > 0)
+        gt_check(rows && nr == 9 && bad == 0,
+                 "cylinder r=%g l=%g half PEC, half (x > 0) %s, theta 90 phi %g (boundary at %.0f deg incidence), %.3g..%.3g "
+                 "GHz: VV and HH worst |err| %.3f dB at %.4g GHz against the numerical PO integral with each point's material "
+                 "(<= %g), cross-pol below -30 dB",
+                 a, l, tm->label, ph_deg, 90 - ph_deg < 0 ? ph_deg - 90 : 90 - ph_deg, f0 / 1e9, f1 / 1e9, wdb, wf / 1e9,
+                 tol_db);
+    else
+        printf("info cylinder r=%g l=%g half PEC, half %s, theta 90 phi %g (boundary at %.0f deg incidence, closer to the "
+               "silhouette than n.r = %g: not corrected): worst |err| %.3f dB\n",
+               a, l, tm->label, ph_deg, 90 - ph_deg < 0 ? ph_deg - 90 : 90 - ph_deg, GS_PO_WIN_NZ0, wdb);
     free(rows);
     free(mats);
     gs_mesh_release(&m);
@@ -460,9 +471,12 @@ int main(void)
         sphere_case(&sphere_mats[i], 0.5, 3e9, 0, 0, &worst_sphere);
     sphere_case(&sphere_mats[1], 0.3, 10e9, 37, 121, &worst_sphere);
     sphere_case(&sphere_mats[3], 0.3, 10e9, 143, -70, &worst_sphere);
-    half_cylinder_case(&sphere_mats[1], 0.3, 0.8, 3e9, 90, &worst_half);
-    half_cylinder_case(&sphere_mats[3], 0.3, 0.8, 3e9, 60, &worst_half);
-    half_cylinder_case(&plate_mats[2], 0.3, 0.8, 3e9, 20, &worst_half);
+    half_cylinder_case(&sphere_mats[1], 0.3, 0.8, 3e9, 90, 0.1, &worst_half);
+    half_cylinder_case(&sphere_mats[3], 0.3, 0.8, 3e9, 60, 0.1, &worst_half);
+    half_cylinder_case(&plate_mats[2], 0.3, 0.8, 3e9, 20, 0.1, &worst_half);
+    half_cylinder_case(&plate_mats[2], 0.3, 0.8, 3e9, 10, 0.1, &worst_half);
+    half_cylinder_case(&sphere_mats[0], 0.3, 0.8, 3e9, 135, 0.1, &worst_half);
+    half_cylinder_case(&plate_mats[2], 0.3, 0.8, 3e9, 5, 0, &worst_half);
     printf("worst plate error %.4f dB, worst sphere error %.4f dB, worst two-material cylinder error %.4f dB\n", worst_plate,
            worst_sphere, worst_half);
     return gt_finish("test_po_materials");

@@ -54,6 +54,9 @@ struct gs_po_mat {
     size_t spcap;
     double complex *sw;        /* 3 weights per polygon */
     size_t swcap;
+    int *rimcls;               /* per frame pixel: the class at the silhouette its band ends in */
+    int *order;                /* band pixels by increasing n_z */
+    size_t rimcap;
 };
 
 void gs_po_mat_laguerre(int n, double *t, double *w)
@@ -500,6 +503,8 @@ void gs_po_mat_close(gs_po_mat *pm)
     free(pm->seam);
     gs_edgefix_release(&pm->sp);
     free(pm->sw);
+    free(pm->rimcls);
+    free(pm->order);
     free(pm);
 }
 
@@ -534,6 +539,82 @@ static double sinc(double u)
     return sin(u) / u;
 }
 
+/* ---- material boundaries inside the silhouette band ----
+ *
+ * On curved surfaces the pixel sum is tapered by the window w(n_z) and the tapered-away part,
+ * (1 - w) W T summed over the band, is represented by the silhouette term, weighted with the
+ * material of the face at the silhouette (W_r).  Where a band pixel's material differs from the
+ * one at the end of its band, (1 - w) (W - W_r) T is not represented: it is added back by
+ * giving the pixel the weight (W - (1 - w) W_r) / w (its term already carries w).  The
+ * silhouette's class for each band pixel is carried inward from the silhouette: pixels with
+ * n_z < GS_PO_WIN_NZ1 in order of increasing n_z take the class of their outward neighbour (the
+ * one in the direction of the in-plane normal) when it continues the surface, else their own. */
+#define BAND_BUCKETS 1024
+
+static gs_status band_classes(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, gs_err *err)
+{
+    size_t npix = (size_t)fb->width * (size_t)fb->height, p, nb = 0, cnt[BAND_BUCKETS + 1], k;
+    double cmax = (double)((1u << fb->colour_bits) - 1), zstep = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
+    if (npix > pm->rimcap) {
+        int *a = realloc(pm->rimcls, npix * sizeof *a), *b;
+        if (a)
+            pm->rimcls = a;
+        b = a ? realloc(pm->order, npix * sizeof *b) : NULL;
+        if (!b)
+            return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory for %zu pixels", npix);
+        pm->order = b;
+        pm->rimcap = npix;
+    }
+    memset(cnt, 0, sizeof cnt);
+    for (p = 0; p < npix; p++) {
+        double nz;
+        pm->rimcls[p] = -1;
+        if (!gs_frame_covered(fb, p))
+            continue;
+        nz = 2.0 * fb->rgb[3 * p + 2] / cmax - 1.0;
+        if (nz < GS_PO_WIN_NZ1)
+            cnt[(int)(fmax(nz, 0.0) / GS_PO_WIN_NZ1 * BAND_BUCKETS)]++;
+    }
+    /* counting sort by n_z */
+    for (k = 0, nb = 0; k <= BAND_BUCKETS; k++) {
+        size_t c = cnt[k];
+        cnt[k] = nb;
+        nb += c;
+    }
+    for (p = 0; p < npix; p++) {
+        double nz;
+        if (!gs_frame_covered(fb, p))
+            continue;
+        nz = 2.0 * fb->rgb[3 * p + 2] / cmax - 1.0;
+        if (nz < GS_PO_WIN_NZ1)
+            pm->order[cnt[(int)(fmax(nz, 0.0) / GS_PO_WIN_NZ1 * BAND_BUCKETS)]++] = (int)p;
+    }
+    for (k = 0; k < nb; k++) {
+        size_t pp = (size_t)pm->order[k], q;
+        int i = (int)(pp % (size_t)fb->width), j = (int)(pp / (size_t)fb->width), di, dj, own = gs_idpass_class(&pm->ip, pp);
+        double n[3], rho, hp, hq;
+        gs_hw_decode_normal(fb, pp, n);
+        rho = hypot(n[0], n[1]);
+        pm->rimcls[pp] = own;
+        if (!(rho > 0))
+            continue;
+        di = (int)lround(n[0] / rho);
+        dj = (int)lround(n[1] / rho);
+        if (i + di < 0 || j + dj < 0 || i + di >= fb->width || j + dj >= fb->height)
+            continue;
+        q = (size_t)(j + dj) * (size_t)fb->width + (size_t)(i + di);
+        if (!gs_frame_covered(fb, q) || pm->rimcls[q] < 0)
+            continue;
+        /* the same surface: its height within the slope's reach of one step */
+        hp = gs_view_height(v, fb, fb->z[pp]);
+        hq = gs_view_height(v, fb, fb->z[q]);
+        if (fabs(hq - hp) > 2.0 * v->pixel_m * (1.0 + rho / fmax(n[2], 1e-3)) + 8 * zstep)
+            continue;
+        pm->rimcls[pp] = pm->rimcls[q];
+    }
+    return GS_OK;
+}
+
 gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn render, const gs_view *v,
                            const gs_frame *fb, const gs_po_frame *pf, gs_quad quad, const gs_rim *rim,
                            const gs_edgefix *ef, const double *freq_hz, size_t nfreq, gs_rcs_row *rows,
@@ -542,6 +623,7 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn
     size_t i, f;
     double d2 = pf->pixel_m * pf->pixel_m;
     gs_status st;
+    int band;
 
     if (pm->nclass > 1 && (st = gs_idpass_render(&pm->ip, mach, pm->mesh, pm->face_class, pm->nclass, v, render, err)))
         return st;
@@ -549,6 +631,9 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn
         return gs_err_set(err, GS_ERR_INTERNAL, "material ID pass: frame %dx%d, GRECO frame %dx%d", pm->ip.fb.width,
                           pm->ip.fb.height, fb->width, fb->height);
     if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef && (st = seam_extract(pm, v, fb, err)))
+        return st;
+    band = pm->nclass > 1 && pf->has_w && rim;
+    if (band && (st = band_classes(pm, v, fb, err)))
         return st;
     if ((st = grow(&pm->w, &pm->wcap, pf->n, err)))
         return st;
@@ -561,6 +646,14 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn
                               pf->pix[i]);
         gs_hw_decode_normal(fb, pf->pix[i], n);
         gs_material_po_weight(&pm->cls[c], n, pm->w + 3 * i);
+        if (band && pf->w[i] < 1.0 && pm->rimcls[pf->pix[i]] >= 0 && pm->rimcls[pf->pix[i]] != c) {
+            double complex Wr[3];
+            double wi = pf->w[i];
+            int q;
+            gs_material_po_weight(&pm->cls[pm->rimcls[pf->pix[i]]], n, Wr);
+            for (q = 0; q < 3; q++)
+                pm->w[3 * i + (size_t)q] = (pm->w[3 * i + (size_t)q] - (1.0 - wi) * Wr[q]) / wi;
+        }
     }
     if (ef) {
         if ((st = grow(&pm->ew, &pm->ewcap, ef->n, err)))
