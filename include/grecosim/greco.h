@@ -236,8 +236,9 @@ gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz
  * (from the material ID pass, include/grecosim/idpass.h, when the model has more than one
  * distinct material): S_pq = -j (2 sqrt(pi) / lambda) sum of W_pq x term.  The silhouette term
  * is weighted by the mean of W over its endpoint integral (incidence cosines j t kap / (2 k),
- * Gauss-Laguerre in t), the sub-pixel edge polygons by W at their face's plane.  Summed directly
- * per frequency in C (no sweep recurrence, no OpenCL).  docs/conventions.md, "Materials". */
+ * Gauss-Laguerre in t), the sub-pixel edge polygons by W at their face's plane; boundaries
+ * between materials are placed to sub-pixel accuracy as model edges are.  Summed directly per
+ * frequency in C (no sweep recurrence, no OpenCL).  docs/conventions.md, "Materials". */
 typedef struct gs_po_mat gs_po_mat;
 /* Per-worker state for mesh with materials mats (mesh->nmats entries). */
 gs_status gs_po_mat_open(gs_po_mat **pm, const gs_mesh *mesh, const gs_material *mats, gs_err *err);

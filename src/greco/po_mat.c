@@ -22,6 +22,11 @@
  * (exact to all orders of the endpoint expansion; W(0) in the limit k R |eta| >> 1, the PEC
  * value where k R |eta| << 1).  Sub-pixel edge polygons lie in a face's plane: weighted by W
  * at that plane's normal with the face's material.
+ *
+ * Material boundaries that are no edge of the model are placed to sub-pixel accuracy (the part
+ * of each crossed pixel on the other face's side, weighted by the difference of the weights),
+ * and inside the silhouette band a pixel whose material differs from the one at the silhouette
+ * keeps the part of its term that the window tapers away (see band_classes).
  */
 #include "grecosim/greco.h"
 #include "grecosim/idpass.h"
