@@ -598,9 +598,65 @@ static void check_two_halves(void)
     gs_mesh_release(&m);
 }
 
+/* Two materials over a sweep of aspects: the rows are the same, bit for bit, for 1 and 3 threads. */
+static void check_threads(void)
+{
+    gs_mesh m;
+    gs_material *mats;
+    gs_rcs_row *rows[2] = {NULL, NULL};
+    size_t n[2] = {0, 0}, f, i;
+    uint16_t id;
+    gs_machine mach;
+    int t, same = 1;
+    if (ph_target("sphere:r=0.3", 5e9, &m))
+        return;
+    gs_mesh_material(&m, "b", &id);
+    for (f = 0; f < m.nfaces; f++)
+        if (m.pos[m.tri[f][0]].z > 0.1)
+            m.mat[f] = id;
+    mats = calloc(m.nmats, sizeof *mats);
+    mats[id].kind = GS_MAT_IMPEDANCE;
+    mats[id].eta = 0.4 + 0.3 * I;
+    gs_machine_default(&mach);
+    for (t = 0; t < 2; t++) {
+        gs_rcs_job job;
+        gs_err err;
+        memset(&job, 0, sizeof job);
+        job.mesh = &m;
+        job.machine = &mach;
+        gs_sweep_parse("0:150:30", "--theta", &job.theta_deg, &err);
+        gs_sweep_parse("10:40:30", "--phi", &job.phi_deg, &err);
+        gs_sweep_parse("4.5e9:5e9:0.1e9", "--freq", &job.freq_hz, &err);
+        job.req.ppw = 16;
+        job.req.max_res = 4096;
+        job.req.margin_px = 2;
+        job.quad = GS_QUAD_SINC;
+        job.silhouette = job.edges = 1;
+        job.mats = mats;
+        job.threads = t ? 3 : 1;
+        if (gs_rcs_run(&job, &rows[t], &n[t], NULL, &err)) {
+            printf("chain failed: %s\n", err.msg);
+            same = 0;
+        }
+    }
+    for (i = 0; same && i < n[0]; i++) {
+        int p;
+        for (p = 0; p < GS_NPOL; p++)
+            if (rows[0][i].S.s[p] != rows[1][i].S.s[p])
+                same = 0;
+    }
+    gt_check(same && n[0] == n[1] && n[0] == 72, "two materials, 12 aspects x 6 frequencies: the rows of 1 and 3 threads are the "
+                                                 "same bit for bit (%zu rows)", n[0]);
+    free(rows[0]);
+    free(rows[1]);
+    free(mats);
+    gs_mesh_release(&m);
+}
+
 int main(void)
 {
     check_weights();
+    check_threads();
     check_parse();
     check_specs();
     check_laguerre();

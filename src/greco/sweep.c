@@ -154,26 +154,10 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     if (st)
         return st;
     t2 = now_s();
-    /* ---- materials (issue 8 section 1): the polarimetric sum instead of the PEC one ---- */
     if (sh->mat_on) {
-        if (!w->mat && (st = gs_po_mat_open(&w->mat, job->mesh, job->mats, &w->err)))
-            return st;
-        if ((st = gs_po_mat_aspect(w->mat, job->machine, sh->render, &v, &w->fb, &w->pf, job->quad,
-                                   job->silhouette && model ? &w->rim : NULL, job->edges && model ? &w->ef : NULL,
-                                   sh->freqs, nf, rows, &w->err)))
-            return st;
-        gs_po_mat_id_stats(w->mat, &rs); /* the ID pass is a second frame on the machine */
-        w->tm.sim_cycles += rs.sim_cycles;
-        w->tm.sim_frame_s += rs.sim_frame_s;
-        for (f = 0; f < nf; f++) {
-            rows[f].theta_deg = th;
-            rows[f].phi_deg = ph;
-            rows[f].freq_hz = sh->freqs[f];
-        }
-        goto rows_filled;
-    }
-    /* ---- end materials ---- */
-    if (job->compute == GS_COMPUTE_OPENCL) {
+        /* materials: the polarimetric sum after the rows replaces the PEC pixel sum */
+        memset(w->ipo, 0, nf * sizeof *w->ipo);
+    } else if (job->compute == GS_COMPUTE_OPENCL) {
         if (!w->cl) {
             /* platform and device discovery is not safe to run in two threads at once */
             pthread_mutex_lock(&sh->lock);
@@ -207,7 +191,20 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
         rows[f].freq_hz = sh->freqs[f];
         gs_po_smatrix_pec(w->ipo[f], sh->freqs[f], &rows[f].S);
     }
-rows_filled:
+    /* ---- materials (issue 8 section 1): the polarimetric S replaces the PEC one (before any
+     * other term is added to the rows) ---- */
+    if (sh->mat_on) {
+        if (!w->mat && (st = gs_po_mat_open(&w->mat, job->mesh, job->mats, &w->err)))
+            return st;
+        if ((st = gs_po_mat_aspect(w->mat, job->machine, sh->render, &v, &w->fb, &w->pf, job->quad,
+                                   job->silhouette && model ? &w->rim : NULL, job->edges && model ? &w->ef : NULL,
+                                   sh->freqs, nf, rows, &w->err)))
+            return st;
+        gs_po_mat_id_stats(w->mat, &rs); /* the ID pass is a second frame on the machine */
+        w->tm.sim_cycles += rs.sim_cycles;
+        w->tm.sim_frame_s += rs.sim_frame_s;
+    }
+    /* ---- end materials ---- */
     t3 = now_s();
     w->tm.render_s += t1 - t0;
     w->tm.decode_s += t2 - t1;
