@@ -152,6 +152,10 @@ typedef gs_status (*gs_renderer_fn)(const gs_machine *m, const gs_mesh *mesh, co
 typedef struct gs_rcs_row {
     double theta_deg, phi_deg, freq_hz;
     gs_smatrix S;
+    /* ---- GO check (job->go_check; include/grecosim/curvature.h) ---- */
+    double go_m2;              /* GO estimate sum pi |R1 R2| over the aspect's specular points, m^2
+                                  (the same at every frequency); NAN when undefined or not asked */
+    int go_kind;               /* gs_go_kind: GS_GO_POINT, _NONE, _SINGLY, _FLAT (0 if not asked) */
 } gs_rcs_row;
 
 #define GS_EDGES_NONE 0

@@ -2,6 +2,7 @@
  * Sweeps over aspect and frequency: one frame per aspect, every frequency summed from it.
  */
 #include "grecosim/greco.h"
+#include "grecosim/curvature.h"
 #include "grecosim/po_cl.h"
 
 #include <math.h>
@@ -126,6 +127,7 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     double t0, t1, t2, t3, ppw;
     gs_status st;
     gs_rcs_row *rows = sh->rows + a * nf;
+    gs_go_est go; /* GO check */
 
     st = gs_view_fit(&v, job->mesh, th * GS_PI / 180.0, ph * GS_PI / 180.0, &sh->req, &capped, &w->err);
     if (st)
@@ -176,6 +178,12 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     } else {
         gs_po_integral(&w->pf, job->quad, sh->freqs, nf, w->ipo);
     }
+    /* ---- GO check: pi |R1 R2| at the frame's specular points (curvature.c) ---- */
+    go.go_m2 = NAN;
+    go.kind = GS_GO_NONE;
+    if (job->go_check && (st = gs_go_estimate(&w->fb, &v, &go, &w->err)))
+        return st;
+    /* ---- end GO check ---- */
     if (job->silhouette && model)
         gs_rim_integral(&w->rim, sh->freqs, nf, w->ipo);
     if (job->edges && model)
@@ -185,6 +193,8 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
         rows[f].phi_deg = ph;
         rows[f].freq_hz = sh->freqs[f];
         gs_po_smatrix_pec(w->ipo[f], sh->freqs[f], &rows[f].S);
+        rows[f].go_m2 = go.go_m2;
+        rows[f].go_kind = (int)go.kind;
     }
     t3 = now_s();
     w->tm.render_s += t1 - t0;

@@ -1,0 +1,314 @@
+/*
+ * Curvature from the pixel image and the GO check (src/greco/curvature.c) against closed forms
+ * computed here: the ellipsoid's specular point and principal curvatures from its implicit form
+ * (second fundamental form of x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 in the screen basis), its GO
+ * pi a^2 b^2 c^2 / (...)^2 (REFERENCES section 3), a sphere (R1 = R2 = r), a cylinder at broadside
+ * (one radius infinite: GO undefined), a plate facing the radar (flat: GO undefined) and tilted
+ * (no specular point), and the per-pixel radii map on a sphere.
+ */
+#include "grecosim/curvature.h"
+#include "physics.h"
+#include "testutil.h"
+
+#define FREQ_HZ 5e9
+#define PPW 16.0
+/* Limits: the GO estimate within 0.5 dB of the closed form (the issue's figure); the radii within
+ * 5%.  The worst measured case is the r = 0.12 m sphere at 5 GHz, 16 px/lambda (+3.5% on both
+ * radii, +0.30 dB): there the normal field changes by almost exactly 4 colour codes per pixel and
+ * the specular point sits on a pixel centre, where n = 0 is a rounding tie of the colour code, so
+ * the rounding error is -0.5 code on one side and +0.5 on the other for a dozen pixels, a step that
+ * the fit reads as a smaller slope (docs/validation.md). */
+#define GO_TOL_DB 0.5
+#define RADIUS_TOL 0.05
+
+/* Render mesh m at (theta, phi) degrees, 16 pixels per wavelength at freq. */
+static int render_view(const gs_mesh *m, const gs_machine *mach, double th_deg, double ph_deg, double freq,
+                       gs_view *v, gs_frame *fb)
+{
+    gs_view_req req;
+    gs_render_stats rs;
+    gs_err err;
+    int capped = 0;
+    memset(&req, 0, sizeof req);
+    req.freq_hz = freq;
+    req.ppw = PPW;
+    req.max_res = 4096;
+    req.margin_px = 2;
+    if (gs_view_fit(v, m, th_deg * PH_PI / 180, ph_deg * PH_PI / 180, &req, &capped, &err) ||
+        gs_render_fast(mach, m, v, fb, &rs, &err)) {
+        printf("render failed: %s\n", err.msg);
+        return -1;
+    }
+    return 0;
+}
+
+/* The ellipsoid's principal curvatures (1/m, positive: convex) at its specular point for radar
+ * direction r, in the tangent basis e1, e2 (the screen axes). */
+static void ellipsoid_curvatures(double a, double b, double c, double th, double ph, double *k1, double *k2)
+{
+    double r[3] = {sin(th) * cos(ph), sin(th) * sin(ph), cos(th)};
+    double e1[3] = {-sin(ph), cos(ph), 0}, e2[3] = {-cos(th) * cos(ph), -cos(th) * sin(ph), sin(th)};
+    double ax2[3] = {a * a, b * b, c * c}, s = 0, g = 0, x[3], m11 = 0, m12 = 0, m22 = 0, tr, det, d;
+    int i;
+    for (i = 0; i < 3; i++)
+        s += ax2[i] * r[i] * r[i];
+    s = sqrt(s);
+    for (i = 0; i < 3; i++) {
+        x[i] = ax2[i] * r[i] / s;
+        g += x[i] * x[i] / (ax2[i] * ax2[i]);
+    }
+    g = sqrt(g); /* |grad F| / 2 */
+    for (i = 0; i < 3; i++) {
+        m11 += e1[i] * e1[i] / ax2[i];
+        m12 += e1[i] * e2[i] / ax2[i];
+        m22 += e2[i] * e2[i] / ax2[i];
+    }
+    m11 /= g;
+    m12 /= g;
+    m22 /= g;
+    tr = m11 + m22;
+    det = m11 * m22 - m12 * m12;
+    d = sqrt(fmax(0, tr * tr / 4 - det));
+    *k1 = tr / 2 + d; /* both positive: the larger first */
+    *k2 = tr / 2 - d;
+}
+
+static void ellipsoid_cases(const gs_machine *mach, double *worst_db, double *worst_r)
+{
+    static const double axes[][3] = {{1.0, 0.5, 0.25}, {0.6, 0.6, 0.3}, {0.4, 0.3, 0.5}};
+    static const double asp[][2] = {{0, 0}, {90, 0}, {90, 90}, {60, 30}, {37, 121}, {143, -70}, {75, 200}};
+    size_t ax, k;
+    for (ax = 0; ax < sizeof axes / sizeof *axes; ax++) {
+        char spec[96];
+        gs_mesh m;
+        double a = axes[ax][0], b = axes[ax][1], c = axes[ax][2];
+        snprintf(spec, sizeof spec, "ellipsoid:a=%g,b=%g,c=%g", a, b, c);
+        if (ph_target(spec, FREQ_HZ, &m)) {
+            gt_check(0, "build %s", spec);
+            continue;
+        }
+        for (k = 0; k < sizeof asp / sizeof *asp; k++) {
+            double th = asp[k][0] * PH_PI / 180, ph = asp[k][1] * PH_PI / 180, k1, k2, ref, e, e1, e2;
+            gs_view v;
+            gs_frame fb = {0};
+            gs_go_est go;
+            gs_err err;
+            ellipsoid_curvatures(a, b, c, th, ph, &k1, &k2);
+            ref = ph_ellipsoid_go(a, b, c, th, ph);
+            if (render_view(&m, mach, asp[k][0], asp[k][1], FREQ_HZ, &v, &fb) ||
+                gs_go_estimate(&fb, &v, &go, &err)) {
+                gt_check(0, "%s th=%g ph=%g: render or estimate failed", spec, asp[k][0], asp[k][1]);
+                gs_frame_release(&fb);
+                continue;
+            }
+            e = ph_db(go.go_m2) - ph_db(ref);
+            if (!(fabs(e) <= *worst_db))
+                *worst_db = fabs(e);
+            gt_check(go.kind == GS_GO_POINT && go.n == 1 && fabs(e) <= GO_TOL_DB,
+                     "%s th=%g ph=%g: GO %.4f dBsm vs closed form %.4f dBsm, err %+.3f dB (<= 0.5), %zu point(s), %s",
+                     spec, asp[k][0], asp[k][1], ph_db(go.go_m2), ph_db(ref), e, go.n, gs_go_kind_name(go.kind));
+            /* the closed forms agree with each other: pi / (k1 k2) is the GO formula */
+            gt_check(fabs(ph_db(PH_PI / (k1 * k2)) - ph_db(ref)) < 1e-9,
+                     "%s th=%g ph=%g: pi/(k1 k2) = %.6f dBsm equals the GO formula %.6f dBsm", spec, asp[k][0],
+                     asp[k][1], ph_db(PH_PI / (k1 * k2)), ph_db(ref));
+            if (go.n >= 1) {
+                const gs_curv_point *p = &go.pt[0];
+                e1 = p->R1_m * k1 - 1;
+                e2 = p->R2_m * k2 - 1;
+                if (fabs(e1) > *worst_r)
+                    *worst_r = fabs(e1);
+                if (fabs(e2) > *worst_r)
+                    *worst_r = fabs(e2);
+                gt_check(fabs(e1) <= RADIUS_TOL && fabs(e2) <= RADIUS_TOL,
+                         "%s th=%g ph=%g: R1 %.4f m vs %.4f m (%+.2f%%), R2 %.4f m vs %.4f m (%+.2f%%) (<= 5%%); "
+                         "depth fit R1 %.4f R2 %.4f m; window %.3f m, %zu px",
+                         spec, asp[k][0], asp[k][1], p->R1_m, 1 / k1, 100 * e1, p->R2_m, 1 / k2, 100 * e2,
+                         1 / p->k1_depth, 1 / p->k2_depth, p->window_m, p->npix);
+            }
+            gs_frame_release(&fb);
+        }
+        gs_mesh_release(&m);
+    }
+}
+
+static int dcmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* A sphere: R1 = R2 = r, GO = pi r^2, at the specular point and in the per-pixel map. */
+static void sphere_case(const gs_machine *mach)
+{
+    static const double radii[] = {0.5, 0.12};
+    size_t k;
+    for (k = 0; k < sizeof radii / sizeof *radii; k++) {
+        char spec[64];
+        gs_mesh m;
+        gs_view v;
+        gs_frame fb = {0};
+        gs_go_est go;
+        gs_err err;
+        double r = radii[k];
+        snprintf(spec, sizeof spec, "sphere:r=%g", r);
+        if (ph_target(spec, FREQ_HZ, &m) || render_view(&m, mach, 40, 75, FREQ_HZ, &v, &fb) ||
+            gs_go_estimate(&fb, &v, &go, &err)) {
+            gt_check(0, "%s: build, render or estimate failed", spec);
+            gs_mesh_release(&m);
+            continue;
+        }
+        if (gt_check(go.n == 1 && go.kind == GS_GO_POINT, "%s: %zu specular point(s), %s", spec, go.n,
+                     gs_go_kind_name(go.kind))) {
+            const gs_curv_point *p = &go.pt[0];
+            double ex = p->x_m, ey = p->y_m; /* the sphere's centre projects to screen (0, 0) */
+            gt_check(fabs(p->R1_m / r - 1) <= RADIUS_TOL && fabs(p->R2_m / r - 1) <= RADIUS_TOL,
+                     "%s: R1 %.4f m (%+.2f%%), R2 %.4f m (%+.2f%%) vs r = %g m (<= 5%%)", spec, p->R1_m,
+                     100 * (p->R1_m / r - 1), p->R2_m, 100 * (p->R2_m / r - 1), r);
+            gt_check(fabs(ph_db(go.go_m2) - ph_db(PH_PI * r * r)) <= GO_TOL_DB,
+                     "%s: GO %.4f dBsm vs pi r^2 %.4f dBsm, err %+.3f dB (<= 0.5 dB)", spec, ph_db(go.go_m2),
+                     ph_db(PH_PI * r * r), ph_db(go.go_m2) - ph_db(PH_PI * r * r));
+            gt_check(sqrt(ex * ex + ey * ey) <= v.pixel_m, "%s: specular point at screen (%.5f, %.5f) m, centre (0, 0) (<= D = %.5f m)",
+                     spec, ex, ey, v.pixel_m);
+        }
+        /* the per-pixel map: the median of the radii over the pixels within 30 deg of the radar */
+        {
+            size_t np = (size_t)fb.width * fb.height, p, n = 0;
+            float *R1 = malloc(np * sizeof *R1), *R2 = malloc(np * sizeof *R2);
+            double *vals = malloc(2 * np * sizeof *vals);
+            /* half window h = 0.27 r / D (at most 32): the codes the normal changes by across it,
+             * N = 0.27 x 127.5 = 34, bound the aliasing bias (about 1/N) and the linear fit's
+             * own bias (about (h D / r)^2 / 3) is as large (curvature.h) */
+            int hw = (int)lround(0.27 * r / v.pixel_m);
+            if (hw > 32)
+                hw = 32;
+            if (R1 && R2 && vals && !gs_curv_radii_map(&fb, &v, hw, R1, R2, &err)) {
+                for (p = 0; p < np; p++) {
+                    double n3[3];
+                    if (!gs_frame_covered(&fb, p))
+                        continue;
+                    gs_hw_decode_normal(&fb, p, n3);
+                    if (n3[2] < cos(30 * PH_PI / 180) || isnan(R1[p]))
+                        continue;
+                    vals[n++] = R1[p];
+                    vals[n++] = R2[p];
+                }
+                qsort(vals, n, sizeof *vals, dcmp);
+                gt_check(n > 100 && fabs(vals[n / 2] / r - 1) <= RADIUS_TOL,
+                         "%s: per-pixel radii (half window %d px) median %.4f m over %zu values vs r = %g m (<= 5%%); "
+                         "10%%..90%%: %.4f..%.4f m",
+                         spec, hw, n ? vals[n / 2] : NAN, n, r, n ? vals[n / 10] : NAN, n ? vals[9 * n / 10] : NAN);
+            } else {
+                gt_check(0, "%s: radii map failed", spec);
+            }
+            free(R1);
+            free(R2);
+            free(vals);
+        }
+        gs_frame_release(&fb);
+        gs_mesh_release(&m);
+    }
+}
+
+/* A cylinder at broadside: the specular region is a line, GO undefined (singly curved), the
+ * resolved radius is r.  A plate facing the radar: flat.  A tilted plate: no specular point. */
+static void undefined_cases(const gs_machine *mach)
+{
+    gs_mesh m;
+    gs_view v;
+    gs_frame fb = {0};
+    gs_go_est go;
+    gs_err err;
+    static const double cyl_phi[] = {0, 33};
+    size_t k;
+    if (!ph_target("cylinder:r=0.3,l=1", FREQ_HZ, &m)) {
+        for (k = 0; k < sizeof cyl_phi / sizeof *cyl_phi; k++) {
+            if (render_view(&m, mach, 90, cyl_phi[k], FREQ_HZ, &v, &fb) || gs_go_estimate(&fb, &v, &go, &err)) {
+                gt_check(0, "cylinder: render or estimate failed");
+                continue;
+            }
+            gt_check(go.kind == GS_GO_SINGLY && isnan(go.go_m2) && go.n >= 1,
+                     "cylinder r=0.3 l=1 th=90 ph=%g: %s (singly), GO %g (NaN), %zu point(s)", cyl_phi[k],
+                     gs_go_kind_name(go.kind), go.go_m2, go.n);
+            if (go.n >= 1)
+                gt_check(fabs(go.pt[0].R1_m / 0.3 - 1) <= 0.05 && isinf(go.pt[0].R2_m),
+                         "cylinder th=90 ph=%g: R1 %.4f m vs r = 0.3 m (<= 5%%), R2 %g (inf; |k2| %.3g < kres %.3g /m)",
+                         cyl_phi[k], go.pt[0].R1_m, go.pt[0].R2_m, fabs(go.pt[0].k2), go.pt[0].kres);
+        }
+        /* off broadside: the side has no specular point; the end cap faces away or is tilted */
+        if (!render_view(&m, mach, 60, 10, FREQ_HZ, &v, &fb) && !gs_go_estimate(&fb, &v, &go, &err))
+            gt_check(go.kind == GS_GO_NONE && go.n == 0 && isnan(go.go_m2),
+                     "cylinder th=60: %s (none), %zu points", gs_go_kind_name(go.kind), go.n);
+        gs_mesh_release(&m);
+    }
+    if (!ph_target("plate:a=0.5,b=0.4", FREQ_HZ, &m)) {
+        if (!render_view(&m, mach, 0, 0, FREQ_HZ, &v, &fb) && !gs_go_estimate(&fb, &v, &go, &err))
+            gt_check(go.kind == GS_GO_FLAT && isnan(go.go_m2),
+                     "plate facing the radar: %s (flat), GO %g (NaN), %zu point(s)", gs_go_kind_name(go.kind), go.go_m2,
+                     go.n);
+        if (!render_view(&m, mach, 20, 30, FREQ_HZ, &v, &fb) && !gs_go_estimate(&fb, &v, &go, &err))
+            gt_check(go.kind == GS_GO_NONE && go.n == 0 && isnan(go.go_m2),
+                     "plate tilted 20 deg: %s (none), %zu point(s)", gs_go_kind_name(go.kind), go.n);
+        gs_mesh_release(&m);
+    }
+    gs_frame_release(&fb);
+}
+
+/* Through gs_rcs_run: the rows carry the estimate when go_check is set, NAN when not. */
+static void sweep_case(const gs_machine *mach)
+{
+    gs_mesh m;
+    gs_rcs_job job;
+    gs_rcs_row *rows = NULL;
+    size_t n = 0, r;
+    gs_err err;
+    int ok = 1;
+    if (ph_target("ellipsoid", FREQ_HZ, &m))
+        return;
+    memset(&job, 0, sizeof job);
+    job.mesh = &m;
+    job.machine = mach;
+    gs_sweep_parse("60", "--theta", &job.theta_deg, &err);
+    gs_sweep_parse("0:60:30", "--phi", &job.phi_deg, &err);
+    gs_sweep_parse("4e9:5e9:1e9", "--freq", &job.freq_hz, &err);
+    job.req.ppw = PPW;
+    job.req.max_res = 4096;
+    job.req.margin_px = 2;
+    job.quad = GS_QUAD_SINC;
+    job.silhouette = job.edges = 1;
+    job.go_check = 1;
+    job.threads = 2;
+    if (gs_rcs_run(&job, &rows, &n, NULL, &err)) {
+        gt_check(0, "sweep with go_check: %s", err.msg);
+        gs_mesh_release(&m);
+        return;
+    }
+    for (r = 0; r < n; r++) {
+        double ref = ph_ellipsoid_go(1, 0.5, 0.25, rows[r].theta_deg * PH_PI / 180, rows[r].phi_deg * PH_PI / 180);
+        double s = creal(rows[r].S.s[GS_POL_VV]) * creal(rows[r].S.s[GS_POL_VV]) +
+                   cimag(rows[r].S.s[GS_POL_VV]) * cimag(rows[r].S.s[GS_POL_VV]);
+        printf("info row th=%g ph=%g f=%g GHz: PO %.3f dBsm, GO estimate %.3f dBsm, GO closed form %.3f dBsm\n",
+               rows[r].theta_deg, rows[r].phi_deg, rows[r].freq_hz / 1e9, ph_db(s), ph_db(rows[r].go_m2), ph_db(ref));
+        ok &= rows[r].go_kind == GS_GO_POINT && fabs(ph_db(rows[r].go_m2) - ph_db(ref)) <= GO_TOL_DB;
+    }
+    gt_check(ok && n == 6, "sweep with go_check: %zu rows, each GO within 0.5 dB of the closed form", n);
+    free(rows);
+    job.go_check = 0;
+    job.phi_deg.n = 1;
+    if (!gs_rcs_run(&job, &rows, &n, NULL, &err))
+        gt_check(n == 2 && isnan(rows[0].go_m2) && isnan(rows[1].go_m2), "sweep without go_check: go_m2 NaN");
+    free(rows);
+    gs_mesh_release(&m);
+}
+
+int main(void)
+{
+    gs_machine mach;
+    double worst_db = 0, worst_r = 0;
+    gs_machine_default(&mach);
+    ellipsoid_cases(&mach, &worst_db, &worst_r);
+    printf("worst ellipsoid GO error %.3f dB, worst radius error %.2f%%\n", worst_db, 100 * worst_r);
+    sphere_case(&mach);
+    undefined_cases(&mach);
+    sweep_case(&mach);
+    return gt_finish("test_curvature");
+}
