@@ -300,6 +300,49 @@ static void sweep_case(const gs_machine *mach)
     gs_mesh_release(&m);
 }
 
+/* The CLI: --go-check prints the estimate beside PO, in the table and as CSV columns. */
+static void cli_case(void)
+{
+    char cmd[1024], out[8192];
+    const char *cli = gt_build_path("grecosim");
+    double th = 60, ph = 30, ref = ph_ellipsoid_go(1, 0.5, 0.25, th * PH_PI / 180, ph * PH_PI / 180), go_db = NAN, po_db = NAN;
+    int rc;
+    if (!gt_exists(cli)) {
+        gt_check(0, "%s exists (run make first)", cli);
+        return;
+    }
+    snprintf(cmd, sizeof cmd, "%s rcs --target ellipsoid --freq 10e9 --theta %g --phi %g --go-check", cli, th, ph);
+    rc = gt_run(cmd, out, sizeof out);
+    {
+        const char *hdr = "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im,go_m2,go_dbsm,go_kind\n";
+        const char *row = strncmp(out, hdr, strlen(hdr)) == 0 ? out + strlen(hdr) : NULL;
+        char kind[16] = "";
+        double t, p, f, sig, re, im, gm;
+        char pol[8];
+        if (row && sscanf(row, "%lf,%lf,%lf,%7[^,],%lf,%lf,%lf,%lf,%lf,%lf,%15s", &t, &p, &f, pol, &sig, &po_db, &re, &im,
+                          &gm, &go_db, kind) == 11)
+            gt_check(rc == 0 && strcmp(kind, "point") == 0 && fabs(go_db - ph_db(ref)) <= GO_TOL_DB,
+                     "rcs --go-check ellipsoid 10 GHz th=60 ph=30: PO %.4f dBsm, GO %.4f dBsm (%s) vs closed form "
+                     "%.4f dBsm, err %+.3f dB (<= 0.5)",
+                     po_db, go_db, kind, ph_db(ref), go_db - ph_db(ref));
+        else
+            gt_check(0, "rcs --go-check: CSV header and row with go columns (rc %d): %s", rc, out);
+    }
+    snprintf(cmd, sizeof cmd, "%s rcs --target plate --freq 5e9 --theta 0:20:20 --go-check", cli);
+    rc = gt_run(cmd, out, sizeof out);
+    gt_check(rc == 0 && strstr(out, ",nan,nan,flat\n") && strstr(out, ",nan,nan,none\n"),
+             "rcs --go-check plate th=0 and 20: flat and none, GO nan (rc %d)", rc);
+    snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=0.3 --freq 5e9 --out %s/g.csv --go-check", cli, gt_tmpdir());
+    rc = gt_run(cmd, out, sizeof out);
+    gt_check(rc == 0 && strstr(out, "GO") && strstr(out, "point"), "rcs --go-check --out: the table has GO and its kind");
+    snprintf(cmd, sizeof cmd, "%s rcs --target sphere --freq 5e9 --go-check=yes", cli);
+    rc = gt_run(cmd, out, sizeof out);
+    gt_check(rc == 2 && strstr(out, "go-check"), "rcs --go-check=yes: exit 2 naming the flag (rc %d: %s)", rc, out);
+    snprintf(cmd, sizeof cmd, "%s rcs --target sphere --freq 5e9", cli);
+    rc = gt_run(cmd, out, sizeof out);
+    gt_check(rc == 0 && !strstr(out, "go_m2"), "rcs without --go-check: no go columns");
+}
+
 int main(void)
 {
     gs_machine mach;
@@ -310,5 +353,7 @@ int main(void)
     sphere_case(&mach);
     undefined_cases(&mach);
     sweep_case(&mach);
+    cli_case();
+    gt_cleanup_tmpdir();
     return gt_finish("test_curvature");
 }

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "grecosim/curvature.h"
 #include "grecosim/exr.h"
 #include "grecosim/io.h"
 #include "grecosim/sim.h"
@@ -32,6 +33,8 @@ static cli_opt rcs_opts[] = {
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency", NULL, NULL},
     {"quiet", NULL, "with --out: print nothing but errors and warnings", NULL, NULL},
+    /* ---- GO check (src/greco/curvature.c) ---- */
+    {"go-check", NULL, "also estimate GO, pi |R1 R2| at the specular points from the image's curvature, and print it beside PO (CSV columns go_m2,go_dbsm,go_kind)", NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_rcs = {"rcs",
@@ -40,7 +43,10 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "Monostatic radar cross section by GRECO: one accelerator frame per aspect, physical\n"
                        "optics summed over its pixels for every frequency.  CSV columns:\n"
                        "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im (re, im: the scattering\n"
-                       "amplitude S_pq in metres, sigma = |S|^2; see docs/conventions.md).",
+                       "amplitude S_pq in metres, sigma = |S|^2; see docs/conventions.md).  With --go-check\n"
+                       "also go_m2,go_dbsm,go_kind: the GO estimate pi |R1 R2| summed over the aspect's\n"
+                       "specular points, and point, none (no specular point), singly (one radius infinite:\n"
+                       "a cylinder's line) or flat (a plate); go_m2 and go_dbsm are nan unless point.",
                        rcs_opts,
                        cmd_rcs};
 
@@ -81,11 +87,20 @@ static void fmt_db(char *buf, size_t n, double db)
         snprintf(buf, n, "%.4f", db);
 }
 
-static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL])
+/* The GO estimate of a row as dBsm text: "nan" where undefined. */
+static void fmt_go(char *buf, size_t n, const gs_rcs_row *r)
+{
+    if (r->go_kind != GS_GO_POINT || !(r->go_m2 > 0))
+        snprintf(buf, n, "nan");
+    else
+        snprintf(buf, n, "%.4f", gs_dbsm(r->go_m2));
+}
+
+static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t r;
     int p;
-    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im\n");
+    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s\n", go ? ",go_m2,go_dbsm,go_kind" : "");
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
             double complex s = rows[r].S.s[p];
@@ -94,8 +109,17 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
             if (!sel[p])
                 continue;
             fmt_db(db, sizeof db, gs_dbsm(sig));
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%s,%.10g,%.10g\n", rows[r].theta_deg, rows[r].phi_deg,
+            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%s,%.10g,%.10g", rows[r].theta_deg, rows[r].phi_deg,
                     rows[r].freq_hz, gs_pol_name((gs_pol)p), sig, db, creal(s), cimag(s));
+            if (go) {
+                char gdb[32];
+                fmt_go(gdb, sizeof gdb, &rows[r]);
+                if (rows[r].go_kind == GS_GO_POINT)
+                    fprintf(f, ",%.10g,%s,%s", rows[r].go_m2, gdb, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+                else
+                    fprintf(f, ",nan,nan,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+            }
+            fputc('\n', f);
         }
 }
 
@@ -234,7 +258,7 @@ done:
     return st;
 }
 
-static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL])
+static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t step = nrows > 12 ? (nrows + 11) / 12 : 1, r;
     int p;
@@ -242,6 +266,8 @@ static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS
     for (p = 0; p < GS_NPOL; p++)
         if (sel[p])
             printf(" %9s", gs_pol_name((gs_pol)p));
+    if (go)
+        printf(" %9s %6s", "GO", "kind");
     printf("   (dBsm)\n");
     for (r = 0; r < nrows; r += step) {
         printf("%9.3f %9.3f %12.6g", rows[r].theta_deg, rows[r].phi_deg, rows[r].freq_hz / 1e9);
@@ -252,6 +278,11 @@ static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS
                 fmt_db(db, sizeof db, gs_dbsm(creal(s) * creal(s) + cimag(s) * cimag(s)));
                 printf(" %9s", db);
             }
+        if (go) {
+            char gdb[32];
+            fmt_go(gdb, sizeof gdb, &rows[r]);
+            printf(" %9s %6s", gdb, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+        }
         printf("\n");
     }
     if (step > 1)
@@ -370,6 +401,7 @@ int cmd_rcs(cli_cmd *cmd)
             return cli_usage_error("--sweep-method: '%s' must be fast or direct", sm);
         }
     }
+    job.go_check = cli_get(cmd, "go-check") != NULL; /* GO check */
     job.mesh = &mesh;
     job.machine = &mach;
     job.req.ppw = ppw;
@@ -408,7 +440,7 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        write_csv(of.f, rows, nrows, sel);
+        write_csv(of.f, rows, nrows, sel, job.go_check);
         if ((st = gs_outfile_commit(&of, &err))) {
             if (plot)
                 remove(plot);
@@ -416,7 +448,7 @@ int cmd_rcs(cli_cmd *cmd)
             goto done;
         }
         if (!cli_get(cmd, "quiet")) {
-            print_summary(rows, nrows, sel);
+            print_summary(rows, nrows, sel, job.go_check);
             printf("%zu aspects x %zu frequencies; image up to %d x %d px; %zu triangles\n",
                    job.theta_deg.n * job.phi_deg.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
             if (job.render == gs_render_sim)
@@ -429,7 +461,7 @@ int cmd_rcs(cli_cmd *cmd)
                 printf("wrote %s\n", exr);
         }
     } else {
-        write_csv(stdout, rows, nrows, sel);
+        write_csv(stdout, rows, nrows, sel, job.go_check);
         if (fflush(stdout) != 0)
             rc = cli_usage_error("standard output: write failed");
     }

@@ -199,7 +199,7 @@ static int fit_at(curv_ctx *c, int i0, int j0, const curv_win *win, curv_fit *ou
     int w = fb->width, lb = win->l1 > win->l2 ? win->l1 : win->l2, side = 2 * lb + 1, nt, t, k;
     double A[NT_MAX][NT_MAX], L[NT_MAX][NT_MAX], bx[NT_MAX], by[NT_MAX], bh[NT_MAX], f[NT_MAX];
     double cx[NT_MAX], cy[NT_MAX], ch[NT_MAX], e[NT_MAX], col[NT_MAX];
-    double ssx = 0, ssy = 0, D = c->v->pixel_m, h0, n0[3];
+    double ssx = 0, ssy = 0, sxy = 0, D = c->v->pixel_m, h0, n0[3];
     double e1x = win->e1x, e1y = win->e1y, il1 = 1.0 / win->l1, il2 = 1.0 / win->l2;
     /* d(s, t)/d(x, y) in 1/m */
     double J[2][2] = {{e1x * il1 / D, e1y * il1 / D}, {-e1y * il2 / D, e1x * il2 / D}};
@@ -236,6 +236,7 @@ static int fit_at(curv_ctx *c, int i0, int j0, const curv_win *win, curv_fit *ou
         }
         ssx += sx * sx;
         ssy += sy * sy;
+        sxy += sx * sy;
         np++;
         for (d = 0; d < 4; d++) {
             int ei = di + nb[d][0], ej = dj + nb[d][1], gi = i0 + ei, gj = j0 + ej;
@@ -274,24 +275,26 @@ static int fit_at(curv_ctx *c, int i0, int j0, const curv_win *win, curv_fit *ou
     chol_solve(L, nt, bx, cx);
     chol_solve(L, nt, by, cy);
     chol_solve(L, nt, bh, ch);
-    /* residual variances: sum b^2 - c . (A^T b); (A^-1)_{ss} and (A^-1)_{tt} */
+    /* residual variances of the slope along e1 and along e2 (sum b^2 - c . (A^T b)), and
+     * (A^-1)_{ss}, (A^-1)_{tt}: the standard errors of d(slope along e1)/ds and of
+     * d(slope along e2)/dt, which give k1 and k2 */
     {
-        double rx = ssx, ry = ssy, rv;
+        double r1 = e1x * e1x * ssx + 2 * e1x * e1y * sxy + e1y * e1y * ssy;
+        double r2 = e1y * e1y * ssx - 2 * e1x * e1y * sxy + e1x * e1x * ssy;
         for (t = 0; t < nt; t++) {
-            rx -= cx[t] * bx[t];
-            ry -= cy[t] * by[t];
+            r1 -= (e1x * cx[t] + e1y * cy[t]) * (e1x * bx[t] + e1y * by[t]);
+            r2 -= (-e1y * cx[t] + e1x * cy[t]) * (-e1y * bx[t] + e1x * by[t]);
         }
-        rx = rx > 0 ? rx / (double)(np - nt) : 0;
-        ry = ry > 0 ? ry / (double)(np - nt) : 0;
-        rv = rx > ry ? rx : ry;
+        r1 = r1 > 0 ? r1 / (double)(np - nt) : 0;
+        r2 = r2 > 0 ? r2 / (double)(np - nt) : 0;
         for (k = 1; k <= 2; k++) {
             memset(e, 0, sizeof e);
             e[k] = 1;
             chol_solve(L, nt, e, col);
             var[k - 1] = col[k];
         }
-        out->se1 = sqrt(rv * var[0]) * il1 / D;
-        out->se2 = sqrt(rv * var[1]) * il2 / D;
+        out->se1 = sqrt(r1 * var[0]) * il1 / D;
+        out->se2 = sqrt(r2 * var[1]) * il2 / D;
     }
     out->npix = np;
     out->sx0 = cx[0];
@@ -655,12 +658,15 @@ gs_status gs_go_estimate(const gs_frame *fb, const gs_view *v, gs_go_est *go, gs
         for (q = 0; q < go->n && !dup; q++) {
             double dx = go->pt[q].x_m - pt.x_m, dy = go->pt[q].y_m - pt.y_m;
             double r = 0.5 * (pt.window_m < go->pt[q].window_m ? pt.window_m : go->pt[q].window_m);
-            if (pt.kind == GS_GO_POINT && go->pt[q].kind == GS_GO_POINT)
+            if (pt.kind == GS_GO_POINT || go->pt[q].kind == GS_GO_POINT)
                 dup = dx * dx + dy * dy <= r * r;
-            else if (pt.kind != GS_GO_POINT && go->pt[q].kind != GS_GO_POINT)
+            else
                 /* a line or a flat patch: the same if the fits' patches overlap much */
                 dup = fabs(go->pt[q].h_m - pt.h_m) <= 4 * v->pixel_m + 2 * r * GS_CURV_SPEC_TOL &&
                       dx * dx + dy * dy <= 4 * r * r;
+            /* the same point twice: keep the fit with more pixels */
+            if (dup && pt.npix > go->pt[q].npix)
+                go->pt[q] = pt;
         }
         if (dup || go->n == GS_CURV_MAX_POINTS)
             continue;
