@@ -523,6 +523,7 @@ gs_status gs_go_estimate(const gs_frame *fb, const gs_view *v, gs_go_est *go, gs
     int w = fb->width, hgt = fb->height, i, j;
     size_t npix = (size_t)w * (size_t)hgt, p, nseed = 0, capseed = 0, k;
     unsigned char *cand = NULL;
+    float *tmap = NULL; /* |n_xy|^2 per pixel, INFINITY where uncovered */
     uint32_t *memb = NULL;
     size_t capm = 0;
     seed *seeds = NULL;
@@ -539,7 +540,8 @@ gs_status gs_go_estimate(const gs_frame *fb, const gs_view *v, gs_go_est *go, gs
     if (c)
         c->wmark = NULL, c->wqueue = NULL;
     cand = calloc(npix, 1);
-    if (!c || !cand) {
+    tmap = malloc(npix * sizeof *tmap);
+    if (!c || !cand || !tmap) {
         st = gs_err_set(err, GS_ERR_NOMEM, "GO check: out of memory for %zu pixels", npix);
         goto done;
     }
@@ -550,15 +552,17 @@ gs_status gs_go_estimate(const gs_frame *fb, const gs_view *v, gs_go_est *go, gs
         st = gs_err_set(err, GS_ERR_NOMEM, "GO check: out of memory");
         goto done;
     }
+    for (p = 0; p < npix; p++)
+        tmap[p] = (float)tan2(c, p);
     /* candidates: covered pixels with |n_xy|^2 <= tol^2 and no 8-neighbour with a smaller one */
     for (j = 0, p = 0; j < hgt; j++)
         for (i = 0; i < w; i++, p++) {
-            double t = tan2(c, p);
+            double t = tmap[p];
             int di, dj, ok = t <= tol2;
             for (dj = -1; dj <= 1 && ok; dj++)
                 for (di = -1; di <= 1 && ok; di++) {
                     if ((di || dj) && i + di >= 0 && i + di < w && j + dj >= 0 && j + dj < hgt &&
-                        tan2(c, p + (ptrdiff_t)dj * w + di) < t)
+                        tmap[p + (ptrdiff_t)dj * w + di] < t)
                         ok = 0;
                 }
             cand[p] = (unsigned char)ok;
@@ -582,7 +586,7 @@ gs_status gs_go_estimate(const gs_frame *fb, const gs_view *v, gs_go_est *go, gs
         while (head < tail) {
             uint32_t q = memb[head++];
             int qi = (int)(q % (uint32_t)w), qj = (int)(q / (uint32_t)w), di, dj;
-            double t = tan2(c, q);
+            double t = tmap[q];
             si += qi;
             sj += qj;
             if (t < tmin)
@@ -615,7 +619,7 @@ gs_status gs_go_estimate(const gs_frame *fb, const gs_view *v, gs_go_est *go, gs
         for (m = 0; m < tail; m++) {
             int qi = (int)(memb[m] % (uint32_t)w), qj = (int)(memb[m] / (uint32_t)w);
             double d2 = (qi - si) * (qi - si) + (qj - sj) * (qj - sj);
-            if (tan2(c, memb[m]) == tmin && d2 < best) {
+            if (tmap[memb[m]] == tmin && d2 < best) {
                 best = d2;
                 s.i = qi;
                 s.j = qj;
@@ -641,11 +645,11 @@ gs_status gs_go_estimate(const gs_frame *fb, const gs_view *v, gs_go_est *go, gs
         double off;
         size_t q;
         int dup = 0;
-        /* a plateau inside the window of a point already found is the same point */
+        /* a plateau inside the fit window of a point already found would walk to it again */
         for (q = 0; q < go->n && !dup; q++) {
             double dx = go->pt[q].x_m - (v->x0_m + (seeds[k].i + 0.5) * v->pixel_m);
             double dy = go->pt[q].y_m - (v->y0_m + (seeds[k].j + 0.5) * v->pixel_m);
-            double r = 0.5 * go->pt[q].window_m;
+            double r = go->pt[q].window_m;
             dup = go->pt[q].kind == GS_GO_POINT && dx * dx + dy * dy <= r * r;
         }
         if (dup)
@@ -691,6 +695,7 @@ done:
     }
     free(c);
     free(cand);
+    free(tmap);
     free(memb);
     free(seeds);
     return st;
