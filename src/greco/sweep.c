@@ -189,6 +189,7 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     if (job->edges && model)
         gs_edgefix_integral(&w->ef, sh->freqs, nf, w->ipo);
     for (f = 0; f < nf; f++) {
+        memset(&rows[f], 0, sizeof rows[f]); /* padding too: rows compare bytewise */
         rows[f].theta_deg = th;
         rows[f].phi_deg = ph;
         rows[f].freq_hz = sh->freqs[f];
