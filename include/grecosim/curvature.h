@@ -13,10 +13,13 @@
  * The second derivatives come from least-squares fits, not finite differences: a colour code
  * rounds each normal component by up to 1/(2^b - 1) (0.0039 at 8 bits), so a difference of
  * neighbouring pixels' slopes is mostly rounding.  At a point, the slopes n_x/n_z, n_y/n_z are
- * fitted with a full cubic in (x, y) over the connected smooth patch inside a disc of radius L
- * (their gradient gives z_xx, z_xy, z_yy), and the depth with another cubic (a check; see
- * docs/validation.md for why the normals lead).  L is chosen from the noise analysis
- * (docs/validation.md, "Curvature and the GO check"): L = GS_CURV_ALPHA / |k|max, between
+ * fitted with a full cubic in (x, y) (a quintic where the cubic leaves residuals above the colour
+ * rounding) over the connected smooth patch inside an ellipse aligned with the principal
+ * directions (their gradient gives z_xx, z_xy, z_yy), and the depth with the same polynomial (a
+ * check; see docs/validation.md for why the normals lead).  The semi-axes come from the noise
+ * analysis (docs/validation.md, "Curvature and the GO check"): GS_CURV_ALPHA / |k| along each
+ * principal direction, shortened while the curvature changes by more than GS_CURV_RHO_MAX of
+ * itself along it but kept long enough for GS_CURV_NOISE_CODES colour codes of change, between
  * GS_CURV_MIN_PX and GS_CURV_MAX_PX pixels, found by iterating from GS_CURV_START_PX.
  *
  * Specular points: pixels where the decoded normal is closest to the radar direction (local minima
@@ -63,6 +66,8 @@ typedef struct gs_curv_point {
     double kres;            /* smallest |curvature| the fit resolves, 1/m */
     double window_m;        /* radius L of the fit's disc, m */
     size_t npix;            /* pixels in the fit */
+    int fit_order;          /* degree of the fitted polynomials: 3, or 5 where the cubic leaves
+                               residuals above twice the colour rounding's, or 2 with few pixels */
     double go_m2;           /* pi |R1 R2|, m^2; NAN unless both radii are finite */
     gs_go_kind kind;        /* GS_GO_POINT, GS_GO_SINGLY or GS_GO_FLAT */
 } gs_curv_point;

@@ -10,9 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define NT_MAX 10                 /* cubic in (u, v): 1 u v u2 uv v2 u3 u2v uv2 v3 */
+#define NT_MAX 21                 /* up to the quintic in (s, t), terms by degree: 1 s t s2 st t2 s3 ... */
 #define MAX_SEEDS 64              /* specular candidate plateaus fitted, smallest slope first */
 #define WIN_SIDE (2 * GS_CURV_MAX_PX + 1)
+#define GS_CURV_QUINTIC_RES 2.0  /* cubic residual variance, in units of the rounding's, that calls for the quintic */
 #define NORMAL_JUMP 0.25          /* |n_a - n_b| between neighbours above this: a crease or another surface */
 
 const char *gs_go_kind_name(gs_go_kind k)
@@ -135,18 +136,21 @@ static void chol_solve(double L[NT_MAX][NT_MAX], int n, const double *b, double 
     }
 }
 
+/* Exponents of s and t of the basis terms, by total degree. */
+static const unsigned char term_a[NT_MAX] = {0, 1, 0, 2, 1, 0, 3, 2, 1, 0, 4, 3, 2, 1, 0, 5, 4, 3, 2, 1, 0};
+static const unsigned char term_b[NT_MAX] = {0, 0, 1, 0, 1, 2, 0, 1, 2, 3, 0, 1, 2, 3, 4, 0, 1, 2, 3, 4, 5};
+
 static void basis(double u, double v, double *f)
 {
-    f[0] = 1;
-    f[1] = u;
-    f[2] = v;
-    f[3] = u * u;
-    f[4] = u * v;
-    f[5] = v * v;
-    f[6] = u * u * u;
-    f[7] = u * u * v;
-    f[8] = u * v * v;
-    f[9] = v * v * v;
+    double pu[6], pv[6];
+    int k;
+    pu[0] = pv[0] = 1;
+    for (k = 1; k < 6; k++) {
+        pu[k] = pu[k - 1] * u;
+        pv[k] = pv[k - 1] * v;
+    }
+    for (k = 0; k < NT_MAX; k++)
+        f[k] = pu[term_a[k]] * pv[term_b[k]];
 }
 
 /* The fit's window: the ellipse with semi-axes l1 (along the unit vector e1) and l2 (along
@@ -168,6 +172,7 @@ typedef struct curv_fit {
     double zx, zy, zxx, zxy, zyy; /* from the depth fit, at the centre (m, 1/m) */
     double rho[2];             /* relative change of the curvature along e1, e2 from the centre to
                                   the window's ends, by the fit (dimensionless) */
+    int order;                 /* degree of the fitted polynomials: 2, 3 or 5 */
 } curv_fit;
 
 /* The slope gradient d(sx, sy)/d(x, y) (1/m) of the fitted cubics cx, cy (nt terms) at (s, t). */
@@ -177,10 +182,14 @@ static void fit_gradient(const double *cx, const double *cy, int nt, double J[2]
     const double *c[2] = {cx, cy};
     int m;
     for (m = 0; m < 2; m++) {
-        double ds = c[m][1] + 2 * c[m][3] * s + c[m][4] * t, dt = c[m][2] + c[m][4] * s + 2 * c[m][5] * t;
-        if (nt == NT_MAX) {
-            ds += 3 * c[m][6] * s * s + 2 * c[m][7] * s * t + c[m][8] * t * t;
-            dt += c[m][7] * s * s + 2 * c[m][8] * s * t + 3 * c[m][9] * t * t;
+        double ds = 0, dt = 0;
+        int k;
+        for (k = 1; k < nt; k++) {
+            int a = term_a[k], b = term_b[k];
+            if (a)
+                ds += c[m][k] * a * pow(s, a - 1) * pow(t, b);
+            if (b)
+                dt += c[m][k] * b * pow(s, a) * pow(t, b - 1);
         }
         g[m][0] = ds * J[0][0] + dt * J[1][0];
         g[m][1] = ds * J[0][1] + dt * J[1][1];
@@ -193,27 +202,98 @@ static double normal_curv(double g[2][2], double ex, double ey)
     return g[0][0] * ex * ex + (g[0][1] + g[1][0]) * ex * ey + g[1][1] * ey * ey;
 }
 
+/* The least-squares solution with the first nt basis terms from the accumulated normal
+ * equations, with the residual variances of the slope along e1 and along e2 (sum b^2 - c . A^T b
+ * over np - nt) and (A^-1)_{ss}, (A^-1)_{tt} for the standard errors of the two derivatives that
+ * give k1 and k2.  Returns 0 if there are too few pixels or A is singular. */
+typedef struct curv_sol {
+    int nt;
+    double cx[NT_MAX], cy[NT_MAX], ch[NT_MAX];
+    double r1, r2, var[2];
+} curv_sol;
+
+static int solve_order(double A[NT_MAX][NT_MAX], const double *bx, const double *by, const double *bh, size_t np,
+                       int nt, double ssx, double ssy, double sxy, double e1x, double e1y, curv_sol *o)
+{
+    double L[NT_MAX][NT_MAX], e[NT_MAX], col[NT_MAX], r1, r2;
+    int t, k;
+    if (np < (size_t)(2 * nt))
+        return 0;
+    memcpy(L, A, sizeof L);
+    if (!chol_factor(L, nt))
+        return 0;
+    o->nt = nt;
+    chol_solve(L, nt, bx, o->cx);
+    chol_solve(L, nt, by, o->cy);
+    chol_solve(L, nt, bh, o->ch);
+    r1 = e1x * e1x * ssx + 2 * e1x * e1y * sxy + e1y * e1y * ssy;
+    r2 = e1y * e1y * ssx - 2 * e1x * e1y * sxy + e1x * e1x * ssy;
+    for (t = 0; t < nt; t++) {
+        r1 -= (e1x * o->cx[t] + e1y * o->cy[t]) * (e1x * bx[t] + e1y * by[t]);
+        r2 -= (-e1y * o->cx[t] + e1x * o->cy[t]) * (-e1y * bx[t] + e1x * by[t]);
+    }
+    o->r1 = r1 > 0 ? r1 / (double)(np - nt) : 0;
+    o->r2 = r2 > 0 ? r2 / (double)(np - nt) : 0;
+    for (k = 1; k <= 2; k++) {
+        memset(e, 0, sizeof e);
+        e[k] = 1;
+        chol_solve(L, nt, e, col);
+        o->var[k - 1] = col[k];
+    }
+    return 1;
+}
+
+/* The normal equations (lower triangle of A) and right-hand sides of the first nt basis terms over
+ * the np pixels of the window's queue (local indices in the (2 lb + 1)^2 box about (i0, j0)); sq
+ * receives the sums of sx^2, sy^2 and sx sy. */
+static void accumulate(const curv_ctx *c, int i0, int j0, const curv_win *win, int lb, size_t np, int nt, double h0,
+                       double A[NT_MAX][NT_MAX], double *bx, double *by, double *bh, double sq[3])
+{
+    int side = 2 * lb + 1, t, k, w = c->fb->width;
+    double il1 = 1.0 / win->l1, il2 = 1.0 / win->l2, f[NT_MAX];
+    size_t q;
+    memset(A, 0, sizeof(double) * NT_MAX * NT_MAX);
+    memset(bx, 0, sizeof(double) * NT_MAX);
+    memset(by, 0, sizeof(double) * NT_MAX);
+    memset(bh, 0, sizeof(double) * NT_MAX);
+    sq[0] = sq[1] = sq[2] = 0;
+    for (q = 0; q < np; q++) {
+        int di = (int)(c->wqueue[q] % side) - lb, dj = (int)(c->wqueue[q] / side) - lb;
+        double n[3], h, sx, sy, s = (di * win->e1x + dj * win->e1y) * il1, tt = (-di * win->e1y + dj * win->e1x) * il2;
+        pix_get(c, (size_t)(j0 + dj) * w + (size_t)(i0 + di), n, &h);
+        sx = n[0] / n[2];
+        sy = n[1] / n[2];
+        basis(s, tt, f);
+        for (t = 0; t < nt; t++) {
+            for (k = 0; k <= t; k++)
+                A[t][k] += f[t] * f[k];
+            bx[t] += f[t] * sx;
+            by[t] += f[t] * sy;
+            bh[t] += f[t] * (h - h0);
+        }
+        sq[0] += sx * sx;
+        sq[1] += sy * sy;
+        sq[2] += sx * sy;
+    }
+}
+
 static int fit_at(curv_ctx *c, int i0, int j0, const curv_win *win, curv_fit *out)
 {
     const gs_frame *fb = c->fb;
-    int w = fb->width, lb = win->l1 > win->l2 ? win->l1 : win->l2, side = 2 * lb + 1, nt, t, k;
-    double A[NT_MAX][NT_MAX], L[NT_MAX][NT_MAX], bx[NT_MAX], by[NT_MAX], bh[NT_MAX], f[NT_MAX];
-    double cx[NT_MAX], cy[NT_MAX], ch[NT_MAX], e[NT_MAX], col[NT_MAX];
-    double ssx = 0, ssy = 0, sxy = 0, D = c->v->pixel_m, h0, n0[3];
+    int w = fb->width, lb = win->l1 > win->l2 ? win->l1 : win->l2, side = 2 * lb + 1, nt;
+    double A[NT_MAX][NT_MAX], bx[NT_MAX], by[NT_MAX], bh[NT_MAX];
+    const double *cx, *cy, *ch;
+    curv_sol sol;
+    double sq[3], D = c->v->pixel_m, h0, n0[3];
     double e1x = win->e1x, e1y = win->e1y, il1 = 1.0 / win->l1, il2 = 1.0 / win->l2;
     /* d(s, t)/d(x, y) in 1/m */
     double J[2][2] = {{e1x * il1 / D, e1y * il1 / D}, {-e1y * il2 / D, e1x * il2 / D}};
     size_t head = 0, tail = 0, np = 0;
-    double var[2];
 
     if (i0 < 0 || j0 < 0 || i0 >= w || j0 >= fb->height)
         return 0;
     if (!pix_get(c, (size_t)j0 * w + i0, n0, &h0) || n0[2] < GS_CURV_NZ_MIN)
         return 0;
-    memset(A, 0, sizeof A);
-    memset(bx, 0, sizeof bx);
-    memset(by, 0, sizeof by);
-    memset(bh, 0, sizeof bh);
     memset(c->wmark, 0, (size_t)side * side);
     c->wqueue[tail++] = (uint32_t)(lb * side + lb);
     c->wmark[lb * side + lb] = 1;
@@ -221,22 +301,11 @@ static int fit_at(curv_ctx *c, int i0, int j0, const curv_win *win, curv_fit *ou
         uint32_t q = c->wqueue[head++];
         int di = (int)(q % side) - lb, dj = (int)(q / side) - lb, d;
         size_t p = (size_t)(j0 + dj) * w + (size_t)(i0 + di);
-        double n[3], h, sx, sy, s = (di * e1x + dj * e1y) * il1, tt = (-di * e1y + dj * e1x) * il2;
+        double n[3], h, sx, sy;
         static const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
         pix_get(c, p, n, &h);
         sx = n[0] / n[2];
         sy = n[1] / n[2];
-        basis(s, tt, f);
-        for (t = 0; t < NT_MAX; t++) {
-            for (k = 0; k <= t; k++)
-                A[t][k] += f[t] * f[k];
-            bx[t] += f[t] * sx;
-            by[t] += f[t] * sy;
-            bh[t] += f[t] * (h - h0);
-        }
-        ssx += sx * sx;
-        ssy += sy * sy;
-        sxy += sx * sy;
         np++;
         for (d = 0; d < 4; d++) {
             int ei = di + nb[d][0], ej = dj + nb[d][1], gi = i0 + ei, gj = j0 + ej;
@@ -262,40 +331,26 @@ static int fit_at(curv_ctx *c, int i0, int j0, const curv_win *win, curv_fit *ou
             c->wqueue[tail++] = (uint32_t)((ej + lb) * side + ei + lb);
         }
     }
-    /* the cubic if there are pixels enough, else the quadratic */
-    for (nt = np >= 4 * NT_MAX ? NT_MAX : 6; nt >= 6; nt -= 4) {
-        if (np < (size_t)(2 * nt))
-            continue;
-        memcpy(L, A, sizeof L);
-        if (chol_factor(L, nt))
-            break;
-    }
-    if (nt < 6)
+    /* the cubic (the quadratic with few pixels); the quintic where the cubic leaves residuals
+     * above the colour rounding (variance qs^2 / 3 per slope component) and pixels enough */
+    /* the normal equations over the flooded pixels (wqueue[0..np)), first for the cubic only */
+    accumulate(c, i0, j0, win, lb, np, 10, h0, A, bx, by, bh, sq);
+    if (!solve_order(A, bx, by, bh, np, np >= 4 * 10 ? 10 : 6, sq[0], sq[1], sq[2], e1x, e1y, &sol))
         return 0;
-    chol_solve(L, nt, bx, cx);
-    chol_solve(L, nt, by, cy);
-    chol_solve(L, nt, bh, ch);
-    /* residual variances of the slope along e1 and along e2 (sum b^2 - c . (A^T b)), and
-     * (A^-1)_{ss}, (A^-1)_{tt}: the standard errors of d(slope along e1)/ds and of
-     * d(slope along e2)/dt, which give k1 and k2 */
-    {
-        double r1 = e1x * e1x * ssx + 2 * e1x * e1y * sxy + e1y * e1y * ssy;
-        double r2 = e1y * e1y * ssx - 2 * e1x * e1y * sxy + e1x * e1x * ssy;
-        for (t = 0; t < nt; t++) {
-            r1 -= (e1x * cx[t] + e1y * cy[t]) * (e1x * bx[t] + e1y * by[t]);
-            r2 -= (-e1y * cx[t] + e1x * cy[t]) * (-e1y * bx[t] + e1x * by[t]);
-        }
-        r1 = r1 > 0 ? r1 / (double)(np - nt) : 0;
-        r2 = r2 > 0 ? r2 / (double)(np - nt) : 0;
-        for (k = 1; k <= 2; k++) {
-            memset(e, 0, sizeof e);
-            e[k] = 1;
-            chol_solve(L, nt, e, col);
-            var[k - 1] = col[k];
-        }
-        out->se1 = sqrt(r1 * var[0]) * il1 / D;
-        out->se2 = sqrt(r2 * var[1]) * il2 / D;
+    if ((sol.r1 > GS_CURV_QUINTIC_RES * c->qs * c->qs / 3 || sol.r2 > GS_CURV_QUINTIC_RES * c->qs * c->qs / 3) &&
+        np >= 4 * NT_MAX) {
+        curv_sol s5;
+        accumulate(c, i0, j0, win, lb, np, NT_MAX, h0, A, bx, by, bh, sq);
+        if (solve_order(A, bx, by, bh, np, NT_MAX, sq[0], sq[1], sq[2], e1x, e1y, &s5))
+            sol = s5;
     }
+    nt = sol.nt;
+    cx = sol.cx;
+    cy = sol.cy;
+    ch = sol.ch;
+    out->order = nt == NT_MAX ? 5 : nt == 10 ? 3 : 2;
+    out->se1 = sqrt(sol.r1 * sol.var[0]) * il1 / D;
+    out->se2 = sqrt(sol.r2 * sol.var[1]) * il2 / D;
     out->npix = np;
     out->sx0 = cx[0];
     out->sy0 = cy[0];
@@ -371,6 +426,7 @@ static void point_from_fit(const curv_ctx *c, int i, int j, const curv_win *win,
     }
     pt->window_m = (win->l1 > win->l2 ? win->l1 : win->l2) * D;
     pt->npix = ft->npix;
+    pt->fit_order = ft->order;
     /* resolution along each axis of the window: one colour rounding step across it, or
      * GS_CURV_SE_FACTOR standard errors */
     kres1 = c->qs / (win->l1 * D);
