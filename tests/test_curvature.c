@@ -300,6 +300,84 @@ static void sweep_case(const gs_machine *mach)
     gs_mesh_release(&m);
 }
 
+/* GO of one view of a built-in target through gs_rcs_run (default chain, ppw px/lambda). */
+static double go_of(const gs_mesh *m, const gs_machine *mach, double th, double ph, double f, double ppw, int *kind)
+{
+    gs_rcs_job job;
+    gs_rcs_row *rows = NULL;
+    size_t n = 0;
+    gs_err err;
+    double go = NAN;
+    memset(&job, 0, sizeof job);
+    job.mesh = m;
+    job.machine = mach;
+    job.theta_deg.start = job.theta_deg.stop = th;
+    job.phi_deg.start = job.phi_deg.stop = ph;
+    job.freq_hz.start = job.freq_hz.stop = f;
+    job.theta_deg.n = job.phi_deg.n = job.freq_hz.n = 1;
+    job.req.ppw = ppw;
+    job.req.max_res = 4096;
+    job.req.margin_px = 2;
+    job.quad = GS_QUAD_SINC;
+    job.go_check = 1;
+    *kind = -1;
+    if (!gs_rcs_run(&job, &rows, &n, NULL, &err) && n == 1) {
+        go = rows[0].go_m2;
+        *kind = rows[0].go_kind;
+    }
+    free(rows);
+    return go;
+}
+
+/* The EMCC bodies (REFERENCES section 4), GO by hand from their definitions: the ogive at
+ * broadside and off it in the xy-plane (profile arc of radius 13 in about (0, -12 in): the
+ * specular point is at x = 13 cos(phi) in, radii rho(x) / sin(phi) and 13 in), the almond's top
+ * (theta = 0) and side (theta = 90, phi = 90) at x = 0, where the cross-section ellipse
+ * (0.193333 d, 0.064444 d) and the profiles (both halves: -0.371198 / d and -1.11362 / d of second
+ * derivative) give the radii.  Limits: 1 dB (the ogive where its circumferential radius is at
+ * least 8 pixels, the almond where its smaller radius is), looser than the ellipsoids' 0.5 dB: a
+ * radius of 8 to 15 pixels that changes fast along the other direction is the hardest case the
+ * fit meets; the small-radius cases are printed for the record. */
+static void emcc_cases(const gs_machine *mach)
+{
+    const double in = 0.0254, d = 0.252374, f10 = 10e9, f7 = 7e9;
+    gs_mesh m;
+    int kind, ph;
+    if (!ph_target("ogive", f10, &m)) {
+        for (ph = 68; ph <= 112; ph += 4) {
+            double p = ph * PH_PI / 180, x = 13 * cos(p), rho = sqrt(169 - x * x) - 12, r1 = rho / sin(p) * in;
+            double ref = PH_PI * r1 * 13 * in, go = go_of(&m, mach, 90, ph, f10, PPW, &kind);
+            double px = r1 / (PH_C0 / f10 / PPW), e = ph_db(go) - ph_db(ref);
+            if (px >= 8)
+                gt_check(kind == GS_GO_POINT && fabs(e) <= 1.0,
+                         "ogive 10 GHz th=90 ph=%d: GO %.3f dBsm vs by hand %.3f dBsm (R1 %.1f mm = %.1f px, R2 330 mm), "
+                         "err %+.3f dB (<= 1)",
+                         ph, ph_db(go), ph_db(ref), 1e3 * r1, px, e);
+            else
+                printf("info ogive 10 GHz th=90 ph=%d: GO %.3f dBsm (%s) vs by hand %.3f dBsm (R1 %.1f mm = %.1f px)\n", ph,
+                       ph_db(go), gs_go_kind_name((gs_go_kind)kind), ph_db(ref), 1e3 * r1, px);
+        }
+        gs_mesh_release(&m);
+    }
+    if (!ph_target("almond", f7, &m)) {
+        double top = PH_PI * (0.193333 * 0.193333 / 0.064444 * d) * (d / 0.371198);
+        double side = PH_PI * (0.064444 * 0.064444 / 0.193333 * d) * (d / 1.11362), go;
+        go = go_of(&m, mach, 0, 0, f7, PPW, &kind);
+        gt_check(kind == GS_GO_POINT && fabs(ph_db(go) - ph_db(top)) <= 1.0,
+                 "almond 7 GHz top (th=0): GO %.3f dBsm vs by hand %.3f dBsm (R 146 mm, 680 mm), err %+.3f dB (<= 1)",
+                 ph_db(go), ph_db(top), ph_db(go) - ph_db(top));
+        go = go_of(&m, mach, 90, 90, f7, 64, &kind);
+        gt_check(kind == GS_GO_POINT && fabs(ph_db(go) - ph_db(side)) <= 1.0,
+                 "almond 7 GHz side (th=90 ph=90) at 64 px/lambda: GO %.3f dBsm vs by hand %.3f dBsm (R 5.4 mm = 8 px, "
+                 "227 mm), err %+.3f dB (<= 1)",
+                 ph_db(go), ph_db(side), ph_db(go) - ph_db(side));
+        go = go_of(&m, mach, 90, 90, f7, PPW, &kind);
+        printf("info almond 7 GHz side at 16 px/lambda (R 5.4 mm = 2 px): GO %.3f dBsm (%s), by hand %.3f dBsm\n",
+               ph_db(go), gs_go_kind_name((gs_go_kind)kind), ph_db(side));
+        gs_mesh_release(&m);
+    }
+}
+
 /* The CLI: --go-check prints the estimate beside PO, in the table and as CSV columns. */
 static void cli_case(void)
 {
@@ -353,6 +431,7 @@ int main(void)
     sphere_case(&mach);
     undefined_cases(&mach);
     sweep_case(&mach);
+    emcc_cases(&mach);
     cli_case();
     gt_cleanup_tmpdir();
     return gt_finish("test_curvature");
