@@ -45,8 +45,9 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im (re, im: the scattering\n"
                        "amplitude S_pq in metres, sigma = |S|^2; see docs/conventions.md).  With --go-check\n"
                        "also go_m2,go_dbsm,go_kind: the GO estimate pi |R1 R2| summed over the aspect's\n"
-                       "specular points, and point, none (no specular point), singly (one radius infinite:\n"
-                       "a cylinder's line) or flat (a plate); go_m2 and go_dbsm are nan unless point.",
+                       "specular points, and point, none (no specular point resolved), singly (one radius\n"
+                       "beyond the image's resolution: a cylinder's line) or flat (a plate); go_m2 and\n"
+                       "go_dbsm are nan unless point.",
                        rcs_opts,
                        cmd_rcs};
 
