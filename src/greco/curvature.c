@@ -498,7 +498,12 @@ static int fit_point(curv_ctx *c, int i, int j, int move, gs_curv_point *pt, dou
                 off = sqrt(dx * dx + dy * dy);
                 pt->x_m += dx * D;
                 pt->y_m += dy * D;
-                if (off > 1.0 && off < 2.0 * (win.l1 > win.l2 ? win.l1 : win.l2)) {
+                /* the slopes' zero beyond twice the window: no stationary point near this seed */
+                if (off >= 2.0 * (win.l1 > win.l2 ? win.l1 : win.l2)) {
+                    *off_px = off;
+                    return 1;
+                }
+                if (off > 1.0) {
                     int ni = i + (int)lround(dx), nj = j + (int)lround(dy);
                     size_t p = (size_t)nj * c->fb->width + (size_t)ni;
                     if (ni >= 0 && nj >= 0 && ni < c->fb->width && nj < c->fb->height && c->fb->z[p] != c->zc) {
