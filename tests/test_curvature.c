@@ -300,6 +300,34 @@ static void sweep_case(const gs_machine *mach)
     gs_mesh_release(&m);
 }
 
+/* Two spheres side by side: two specular points, their GO summed incoherently. */
+static void two_spheres_case(const gs_machine *mach)
+{
+    gs_mesh a, b;
+    gs_view v;
+    gs_frame fb = {0};
+    gs_go_est go;
+    gs_err err;
+    size_t i;
+    double ref = PH_PI * (0.3 * 0.3 + 0.2 * 0.2);
+    if (ph_target("sphere:r=0.3", FREQ_HZ, &a) || ph_target("sphere:r=0.2", FREQ_HZ, &b))
+        return;
+    for (i = 0; i < b.nverts; i++)
+        b.pos[i].x += 0.8;
+    if (gs_mesh_append(&a, &b) || render_view(&a, mach, 20, 0, FREQ_HZ, &v, &fb) || gs_go_estimate(&fb, &v, &go, &err)) {
+        gt_check(0, "two spheres: build, render or estimate failed");
+    } else {
+        gt_check(go.n == 2 && go.kind == GS_GO_POINT && fabs(ph_db(go.go_m2) - ph_db(ref)) <= GO_TOL_DB,
+                 "two spheres r=0.3, 0.2 m: %zu points (2), GO sum %.4f dBsm vs pi (0.3^2 + 0.2^2) %.4f dBsm, err %+.3f dB "
+                 "(<= 0.5); points %.4f and %.4f m^2 (pi r^2: %.4f, %.4f)",
+                 go.n, ph_db(go.go_m2), ph_db(ref), ph_db(go.go_m2) - ph_db(ref), go.n > 0 ? go.pt[0].go_m2 : NAN,
+                 go.n > 1 ? go.pt[1].go_m2 : NAN, PH_PI * 0.09, PH_PI * 0.04);
+    }
+    gs_frame_release(&fb);
+    gs_mesh_release(&a);
+    gs_mesh_release(&b);
+}
+
 /* GO of one view of a built-in target through gs_rcs_run (default chain, ppw px/lambda). */
 static double go_of(const gs_mesh *m, const gs_machine *mach, double th, double ph, double f, double ppw, int *kind)
 {
@@ -429,6 +457,7 @@ int main(void)
     ellipsoid_cases(&mach, &worst_db, &worst_r);
     printf("worst ellipsoid GO error %.3f dB, worst radius error %.2f%%\n", worst_db, 100 * worst_r);
     sphere_case(&mach);
+    two_spheres_case(&mach);
     undefined_cases(&mach);
     sweep_case(&mach);
     emcc_cases(&mach);
