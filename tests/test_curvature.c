@@ -170,6 +170,23 @@ static void sphere_case(const gs_machine *mach)
             gt_check(sqrt(ex * ex + ey * ey) <= v.pixel_m, "%s: specular point at screen (%.5f, %.5f) m, centre (0, 0) (<= D = %.5f m)",
                      spec, ex, ey, v.pixel_m);
         }
+        /* away from the specular point (slopes p, q not 0: the full K and H of REFERENCES
+         * section 2): the fit at pixels 20 and 40 deg off, along screen x and diagonally */
+        {
+            static const double off_deg[][2] = {{20, 0}, {40, 0}, {28.28, 28.28}};
+            size_t q;
+            for (q = 0; q < 3; q++) {
+                double ox = r * sin(off_deg[q][0] * PH_PI / 180), oy = r * sin(off_deg[q][1] * PH_PI / 180);
+                int pi = (int)floor((ox - v.x0_m) / v.pixel_m), pj = (int)floor((oy - v.y0_m) / v.pixel_m);
+                gs_curv_point cp;
+                if (gt_check(gs_curv_at(&fb, &v, pi, pj, &cp), "%s: a fit at pixel (%d, %d)", spec, pi, pj))
+                    gt_check(fabs(cp.R1_m / r - 1) <= RADIUS_TOL && fabs(cp.R2_m / r - 1) <= RADIUS_TOL,
+                             "%s: at screen (%.3f, %.3f) m, off the specular point: R1 %.4f m (%+.2f%%), R2 %.4f m "
+                             "(%+.2f%%) vs r (<= 5%%); %zu px, order %d",
+                             spec, ox, oy, cp.R1_m, 100 * (cp.R1_m / r - 1), cp.R2_m, 100 * (cp.R2_m / r - 1), cp.npix,
+                             cp.fit_order);
+            }
+        }
         /* the per-pixel map: the median of the radii over the pixels within 30 deg of the radar */
         {
             size_t np = (size_t)fb.width * fb.height, p, n = 0;
