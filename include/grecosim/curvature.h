@@ -25,8 +25,9 @@
  * Specular points: pixels where the decoded normal is closest to the radar direction (local minima
  * of n_x^2 + n_y^2 below GS_CURV_SPEC_TOL^2, plateaus of equal codes taken as one), each refined
  * to the stationary point of the fitted slopes (sub-pixel).  GO there: sigma = pi |R1 R2|.  A
- * curvature below the window's resolution (one colour rounding step across the window, or
- * GS_CURV_SE_FACTOR standard errors of the fit) counts as zero: its radius is infinite, and the
+ * curvature below the window's resolution (a change of the normal across the semi-axis below the
+ * largest colour rounding 1/(2^b - 1), or GS_CURV_SE_FACTOR standard errors of the fit) counts as
+ * zero: its radius is infinite, and the
  * GO of a singly curved (cylinder) or flat (plate) specular region is undefined, not a number.
  */
 #ifndef GRECOSIM_CURVATURE_H
@@ -36,7 +37,8 @@
 
 #define GS_CURV_ALPHA 0.3        /* window semi-axis times the |curvature| along it */
 #define GS_CURV_RHO_MAX 0.5      /* largest relative change of that curvature along the semi-axis */
-#define GS_CURV_NOISE_CODES 32.0 /* ... unless the slope would change by fewer colour codes than this */
+#define GS_CURV_NOISE_CODES 32.0 /* ... unless the normal would change by less than this many of its
+                                    largest roundings 1/(2^b - 1) (32: 16 colour codes) */
 #define GS_CURV_START_PX 16      /* first window radius, pixels */
 #define GS_CURV_MIN_PX 4         /* smallest window radius, pixels */
 #define GS_CURV_MAX_PX 96        /* largest window radius, pixels (cost: pi 96^2 pixels a fit) */
