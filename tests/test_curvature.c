@@ -251,6 +251,30 @@ static void undefined_cases(const gs_machine *mach)
                          "cylinder th=90 ph=%g: R1 %.4f m vs r = 0.3 m (<= 5%%), R2 %g (inf; |k2| %.3g < kres %.3g /m)",
                          cyl_phi[k], go.pt[0].R1_m, go.pt[0].R2_m, fabs(go.pt[0].k2), go.pt[0].kres);
         }
+        /* the axis turned 30 deg about y and the radar on +y: still broadside, the axis now runs
+         * obliquely across the pixel lattice, so both decoded normal components vary along it
+         * with the rounding */
+        {
+            double ca = cos(30 * PH_PI / 180), sa = sin(30 * PH_PI / 180);
+            size_t vi;
+            gs_mesh r;
+            gs_mesh_init(&r);
+            if (!gs_mesh_append(&r, &m)) {
+                for (vi = 0; vi < r.nverts; vi++) {
+                    gs_vec3 p = r.pos[vi], n = r.nrm[vi];
+                    r.pos[vi] = gs_v3(ca * p.x + sa * p.z, p.y, -sa * p.x + ca * p.z);
+                    r.nrm[vi] = gs_v3(ca * n.x + sa * n.z, n.y, -sa * n.x + ca * n.z);
+                }
+                if (!render_view(&r, mach, 90, 90, FREQ_HZ, &v, &fb) && !gs_go_estimate(&fb, &v, &go, &err))
+                    gt_check(go.kind == GS_GO_SINGLY && isnan(go.go_m2) && go.n >= 1 &&
+                                 fabs(go.pt[0].R1_m / 0.3 - 1) <= RADIUS_TOL && isinf(go.pt[0].R2_m),
+                             "cylinder axis 30 deg across the screen, broadside: %s (singly), R1 %.4f m vs 0.3 m "
+                             "(<= 5%%), R2 %g (inf; |k2| %.3g < kres %.3g /m)",
+                             gs_go_kind_name(go.kind), go.n ? go.pt[0].R1_m : NAN, go.n ? go.pt[0].R2_m : NAN,
+                             go.n ? fabs(go.pt[0].k2) : NAN, go.n ? go.pt[0].kres : NAN);
+            }
+            gs_mesh_release(&r);
+        }
         /* off broadside: the side has no specular point; the end cap faces away or is tilted */
         if (!render_view(&m, mach, 60, 10, FREQ_HZ, &v, &fb) && !gs_go_estimate(&fb, &v, &go, &err))
             gt_check(go.kind == GS_GO_NONE && go.n == 0 && isnan(go.go_m2),
