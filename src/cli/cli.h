@@ -84,7 +84,9 @@ int cmd_hwbench(cli_cmd *cmd);
 int cmd_compare(cli_cmd *cmd);
 int cmd_preview(cli_cmd *cmd);
 int cmd_info(cli_cmd *cmd);
+int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_rcs, cli_cmd_render, cli_cmd_targets, cli_cmd_profile, cli_cmd_trace, cli_cmd_hwbench,
     cli_cmd_compare, cli_cmd_preview, cli_cmd_info;
+extern cli_cmd cli_cmd_ssi;
 
 #endif
