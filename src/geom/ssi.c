@@ -1114,8 +1114,10 @@ static double measure(const ssi_ctx *x, const dense_comp *dc, const size_t *idx,
     double worst = 0;
     for (k = 0; k + 1 < nidx; k++) {
         size_t i = idx[k], j = idx[k + 1], m = j - i, ns, a;
-        ns = m * 4 + 4;
-        if (ns < 16)
+        /* a chord of one stage-1 step deviates most near its middle: 4 samples; longer
+         * segments at least 4 per stage-1 step */
+        ns = m == 1 ? 4 : m * 4 + 4;
+        if (m > 1 && ns < 16)
             ns = 16;
         if (ns > 4000)
             ns = 4000;

@@ -420,14 +420,18 @@ void gs_surface_set_pole_axis(gs_surface *s, gs_vec3 dir)
 
 /* ---- evaluation ------------------------------------------------------------------------ */
 
-static double cos_d(double x, int k) /* k-th derivative of cos at x */
+/* cs[k] = k-th derivative of cos at x, sn[k] of sin, k = 0..3 (cos(x + k pi/2), sin(x + k pi/2)). */
+static void trig_derivs(double x, double cs[4], double sn[4])
 {
-    return cos(x + k * HALF_PI);
-}
-
-static double sin_d(double x, int k)
-{
-    return sin(x + k * HALF_PI);
+    double c = cos(x), s = sin(x);
+    cs[0] = c;
+    cs[1] = -s;
+    cs[2] = -c;
+    cs[3] = s;
+    sn[0] = s;
+    sn[1] = c;
+    sn[2] = -s;
+    sn[3] = -c;
 }
 
 static gs_vec3 comb(gs_vec3 a, double ka, gs_vec3 b, double kb, gs_vec3 c, double kc)
@@ -439,6 +443,7 @@ void gs_surface_derivs(const gs_surface *s, double u, double v, int nder,
                        gs_vec3 skl[GS_NURBS_SDIM][GS_NURBS_SDIM])
 {
     int k, l;
+    double cu[4], su[4], cv[4], sv[4];
     if (nder < 0)
         nder = 0;
     if (nder > GS_NURBS_MAX_SURFACE_DERIV)
@@ -450,23 +455,25 @@ void gs_surface_derivs(const gs_surface *s, double u, double v, int nder,
     for (k = 0; k < GS_NURBS_SDIM; k++)
         for (l = 0; l < GS_NURBS_SDIM; l++)
             skl[k][l] = gs_v3(0, 0, 0);
+    trig_derivs(u, cu, su);
+    trig_derivs(v, cv, sv);
     for (k = 0; k <= nder; k++)
         for (l = 0; k + l <= nder; l++) {
             gs_vec3 d = gs_v3(0, 0, 0);
             switch (s->kind) {
             case GS_SURF_ELLIPSOID:
-                d = comb(s->ex, s->ra * cos_d(v, l) * cos_d(u, k), s->ey, s->rb * cos_d(v, l) * sin_d(u, k), s->ez,
-                         k == 0 ? s->rc * sin_d(v, l) : 0.0);
+                d = comb(s->ex, s->ra * cv[l] * cu[k], s->ey, s->rb * cv[l] * su[k], s->ez,
+                         k == 0 ? s->rc * sv[l] : 0.0);
                 break;
             case GS_SURF_CYLINDER:
                 if (l == 0)
-                    d = comb(s->ex, s->ra * cos_d(u, k), s->ey, s->ra * sin_d(u, k), s->ez, k == 0 ? v : 0.0);
+                    d = comb(s->ex, s->ra * cu[k], s->ey, s->ra * su[k], s->ez, k == 0 ? v : 0.0);
                 else if (l == 1 && k == 0)
                     d = s->ez;
                 break;
             case GS_SURF_TORUS: {
-                double rad = l == 0 ? s->ra + s->rb * cos(v) : s->rb * cos_d(v, l);
-                d = comb(s->ex, rad * cos_d(u, k), s->ey, rad * sin_d(u, k), s->ez, k == 0 ? s->rb * sin_d(v, l) : 0.0);
+                double rad = l == 0 ? s->ra + s->rb * cv[0] : s->rb * cv[l];
+                d = comb(s->ex, rad * cu[k], s->ey, rad * su[k], s->ez, k == 0 ? s->rb * sv[l] : 0.0);
                 break;
             }
             case GS_SURF_PLANE:
