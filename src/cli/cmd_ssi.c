@@ -229,6 +229,8 @@ int cmd_ssi(cli_cmd *cmd)
                k->ndense, k->step_m, k->c_min, k->k1_bound, k->dense_err_m, k->min_sin,
                k->refinements ? " (rebuilt with halved tolerances)" : "");
         bad |= !k->within_eps;
+        if (k->end0 == GS_SSI_END_FAIL || k->end1 == GS_SSI_END_FAIL)
+            cli_warn("component %zu: the marching found no next point at an end (the curve may go on there)", c + 1);
     }
     for (i = 0; i < r.ntangent; i++)
         printf("tangential point %zu: (%.9g, %.9g, %.9g) m, sine of the normals' angle %.3g\n", i + 1, r.tangent[i].x,
