@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "grecosim/nurbs_model.h"
 #include "grecosim/osmesa.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
@@ -166,6 +167,8 @@ gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err
         return gs_err_set(err, GS_ERR_ARG, "%s: give exactly one of --target SPEC or --model FILE", cmd->name);
     if (cs && (gs_parse_double(cs, &chord) || !(chord > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--chord: '%s' must be a positive length in metres", cs);
+    if (model && gs_is_iges_path(model))
+        return cli_load_iges(model, chord, fmax_hz, m, NULL, NULL, err);
     if (model)
         return gs_model_load(model, m, err);
     if (chord <= 0 && fmax_hz > 0)
@@ -184,6 +187,41 @@ gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err
             chord = 1e-3;
     }
     return gs_target_build(spec, chord, m, err);
+}
+
+/* ---- IGES models (--model FILE.igs) ---- */
+
+void cli_iges_warn(const char *msg, void *ud)
+{
+    (void)ud;
+    cli_warn("%s", msg);
+}
+
+double cli_nurbs_chord(const gs_nurbs_model *md, double chord_m, double fmax_hz)
+{
+    double size;
+    if (chord_m > 0)
+        return chord_m;
+    if (fmax_hz > 0)
+        return GS_C0 / fmax_hz * GS_DEFAULT_CHORD_WAVELENGTHS;
+    size = gs_nurbs_model_size(md);
+    return size > 0 ? size / 2000.0 : 1e-3;
+}
+
+gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh *m, gs_nurbs_model *keep,
+                        gs_tess_report *rep, gs_err *err)
+{
+    gs_nurbs_model md;
+    gs_status st;
+    gs_nurbs_model_init(&md);
+    if ((st = gs_iges_read(path, &md, NULL, cli_iges_warn, NULL, err)))
+        return st;
+    st = gs_nurbs_model_tessellate(&md, cli_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
+    if (!st && keep)
+        *keep = md;
+    else
+        gs_nurbs_model_release(&md);
+    return st;
 }
 
 gs_status cli_load_machine(const cli_cmd *cmd, gs_machine *m, gs_err *err)

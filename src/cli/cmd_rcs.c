@@ -11,7 +11,7 @@
 
 static cli_opt rcs_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj, metres", NULL, NULL},
+    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
     {"freq", "F", "frequency sweep, Hz: START:STOP:STEP (inclusive) or one value (required)", NULL, NULL},
     {"theta", "A", "theta sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
@@ -22,7 +22,7 @@ static cli_opt rcs_opts[] = {
     {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},
     {"silhouette", "on|off", "with --quad sinc: add the silhouette term of PO from the model (default on)", NULL, NULL},
     {"subpixel-edges", "on|off", "with --quad sinc: place the model's edges to sub-pixel accuracy (default on)", NULL, NULL},
-    {"chord", "M", "chordal error of built-in targets, m (default wavelength/300)", NULL, NULL},
+    {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300)", NULL, NULL},
     {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"compute", "c|opencl", "where the pixel sums run: c (default) or opencl (the first GPU, else the first device; GS_CL_PLATFORM, GS_CL_DEVICE pick one)", NULL, NULL},

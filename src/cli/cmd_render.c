@@ -10,7 +10,7 @@
 
 static cli_opt render_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj, metres", NULL, NULL},
+    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
     {"trace", "FILE", "replay a recorded command stream instead (grecosim trace record)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
@@ -18,7 +18,7 @@ static cli_opt render_opts[] = {
     {"ppw", "P", "pixels per wavelength at --freq (default 16)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent (default 512 without --freq)", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
-    {"chord", "M", "chordal error of built-in targets, m (default wavelength/300, or size/2000)", NULL, NULL},
+    {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300, or size/2000)", NULL, NULL},
     {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"colour", "FILE", "colour buffer (encoded normals): .ppm, or .png with libpng", NULL, NULL},

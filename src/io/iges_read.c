@@ -723,7 +723,7 @@ static gs_status make_loop(ig_reader *r, long line, int face_i, ig_clist *l, con
 {
     double size = fmax(dom[1] - dom[0], dom[3] - dom[2]), tol = 0.25 * GS_TRIM_GAP_TOL * size, maxgap = 0;
     double excess = 0;
-    gs_vec3 first, e0;
+    gs_vec3 first, end0;
     ig_clist o = {0, 0, NULL};
     gs_status st = GS_OK;
     int j, k;
@@ -758,7 +758,7 @@ static gs_status make_loop(ig_reader *r, long line, int face_i, ig_clist *l, con
     if (excess > 1e-6 * size)
         ig_warn(&r->f, line, "entity %d (DE %ld): trimming curve control points up to %.3g outside the domain: "
                              "moved onto it", r->f.de[face_i].type, ig_seq(face_i), excess);
-    curve_ends(&l->c[0], &first, &e0);
+    curve_ends(&l->c[0], &first, &end0);
     for (j = 0; j < l->n; j++) {
         gs_vec3 s, e, ns, ne;
         double gap;
