@@ -7,7 +7,9 @@
  * set f = h; this test evaluates f with its own Cox-de Boor recursion, measures each sample's
  * distance to the level set by its own projection (implicit-curve foot point), and gets the exact
  * lengths by bisection along rays.  Checks: the component structure, every sample within eps
- * for eps over three decades, fewer cubic points than adaptive linear, lengths.
+ * for eps over three decades, fewer cubic points than adaptive linear, lengths; then the two
+ * patches written to IGES, read back (gs_iges_write / gs_iges_read) and intersected again, in
+ * the library and as `grecosim ssi --a FILE.igs#N --b FILE.igs#M`.
  */
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +17,7 @@
 #include <string.h>
 
 #include "grecosim/nurbs.h"
+#include "grecosim/nurbs_model.h"
 #include "grecosim/ssi.h"
 #include "testutil.h"
 
@@ -161,14 +164,69 @@ static int build(gs_nurbs_surface *bump, gs_nurbs_surface *cut)
     return 0;
 }
 
+/* Intersect sa and sb at each eps with the three methods; check against the exact curve.
+ * counts[e][m] gets the points. */
+static void run_all(const gs_surface *sa, const gs_surface *sb, const char *label, const double *eps_list, size_t neps,
+                    double exact, size_t counts[][3])
+{
+    size_t e;
+    gs_err err;
+    for (e = 0; e < neps; e++) {
+        double eps = eps_list[e];
+        size_t npts[3] = {0, 0, 0}, closed_pts[3] = {0, 0, 0};
+        int m;
+        for (m = 0; m < 3; m++) {
+            gs_ssi_opts o;
+            gs_ssi_result r;
+            size_t c;
+            int closed = 0, boundary_ends = 0, within = 1;
+            double worst = 0, len = 0, tol;
+            memset(&o, 0, sizeof o);
+            o.eps_m = eps;
+            o.method = (gs_ssi_method)m;
+            if (!gt_check(gs_ssi(sa, sb, &o, &r, &err) == GS_OK, "%s eps %g %s: gs_ssi", label, eps,
+                          gs_ssi_method_name(o.method))) {
+                printf("  %s\n", err.msg);
+                continue;
+            }
+            for (c = 0; c < r.ncomp; c++) {
+                const gs_ssi_component *k = &r.comp[c];
+                worst = fmax(worst, interp_dist(k));
+                len += k->length_m;
+                closed += k->closed;
+                boundary_ends += (k->end0 == GS_SSI_END_BOUNDARY) + (k->end1 == GS_SSI_END_BOUNDARY);
+                npts[m] += gs_ssi_component_points(k);
+                if (k->closed)
+                    closed_pts[m] = gs_ssi_component_points(k);
+                within &= k->within_eps;
+            }
+            counts[e][m] = npts[m];
+            gt_check(r.ncomp == 5 && closed == 1 && boundary_ends == 8,
+                     "%s eps %g %s: %zu components, %d closed, %d boundary ends (expected 5, 1, 8)", label, eps,
+                     gs_ssi_method_name(o.method), r.ncomp, closed, boundary_ends);
+            gt_check(worst <= eps && within,
+                     "%s eps %g %s: %zu points (closed %zu), distance from the level set %.3g <= %g", label, eps,
+                     gs_ssi_method_name(o.method), npts[m], closed_pts[m], worst, eps);
+            /* chords of sagitta e on curvature k are short by k e / 3 relatively: tol for k <= 3 / m */
+            tol = exact * eps + 1e-6;
+            gt_check(fabs(len - exact) <= tol, "%s eps %g %s: length %.7f, exact %.7f, |diff| %.2g <= %.2g", label,
+                     eps, gs_ssi_method_name(o.method), len, exact, fabs(len - exact), tol);
+            gs_ssi_result_release(&r);
+        }
+        gt_check((double)npts[2] * (eps >= 1e-2 ? 2.0 : 3.0) <= (double)npts[1],
+                 "%s eps %g: cubic %zu points, adaptive linear %zu (ratio %.1f), linear %zu", label, eps, npts[2],
+                 npts[1], npts[2] ? (double)npts[1] / (double)npts[2] : 0.0, npts[0]);
+    }
+}
+
 int main(void)
 {
     static const double eps_list[] = {1e-2, 1e-3, 1e-4, 1e-5};
+    size_t counts[4][3], counts2[4][3];
     gs_nurbs_surface bump, cut;
     gs_surface sa, sb;
     gs_err err;
     double closed_len, arc_len, exact;
-    size_t e;
     gs_nurbs_surface_init(&bump);
     gs_nurbs_surface_init(&cut);
     if (build(&bump, &cut))
@@ -194,50 +252,57 @@ int main(void)
         return 1;
     }
     printf("curvature bounds (sampled): bump %.4f 1/m, cut %.4f 1/m\n", sa.kmax, sb.kmax);
-    for (e = 0; e < sizeof eps_list / sizeof *eps_list; e++) {
-        double eps = eps_list[e];
-        size_t npts[3] = {0, 0, 0}, closed_pts[3] = {0, 0, 0};
-        int m;
-        for (m = 0; m < 3; m++) {
-            gs_ssi_opts o;
-            gs_ssi_result r;
-            size_t c;
-            int closed = 0, boundary_ends = 0, within = 1;
-            double worst = 0, len = 0, tol;
-            memset(&o, 0, sizeof o);
-            o.eps_m = eps;
-            o.method = (gs_ssi_method)m;
-            if (!gt_check(gs_ssi(&sa, &sb, &o, &r, &err) == GS_OK, "eps %g %s: gs_ssi", eps, gs_ssi_method_name(o.method))) {
-                printf("  %s\n", err.msg);
-                continue;
-            }
-            for (c = 0; c < r.ncomp; c++) {
-                const gs_ssi_component *k = &r.comp[c];
-                worst = fmax(worst, interp_dist(k));
-                len += k->length_m;
-                closed += k->closed;
-                boundary_ends += (k->end0 == GS_SSI_END_BOUNDARY) + (k->end1 == GS_SSI_END_BOUNDARY);
-                npts[m] += gs_ssi_component_points(k);
-                if (k->closed)
-                    closed_pts[m] = gs_ssi_component_points(k);
-                within &= k->within_eps;
-            }
-            gt_check(r.ncomp == 5 && closed == 1 && boundary_ends == 8,
-                     "eps %g %s: %zu components, %d closed, %d boundary ends (expected 5, 1, 8)", eps,
-                     gs_ssi_method_name(o.method), r.ncomp, closed, boundary_ends);
-            gt_check(worst <= eps && within, "eps %g %s: %zu points (closed %zu), distance from the level set %.3g <= %g",
-                     eps, gs_ssi_method_name(o.method), npts[m], closed_pts[m], worst, eps);
-            /* chords of sagitta e on curvature k are short by k e / 3 relatively: tol for k <= 3 / m */
-            tol = exact * eps + 1e-6;
-            gt_check(fabs(len - exact) <= tol, "eps %g %s: length %.7f, exact %.7f, |diff| %.2g <= %.2g", eps,
-                     gs_ssi_method_name(o.method), len, exact, fabs(len - exact), tol);
-            gs_ssi_result_release(&r);
+    run_all(&sa, &sb, "in memory", eps_list, 4, exact, counts);
+
+    /* the same patches written to IGES and read back: the same curves, also through the CLI */
+    {
+        gs_nurbs_model md, back;
+        gs_nurbs_face f;
+        char path[1024], cmd[4096], out[1 << 14];
+        int i, de_bump = 0, de_cut = 0, rc, ok = 1;
+        gs_nurbs_model_init(&md);
+        gs_nurbs_model_init(&back);
+        snprintf(path, sizeof path, "%s/patches.igs", gt_tmpdir());
+        for (i = 0; i < 2; i++) {
+            gs_nurbs_face_init(&f);
+            ok &= gs_nurbs_surface_copy(&f.surf, i ? &cut : &bump, &err) == GS_OK;
+            ok &= gs_nurbs_model_add_face(&md, &f, &err) == GS_OK;
         }
-        gt_check((double)npts[2] * (eps >= 1e-2 ? 2.0 : 3.0) <= (double)npts[1],
-                 "eps %g: cubic %zu points, adaptive linear %zu (ratio %.1f), linear %zu", eps, npts[2], npts[1],
-                 npts[2] ? (double)npts[1] / (double)npts[2] : 0.0, npts[0]);
+        ok &= gs_iges_write(path, &md, &err) == GS_OK;
+        if (!gt_check(ok, "two patches written to %s", path) ||
+            !gt_check(gs_iges_read(path, &back, NULL, NULL, NULL, &err) == GS_OK && back.nfaces == 2,
+                      "read back: %d faces (%s)", back.nfaces, back.nfaces == 2 ? "ok" : err.msg)) {
+            gs_nurbs_model_release(&md);
+            gs_nurbs_model_release(&back);
+            return gt_finish("test_ssi_nurbs");
+        }
+        de_bump = back.faces[0].surf_de;
+        de_cut = back.faces[1].surf_de;
+        printf("read back: bump patch surface DE %d, cutting patch surface DE %d\n", de_bump, de_cut);
+        gt_check(gs_surface_nurbs(&sa, &back.faces[0].surf, &err) == GS_OK &&
+                     gs_surface_nurbs(&sb, &back.faces[1].surf, &err) == GS_OK,
+                 "surfaces of the read-back faces");
+        run_all(&sa, &sb, "IGES", eps_list + 1, 1, exact, counts2);
+        gt_check(counts2[0][0] == counts[1][0] && counts2[0][1] == counts[1][1] && counts2[0][2] == counts[1][2],
+                 "IGES eps 1e-3: the same point counts as in memory (%zu %zu %zu vs %zu %zu %zu)", counts2[0][0],
+                 counts2[0][1], counts2[0][2], counts[1][0], counts[1][1], counts[1][2]);
+        snprintf(cmd, sizeof cmd, "%s ssi --a '%s#%d' --b '%s#%d' --eps 1e-3", gt_build_path("grecosim"), path, de_bump,
+                 path, de_cut);
+        rc = gt_run(cmd, out, sizeof out);
+        printf("%s", out);
+        gt_check(rc == 0 && strstr(out, "5 components, 0 tangential points") && strstr(out, ": closed, ") &&
+                     !strstr(out, "EXCEEDS"),
+                 "grecosim ssi --a FILE.igs#%d --b FILE.igs#%d: exit %d, 5 components, within eps", de_bump, de_cut, rc);
+        snprintf(cmd, sizeof cmd, "%s ssi --a '%s#999' --b '%s#%d' --eps 1e-3", gt_build_path("grecosim"), path, path,
+                 de_cut);
+        rc = gt_run(cmd, out, sizeof out);
+        gt_check(rc == 2 && strstr(out, "no surface entity with DE 999"), "FILE.igs#999: exit %d, %.*s", rc,
+                 (int)strcspn(out, "\n"), out);
+        gs_nurbs_model_release(&md);
+        gs_nurbs_model_release(&back);
     }
     gs_nurbs_surface_release(&bump);
     gs_nurbs_surface_release(&cut);
+    gt_cleanup_tmpdir();
     return gt_finish("test_ssi_nurbs");
 }

@@ -10,10 +10,11 @@
 
 #include "cli.h"
 #include "grecosim/io.h"
+#include "grecosim/nurbs_model.h"
 #include "grecosim/ssi.h"
 
 static cli_opt ssi_opts[] = {
-    {"a", "SURFACE", "first surface: sphere:r=,cx=,cy=,cz= | cylinder:r=,cx=,cy=,cz=,ax=,ay=,az= | "
+    {"a", "SURFACE", "first surface: FILE.igs#N (the surface entity with DE number N) | sphere:r=,cx=,cy=,cz= | cylinder:r=,cx=,cy=,cz=,ax=,ay=,az= | "
                      "torus:R=,r=,cx=,cy=,cz=,ax=,ay=,az= | plane:nx=,ny=,nz=,d= | ellipsoid:a=,b=,c=,cx=,cy=,cz= "
                      "(metres; centres default to the origin, axes to z)", NULL, NULL},
     {"b", "SURFACE", "second surface (as --a)", NULL, NULL},
@@ -40,9 +41,47 @@ cli_cmd cli_cmd_ssi = {
     ssi_opts,
     cmd_ssi};
 
-static gs_status load_surface(const char *spec, gs_surface *s, gs_err *err)
+/* SURFACE: FILE.igs#N (the surface entity with Directory Entry sequence number N, untrimmed,
+ * over its whole domain; N may also name the face entity, a 144 say, whose base surface is
+ * then used) or a built-in spec.  An IGES file is read into *md, which must outlive *s. */
+static gs_status load_surface(const char *spec, gs_surface *s, gs_nurbs_model *md, gs_err *err)
 {
-    return gs_surface_parse(spec, s, err);
+    const char *hash = strrchr(spec, '#');
+    char path[4096];
+    long de;
+    int i;
+    size_t len;
+    gs_status st;
+    if (!hash)
+        return gs_surface_parse(spec, s, err);
+    len = (size_t)(hash - spec);
+    if (len == 0 || len >= sizeof path)
+        return gs_err_set(err, GS_ERR_ARG, "surface '%s': expected FILE.igs#N", spec);
+    memcpy(path, spec, len);
+    path[len] = 0;
+    if (!gs_is_iges_path(path))
+        return gs_err_set(err, GS_ERR_ARG, "surface '%s': '%s' is not an IGES file (.igs or .iges)", spec, path);
+    if (gs_parse_int(hash + 1, &de) != 0 || de <= 0)
+        return gs_err_set(err, GS_ERR_ARG, "surface '%s': '%s' is not a Directory Entry sequence number", spec,
+                          hash + 1);
+    if ((st = gs_iges_read(path, md, NULL, cli_iges_warn, NULL, err)) != GS_OK)
+        return st;
+    for (i = 0; i < md->nfaces; i++)
+        if (md->faces[i].surf_de == de)
+            break;
+    if (i == md->nfaces)
+        for (i = 0; i < md->nfaces; i++)
+            if (md->faces[i].de == de)
+                break;
+    if (i == md->nfaces) {
+        char list[256] = "";
+        int k;
+        for (k = 0; k < md->nfaces && strlen(list) + 16 < sizeof list; k++)
+            snprintf(list + strlen(list), sizeof list - strlen(list), "%s%d", k ? ", " : "", md->faces[k].surf_de);
+        return gs_err_set(err, GS_ERR_ARG, "%s: no surface entity with DE %ld (surface DEs: %s)", path, de,
+                          md->nfaces ? list : "none");
+    }
+    return gs_surface_nurbs(s, &md->faces[i].surf, err);
 }
 
 static gs_status write_csv(const char *path, const gs_ssi_result *r, gs_err *err)
@@ -181,6 +220,7 @@ int cmd_ssi(cli_cmd *cmd)
     const char *sa = cli_get(cmd, "a"), *sb = cli_get(cmd, "b"), *meth = cli_get(cmd, "method");
     const char *out = cli_get(cmd, "out"), *plot = cli_get(cmd, "plot");
     gs_surface a, b;
+    gs_nurbs_model ma, mb;
     gs_ssi_opts o;
     gs_ssi_result r;
     gs_err err;
@@ -189,6 +229,8 @@ int cmd_ssi(cli_cmd *cmd)
     int rc, bad = 0;
     char title[512];
     memset(&o, 0, sizeof o);
+    gs_nurbs_model_init(&ma);
+    gs_nurbs_model_init(&mb);
     if (!sa || !sb)
         return cli_usage_error("ssi: --a SURFACE and --b SURFACE are required (see 'grecosim ssi --help')");
     if (!cli_get(cmd, "eps"))
@@ -208,10 +250,14 @@ int cmd_ssi(cli_cmd *cmd)
         return cli_usage_error("--out: '%s' must end in .csv", out);
     if (plot && !gs_path_has_ext(plot, ".svg"))
         return cli_usage_error("--plot: '%s' must end in .svg", plot);
-    if ((st = load_surface(sa, &a, &err)) != GS_OK || (st = load_surface(sb, &b, &err)) != GS_OK)
+    if ((st = load_surface(sa, &a, &ma, &err)) != GS_OK || (st = load_surface(sb, &b, &mb, &err)) != GS_OK ||
+        (st = gs_ssi(&a, &b, &o, &r, &err)) != GS_OK) {
+        gs_nurbs_model_release(&ma);
+        gs_nurbs_model_release(&mb);
         return cli_fail(st, &err);
-    if ((st = gs_ssi(&a, &b, &o, &r, &err)) != GS_OK)
-        return cli_fail(st, &err);
+    }
+    gs_nurbs_model_release(&ma);
+    gs_nurbs_model_release(&mb);
     printf("ssi: method %s, eps %g m, eps-c %g m, curvature bounds %.6g and %.6g 1/m, %zu seed points\n",
            gs_ssi_method_name(o.method), r.eps_m, r.eps_c_m, r.kmax_a, r.kmax_b, r.nseeds);
     printf("%zu component%s, %zu tangential point%s\n", r.ncomp, r.ncomp == 1 ? "" : "s", r.ntangent,
