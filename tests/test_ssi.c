@@ -199,7 +199,7 @@ static void run_case(const ssi_case *k)
             gs_status st;
             size_t c, t;
             double worst = 0, len = 0, len_tol;
-            int closed = 0, all_within = 1;
+            int closed = 0, all_within = 1, rebuilds = 0;
             memset(&o, 0, sizeof o);
             o.eps_m = eps;
             o.method = (gs_ssi_method)m;
@@ -213,6 +213,7 @@ static void run_case(const ssi_case *k)
                 closed += r.comp[c].closed;
                 npts[m] += gs_ssi_component_points(&r.comp[c]);
                 all_within &= r.comp[c].within_eps;
+                rebuilds += r.comp[c].refinements;
             }
             len_tol = k->length * k->kappa * eps + k->length_tol;
             gt_check((int)r.ncomp == k->ncomp && closed == k->closed,
@@ -220,8 +221,8 @@ static void run_case(const ssi_case *k)
                      gs_ssi_method_name(o.method), r.ncomp, closed, k->ncomp, k->closed);
             gt_check(worst <= eps && all_within,
                      "%s eps %g %s: %zu points, distance from the exact curve %.3g <= eps %g (library measured "
-                     "within eps: %d)",
-                     k->name, eps, gs_ssi_method_name(o.method), npts[m], worst, eps, all_within);
+                     "within eps: %d, rebuilds %d)",
+                     k->name, eps, gs_ssi_method_name(o.method), npts[m], worst, eps, all_within, rebuilds);
             gt_check(fabs(len - k->length) <= len_tol, "%s eps %g %s: length %.7f, exact %.7f, |diff| %.2g <= %.2g",
                      k->name, eps, gs_ssi_method_name(o.method), len, k->length, fabs(len - k->length), len_tol);
             if (k->ntangent || r.ntangent) {

@@ -179,7 +179,7 @@ static void run_all(const gs_surface *sa, const gs_surface *sb, const char *labe
             gs_ssi_opts o;
             gs_ssi_result r;
             size_t c;
-            int closed = 0, boundary_ends = 0, within = 1;
+            int closed = 0, boundary_ends = 0, within = 1, rebuilds = 0;
             double worst = 0, len = 0, tol;
             memset(&o, 0, sizeof o);
             o.eps_m = eps;
@@ -199,14 +199,15 @@ static void run_all(const gs_surface *sa, const gs_surface *sb, const char *labe
                 if (k->closed)
                     closed_pts[m] = gs_ssi_component_points(k);
                 within &= k->within_eps;
+                rebuilds += k->refinements;
             }
             counts[e][m] = npts[m];
             gt_check(r.ncomp == 5 && closed == 1 && boundary_ends == 8,
                      "%s eps %g %s: %zu components, %d closed, %d boundary ends (expected 5, 1, 8)", label, eps,
                      gs_ssi_method_name(o.method), r.ncomp, closed, boundary_ends);
             gt_check(worst <= eps && within,
-                     "%s eps %g %s: %zu points (closed %zu), distance from the level set %.3g <= %g", label, eps,
-                     gs_ssi_method_name(o.method), npts[m], closed_pts[m], worst, eps);
+                     "%s eps %g %s: %zu points (closed %zu), distance from the level set %.3g <= %g (rebuilds %d)",
+                     label, eps, gs_ssi_method_name(o.method), npts[m], closed_pts[m], worst, eps, rebuilds);
             /* chords of sagitta e on curvature k are short by k e / 3 relatively: tol for k <= 3 / m */
             tol = exact * eps + 1e-6;
             gt_check(fabs(len - exact) <= tol, "%s eps %g %s: length %.7f, exact %.7f, |diff| %.2g <= %.2g", label,

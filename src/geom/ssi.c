@@ -337,11 +337,17 @@ static size_t hash_cell(const ssi_ctx *x, long ix, long iy, long iz)
     return (size_t)(h & ((1u << HASH_BITS) - 1));
 }
 
+static long cell_index(double c)
+{
+    /* clamped so that the conversion is defined (far points share the last cells) */
+    return (long)fmax(-1e15, fmin(1e15, floor(c)));
+}
+
 static void cell_of(const ssi_ctx *x, gs_vec3 p, long *ix, long *iy, long *iz)
 {
-    *ix = (long)floor(p.x / x->cell);
-    *iy = (long)floor(p.y / x->cell);
-    *iz = (long)floor(p.z / x->cell);
+    *ix = cell_index(p.x / x->cell);
+    *iy = cell_index(p.y / x->cell);
+    *iz = cell_index(p.z / x->cell);
 }
 
 static gs_status hash_add(ssi_ctx *x, gs_vec3 p, gs_err *err)
@@ -1417,7 +1423,7 @@ static gs_status build_component(ssi_ctx *x, const ipt *seed, const gs_ssi_opts 
                 *skip = 1;
                 return GS_OK;
             }
-            for (k = 0; k < dc.pts.n; k++)
+            for (k = 0; x->hn > 0 && k < dc.pts.n; k++)
                 covered += (size_t)hash_near(x, dc.pts.v[k].p, x->cell);
             if (x->hn > 0 && 2 * covered > dc.pts.n) {
                 vec_free(&dc.pts);
