@@ -6,8 +6,9 @@
  * polygon, an adaptive linear or an adaptive cubic Bezier interpolant within eps - eps_c of it
  * (stage 2), so within eps of the curve.  Every component's interpolant is then measured
  * against the true curve (samples projected onto the intersection by Newton on both surfaces);
- * a component that measures over eps is rebuilt with halved tolerances, and one that still
- * does is returned with within_eps = 0 (never silently).
+ * a component that measures over eps is rebuilt with both tolerances scaled by
+ * 0.7 eps / measured (at least halved), and one that still does after GS_SSI_REFINEMENTS
+ * rebuilds is returned with within_eps = 0 (never silently).
  *
  * Tangential points (sine of the normals' angle below GS_SSI_SIN_TANGENT, where K1 is
  * unbounded and no step can be guaranteed) end a branch: the point is located (the sine's
@@ -27,7 +28,7 @@
 #define GS_SSI_SIN_TANGENT 0.01     /* sine of the normals' angle below which a point is tangential */
 #define GS_SSI_MAX_POINTS 3000000   /* stage-1 points allowed per component */
 #define GS_SSI_DEFAULT_GRID 48      /* seed grid per parameter direction */
-#define GS_SSI_REFINEMENTS 3        /* rebuilds with halved tolerances when a measurement exceeds eps */
+#define GS_SSI_REFINEMENTS 3        /* rebuilds with smaller tolerances when a measurement exceeds eps */
 
 typedef enum gs_ssi_method {
     GS_SSI_LINEAR = 0,        /* the constant-step polygon itself, at tolerance eps */
@@ -65,7 +66,7 @@ typedef struct gs_ssi_component {
     double dense_err_m;    /* measured maximum distance of the stage-1 polygon from the curve, m */
     double min_sin;        /* smallest sine of the normals' angle at the stage-1 points */
     int within_eps;        /* 1 if max_err_m <= eps */
-    int refinements;       /* rebuilds with halved tolerances that the measurement asked for */
+    int refinements;       /* rebuilds with smaller tolerances that the measurement asked for */
 } gs_ssi_component;
 
 typedef struct gs_ssi_result {

@@ -271,9 +271,11 @@ int cmd_ssi(cli_cmd *cmd)
             snprintf(ends, sizeof ends, "open (ends: %s, %s)", gs_ssi_end_name(k->end0), gs_ssi_end_name(k->end1));
         printf("component %zu: %s, %zu points, length %.9g m, max error %.3g m%s\n", c + 1, ends,
                gs_ssi_component_points(k), k->length_m, k->max_err_m, k->within_eps ? "" : " EXCEEDS eps");
-        printf("  stage 1: %zu points, step %.4g m, c %.4g, K1 %.5g 1/m, polygon error %.3g m, smallest sine %.4g%s\n",
-               k->ndense, k->step_m, k->c_min, k->k1_bound, k->dense_err_m, k->min_sin,
-               k->refinements ? " (rebuilt with halved tolerances)" : "");
+        printf("  stage 1: %zu points, step %.4g m, c %.4g, K1 %.5g 1/m, polygon error %.3g m, smallest sine %.4g",
+               k->ndense, k->step_m, k->c_min, k->k1_bound, k->dense_err_m, k->min_sin);
+        if (k->refinements)
+            printf(" (rebuilt %d time%s with smaller tolerances)", k->refinements, k->refinements == 1 ? "" : "s");
+        printf("\n");
         bad |= !k->within_eps;
         if (k->end0 == GS_SSI_END_FAIL || k->end1 == GS_SSI_END_FAIL)
             cli_warn("component %zu: the marching found no next point at an end (the curve may go on there)", c + 1);

@@ -26,8 +26,8 @@
  *  measure    every output segment is sampled (at least one sample per stage-1 step) and each
  *             sample projected onto the true intersection by Newton on both surfaces
  *             (S_a = S_b, (S_a - q) . t = 0); the largest distance is the component's measured
- *             error.  Over eps: rebuilt with both tolerances halved (GS_SSI_REFINEMENTS times),
- *             then flagged within_eps = 0.
+ *             error.  Over eps: rebuilt with both tolerances scaled by 0.7 eps / measured (at
+ *             least halved; GS_SSI_REFINEMENTS times), then flagged within_eps = 0.
  */
 #include "grecosim/ssi.h"
 
@@ -1410,7 +1410,7 @@ static gs_status build_component(ssi_ctx *x, const ipt *seed, const gs_ssi_opts 
     double f = 1;
     memset(out, 0, sizeof *out);
     *skip = 0;
-    for (level = 0; level <= GS_SSI_REFINEMENTS; level++, f *= 0.5) {
+    for (level = 0; level <= GS_SSI_REFINEMENTS; level++) {
         dense_comp dc;
         size_t *idx = NULL, nidx = 0, k, covered = 0;
         bez *segs = NULL;
@@ -1472,6 +1472,9 @@ static gs_status build_component(ssi_ctx *x, const ipt *seed, const gs_ssi_opts 
             free(s2);
         }
         if (err_i > eps && level < GS_SSI_REFINEMENTS) {
+            /* both tolerances scaled by 0.7 eps / measured (the polygon's error goes as the
+             * tolerance), at least halved, at most divided by 1000 */
+            f *= fmax(1e-3, fmin(0.5, 0.7 * eps / err_i));
             free(idx);
             free(segs);
             vec_free(&dc.pts);
