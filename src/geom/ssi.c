@@ -8,8 +8,9 @@
  *             sorted by the sine of the normals' angle, best conditioned first.
  *  stage 1    K1 = (kmax_a + kmax_b) / c, L = min(sqrt((8/3) eps_c / K1), pi / (2 K1)); each next
  *             point on the sphere of radius rho = (2/K1) sin(K1 L / 2) about the current one
- *             (Newton on S_a = S_b and |S_a - p|^2 = rho^2).  c starts at 0.9 of the seed's sine
- *             and the component is re-marched with 0.9 of any smaller sine met; points under
+ *             (Newton on S_a = S_b and |S_a - p|^2 = rho^2).  c starts at 0.9 of the smallest sine
+ *             a pilot march (steps from the local sine) meets, and the component is re-marched
+ *             with 0.9 of any smaller sine met; points under
  *             GS_SSI_SIN_TANGENT end the branch (tangency located by shrinking steps toward the
  *             sine's minimum).  Loops close when the seed is within rho ahead; open branches end
  *             at the domain boundary (the point on it solved with the parameter fixed).
@@ -639,9 +640,42 @@ typedef struct dense_comp {
     ipt tan[2];
 } dense_comp;
 
+/* A pilot march to estimate c: steps from the local sine (K1 with 0.5 of the current point's sine,
+ * tolerance 16 tol), both ways from the seed to the same ends as the real march; the smallest
+ * sine met at its points.  It spares the constant-step march most of its restarts. */
+static double pilot_min_sine(const ssi_ctx *x, const ipt *seed, double tol)
+{
+    double smin = seed->sn;
+    int dir;
+    for (dir = 0; dir < 2; dir++) {
+        ipt cur = *seed, nx;
+        double travelled = 0;
+        size_t n = 0;
+        if (dir)
+            cur.t = gs_v3_scale(cur.t, -1);
+        for (n = 0; n < GS_SSI_MAX_POINTS; n++) {
+            double k1 = (x->kmax_a + x->kmax_b) / fmax(GS_SSI_SIN_TANGENT, 0.5 * cur.sn), L, rho;
+            gs_vec3 to_seed = gs_v3_sub(seed->p, cur.p);
+            step_result r;
+            step_from_k1(k1, 16 * tol, x->scale, &L, &rho);
+            if (dir == 0 && travelled > 2.5 * rho && gs_v3_norm(to_seed) <= rho && gs_v3_dot(to_seed, cur.t) > 0)
+                return smin; /* closed: no backward half */
+            r = march_step(x, &cur, cur.t, rho, k1, &nx);
+            if (r != STEP_OK && r != STEP_BOUNDARY)
+                break;
+            smin = fmin(smin, nx.sn);
+            travelled += gs_v3_norm(gs_v3_sub(nx.p, cur.p));
+            if (r == STEP_BOUNDARY)
+                break;
+            cur = nx;
+        }
+    }
+    return smin;
+}
+
 static gs_status march_component(const ssi_ctx *x, const ipt *seed, double tol_c, dense_comp *dc, gs_err *err)
 {
-    double c = fmin(1.0, 0.9 * seed->sn);
+    double c = fmin(1.0, 0.9 * pilot_min_sine(x, seed, tol_c));
     gs_status st = GS_OK;
     memset(dc, 0, sizeof *dc);
     if (c < GS_SSI_SIN_TANGENT)
