@@ -6,7 +6,8 @@
  * several times fewer points than the adaptive linear, lengths as the exact ones.  Viviani's
  * curve and two perpendicular cylinders: the tangential points found, the regular parts within
  * eps and as long as the exact curve less the stretches where the normals' sine is under the
- * threshold (found here from the exact normals).
+ * threshold (found here from the exact normals).  Surfaces that only touch (sphere on a plane,
+ * spheres touching outside and inside): no component, the point of contact reported.
  */
 #include <math.h>
 #include <stdio.h>
@@ -456,5 +457,34 @@ int main(void)
     k.eps_min = 1e-4;
     run_case(&k);
 
+    /* 7. tangential contact with no curve: a point reported, no component */
+    {
+        static const char *pairs[][2] = {{"sphere:r=1", "plane:nz=1,d=1"},
+                                         {"sphere:r=1", "sphere:r=1,cx=2"},
+                                         {"sphere:r=1", "sphere:r=0.5,cx=0.5"}};
+        static const gs_vec3 contact[] = {{0, 0, 1}, {1, 0, 0}, {1, 0, 0}};
+        size_t i;
+        for (i = 0; i < 3; i++) {
+            gs_surface a, b;
+            gs_ssi_opts o;
+            gs_ssi_result r;
+            gs_err err;
+            double d = INFINITY;
+            memset(&o, 0, sizeof o);
+            o.eps_m = 1e-3;
+            o.method = GS_SSI_CUBIC;
+            gs_surface_parse(pairs[i][0], &a, &err);
+            gs_surface_parse(pairs[i][1], &b, &err);
+            if (!gt_check(gs_ssi(&a, &b, &o, &r, &err) == GS_OK, "contact %s / %s: gs_ssi", pairs[i][0], pairs[i][1]))
+                continue;
+            if (r.ntangent)
+                d = gs_v3_norm(gs_v3_sub(r.tangent[0], contact[i]));
+            gt_check(r.ncomp == 0 && r.ntangent == 1 && d <= 1e-5,
+                     "contact %s / %s: %zu components, %zu tangential points, at %.3g m from (%g, %g, %g) (sine %.2g)",
+                     pairs[i][0], pairs[i][1], r.ncomp, r.ntangent, d, contact[i].x, contact[i].y, contact[i].z,
+                     r.ntangent ? r.tangent_sin[0] : -1.0);
+            gs_ssi_result_release(&r);
+        }
+    }
     return gt_finish("test_ssi");
 }

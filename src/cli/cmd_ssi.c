@@ -280,9 +280,12 @@ int cmd_ssi(cli_cmd *cmd)
         if (k->end0 == GS_SSI_END_FAIL || k->end1 == GS_SSI_END_FAIL)
             cli_warn("component %zu: the marching found no next point at an end (the curve may go on there)", c + 1);
     }
-    for (i = 0; i < r.ntangent; i++)
+    for (i = 0; i < r.ntangent && i < 20; i++)
         printf("tangential point %zu: (%.9g, %.9g, %.9g) m, sine of the normals' angle %.3g\n", i + 1, r.tangent[i].x,
                r.tangent[i].y, r.tangent[i].z, r.tangent_sin[i]);
+    if (r.ntangent > 20)
+        printf("... and %zu more tangential points (the surfaces touch along a curve; all are in the SVG)\n",
+               r.ntangent - 20);
     if (r.ntangent)
         printf("  (near a tangential point the tolerance cannot be guaranteed: branches stop where the sine "
                "falls below %g)\n",

@@ -1627,6 +1627,34 @@ gs_status gs_ssi(const gs_surface *a, const gs_surface *b, const gs_ssi_opts *op
         if (st != GS_OK)
             goto fail;
     }
+    /* seeds at tangential contact away from every traced component: an isolated point of contact
+     * (no curve to march) or the stretch of a curve next to a tangential point; walk toward the
+     * sine's minimum both ways (a contact point has no curve: the seed itself is the estimate) */
+    for (i = 0; i < seeds.n; i++) {
+        const ipt *sd = &seeds.v[i];
+        size_t k;
+        int near = 0;
+        double k1 = (x.kmax_a + x.kmax_b) / GS_SSI_SIN_TANGENT, L, rho;
+        ipt best = *sd;
+        int dir;
+        if (sd->sn >= GS_SSI_SIN_TANGENT || (x.cell > 0 && hash_near(&x, sd->p, x.cell)))
+            continue;
+        for (k = 0; k < x.ntan && !near; k++)
+            near = gs_v3_norm(gs_v3_sub(x.tan_p[k], sd->p)) <= 1e-3 * x.scale;
+        if (near)
+            continue;
+        step_from_k1(k1, res->eps_c_m, x.scale, &L, &rho);
+        for (dir = 0; dir < 2 && sd->sn > 0; dir++) {
+            ipt s2 = *sd, tp;
+            if (dir)
+                s2.t = gs_v3_scale(s2.t, -1);
+            locate_tangent(&x, &s2, rho, k1, &tp);
+            if (tp.sn < best.sn)
+                best = tp;
+        }
+        if ((st = add_tangent(&x, best.p, best.sn, err)) != GS_OK)
+            goto fail;
+    }
     vec_free(&seeds);
     if (x.ntan) {
         res->tangent = x.tan_p;
