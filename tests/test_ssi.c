@@ -136,6 +136,20 @@ static double dist_cyl2(gs_vec3 q, const double *p)
     return sqrt(fmin(golden_min(cyl2_d2, f - 0.3, f + 0.3, q, pp), golden_min(cyl2_d2, f - 0.3, f + 0.3, q, pm)));
 }
 
+/* Ellipsoid (a, b, c) cut by z = h: the ellipse (A cos f, B sin f, h), A = a s, B = b s,
+ * s = sqrt(1 - h^2/c^2).  prm = A, B, h. */
+static double ell_d2(double f, gs_vec3 q, const double *p)
+{
+    gs_vec3 d = gs_v3_sub(gs_v3(p[0] * cos(f), p[1] * sin(f), p[2]), q);
+    return gs_v3_dot(d, d);
+}
+
+static double dist_ellipse_h(gs_vec3 q, const double *p)
+{
+    double f = atan2(q.y / p[1], q.x / p[0]);
+    return sqrt(golden_min(ell_d2, f - 0.4, f + 0.4, q, p));
+}
+
 /* ---- the harness ------------------------------------------------------------------------- */
 
 typedef struct ssi_case {
@@ -389,6 +403,33 @@ int main(void)
     k.kappa = 1 / 0.3 * 1.3;
     k.eps_min = 1e-5;
     printf("sphere x cylinder: exact length of the two loops from the parametrisation %.9f m\n", k.length);
+    run_case(&k);
+
+    /* 4b. ellipsoid cut by a plane: an ellipse */
+    memset(&k, 0, sizeof k);
+    k.name = "ellipsoid z=0.2";
+    k.a = "ellipsoid:a=2,b=1,c=0.5";
+    k.b = "plane:nz=1,d=0.2";
+    k.dist = dist_ellipse_h;
+    {
+        double sc = sqrt(1 - 0.2 * 0.2 / (0.5 * 0.5)), A = 2 * sc, B = 1 * sc, prev[2] = {A, 0};
+        int i;
+        const int n = 200000;
+        k.prm[0] = A;
+        k.prm[1] = B;
+        k.prm[2] = 0.2;
+        for (i = 1; i <= n; i++) {
+            double f = 2 * GS_PI * i / n, x = A * cos(f), y = B * sin(f);
+            k.length += hypot(x - prev[0], y - prev[1]);
+            prev[0] = x;
+            prev[1] = y;
+        }
+        k.kappa = A / (B * B);
+        printf("ellipsoid z=0.2: ellipse semi-axes %.9f, %.9f m, perimeter %.9f m (200000 chords)\n", A, B, k.length);
+    }
+    k.ncomp = 1;
+    k.closed = 1;
+    k.eps_min = 1e-5;
     run_case(&k);
 
     /* 5. Viviani (a = 1): the figure eight, tangential at (2a, 0, 0) */
