@@ -498,6 +498,41 @@ int main(void)
     k.eps_min = 1e-4;
     run_case(&k);
 
+    /* 6b. two parallel cylinders: two straight lines, ending on the clipping box (both infinite) */
+    {
+        gs_surface a, b;
+        gs_ssi_opts o;
+        gs_ssi_result r;
+        gs_err err;
+        size_t c, j;
+        double worst = 0, zspan = INFINITY;
+        int ends = 0;
+        memset(&o, 0, sizeof o);
+        o.eps_m = 1e-3;
+        o.method = GS_SSI_CUBIC;
+        gs_surface_parse("cylinder:r=1", &a, &err);
+        gs_surface_parse("cylinder:r=1,cx=1.5", &b, &err);
+        if (gt_check(gs_ssi(&a, &b, &o, &r, &err) == GS_OK, "parallel cylinders: gs_ssi")) {
+            for (c = 0; c < r.ncomp; c++) {
+                const gs_ssi_component *line = &r.comp[c];
+                double z0 = INFINITY, z1 = -INFINITY;
+                ends += (line->end0 == GS_SSI_END_BOUNDARY) + (line->end1 == GS_SSI_END_BOUNDARY);
+                for (j = 0; j < line->npts; j++) {
+                    /* the lines x = 0.75, y = +-sqrt(1 - 0.75^2) */
+                    worst = fmax(worst, hypot(line->pts[j].x - 0.75, fabs(line->pts[j].y) - sqrt(1 - 0.5625)));
+                    z0 = fmin(z0, line->pts[j].z);
+                    z1 = fmax(z1, line->pts[j].z);
+                }
+                zspan = fmin(zspan, z1 - z0);
+            }
+            gt_check(r.ncomp == 2 && ends == 4 && worst <= 1e-9 && zspan >= 6,
+                     "parallel cylinders: %zu lines, %d boundary ends, points within %.2g m of the exact lines, "
+                     "each at least %.3g m long (>= 6)",
+                     r.ncomp, ends, worst, zspan);
+            gs_ssi_result_release(&r);
+        }
+    }
+
     /* 7. tangential contact with no curve: a point reported, no component */
     {
         static const char *pairs[][2] = {{"sphere:r=1", "plane:nz=1,d=1"},

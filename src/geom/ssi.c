@@ -398,7 +398,8 @@ static int hash_near(const ssi_ctx *x, gs_vec3 p, double r)
 
 /* ---- stage 1: marching ----------------------------------------------------------------- */
 
-typedef enum step_result { STEP_OK, STEP_BOUNDARY, STEP_TANGENT, STEP_FAIL } step_result;
+/* STEP_AT_BOUNDARY: the current point is itself on the boundary the step crosses (no new point). */
+typedef enum step_result { STEP_OK, STEP_BOUNDARY, STEP_AT_BOUNDARY, STEP_TANGENT, STEP_FAIL } step_result;
 
 /* Predict from cur along dir (unit) by the arc h, parameters by the tangent planes. */
 static void predict(const ssi_ctx *x, const ipt *cur, gs_vec3 dir, double h, double q[4])
@@ -416,8 +417,9 @@ static void predict(const ssi_ctx *x, const ipt *cur, gs_vec3 dir, double h, dou
     q[3] += dv;
 }
 
-/* Which non-periodic parameter is out of its domain: index and bound, or -1. */
-static int out_param(const ssi_ctx *x, const double q[4], double *bound)
+/* Which non-periodic parameter is out of its domain by more than slack (relative to the
+ * domain's side): index and bound, or -1. */
+static int out_param(const ssi_ctx *x, const double q[4], double slack, double *bound)
 {
     const gs_surface *s[2] = {&x->sa, &x->sb};
     int i, best = -1;
@@ -432,7 +434,7 @@ static int out_param(const ssi_ctx *x, const double q[4], double *bound)
             over = (lo - q[i]) / (hi - lo);
         else if (q[i] > hi)
             over = (q[i] - hi) / (hi - lo);
-        if (over > worst) {
+        if (over > slack && over > worst) {
             worst = over;
             best = i;
             *bound = q[i] < lo ? lo : hi;
@@ -457,11 +459,11 @@ static step_result march_step(const ssi_ctx *x, const ipt *cur, gs_vec3 dir, dou
         memcpy(qs, q, sizeof q);
         if (newton(x, q, &c4) != 0) {
             /* no point on the sphere: if the prediction left the domain, look on the boundary */
-            if (out_param(x, qs, &bound) < 0)
+            if (out_param(x, qs, 0, &bound) < 0)
                 continue;
             memcpy(q, qs, sizeof q);
         }
-        oi = out_param(x, q, &bound);
+        oi = out_param(x, q, 0, &bound);
         if (oi >= 0) {
             /* crossed a boundary: the point on it, within this chord */
             eq4 cb = {EQ4_PARAM, cur->p, 0, oi, bound};
@@ -469,13 +471,17 @@ static step_result march_step(const ssi_ctx *x, const ipt *cur, gs_vec3 dir, dou
             int k;
             for (k = 0; k < 4; k++)
                 qb[k] = 0.5 * (cur->q[k] + q[k]);
-            if (newton(x, qb, &cb) != 0 || out_param(x, qb, &bound) >= 0)
+            /* the point on this boundary; another parameter may meet its own boundary there too
+             * (both surfaces clipped at the same place): allowed to rounding */
+            if (newton(x, qb, &cb) != 0 || out_param(x, qb, 1e-9, &bound) >= 0)
                 continue;
             wrap_q(x, qb);
             memcpy(nx->q, qb, sizeof qb);
             if (finish_point(x, nx) != 0)
                 continue;
             chord = gs_v3_sub(nx->p, cur->p);
+            if (gs_v3_norm(chord) <= 1e-9 * x->scale)
+                return STEP_AT_BOUNDARY;
             if (gs_v3_norm(chord) <= h * (1 + 1e-9) && gs_v3_dot(chord, dir) > 0) {
                 if (gs_v3_dot(nx->t, dir) < 0)
                     nx->t = gs_v3_scale(nx->t, -1);
@@ -595,6 +601,10 @@ static gs_status march_branch(const ssi_ctx *x, const ipt *seed, gs_vec3 dir, do
         r = march_step(x, &cur, cur.t, rho, k1, &nx);
         if (r == STEP_FAIL) {
             o->end = GS_SSI_END_FAIL;
+            return GS_OK;
+        }
+        if (r == STEP_AT_BOUNDARY) {
+            o->end = GS_SSI_END_BOUNDARY;
             return GS_OK;
         }
         if (r == STEP_TANGENT) {
