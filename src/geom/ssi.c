@@ -1536,6 +1536,7 @@ static gs_status build_component(ssi_ctx *x, const ipt *seed, const gs_ssi_opts 
         if (!out->pts || (o->method == GS_SSI_CUBIC && nidx > 1 && !out->ctrl)) {
             free(out->pts);
             free(out->ctrl);
+            out->pts = out->ctrl = NULL;
             free(idx);
             free(segs);
             vec_free(&dc.pts);
@@ -1609,8 +1610,13 @@ gs_status gs_ssi(const gs_surface *a, const gs_surface *b, const gs_ssi_opts *op
         if (x.cell > 0 && hash_near(&x, seeds.v[i].p, x.cell))
             continue;
         memset(&dc, 0, sizeof dc);
-        if ((st = build_component(&x, &seeds.v[i], opts, eps, eps_c, &comp, &dc, &skip, err)) != GS_OK)
+        if ((st = build_component(&x, &seeds.v[i], opts, eps, eps_c, &comp, &dc, &skip, err)) != GS_OK) {
+            /* what the failed build still holds (add_tangent failing after the component was made) */
+            free(comp.pts);
+            free(comp.ctrl);
+            vec_free(&dc.pts);
             goto fail;
+        }
         if (skip)
             continue;
         if (res->ncomp == cap) {
