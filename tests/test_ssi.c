@@ -22,8 +22,7 @@
 typedef double (*dist_fn)(gs_vec3 q, const double *prm);
 
 /* Golden-section minimum of f on [a, b]. */
-static double golden_min(double (*f)(double, gs_vec3, const double *), double a, double b, gs_vec3 q,
-                         const double *prm)
+static double golden_min(double (*f)(double, gs_vec3, const double *), double a, double b, gs_vec3 q, const double *prm)
 {
     const double g = 0.5 * (sqrt(5.0) - 1);
     double c = b - g * (b - a), d = a + g * (b - a), fc = f(c, q, prm), fd = f(d, q, prm);
@@ -99,7 +98,8 @@ static double dist_sphere_cyl(gs_vec3 q, const double *p)
     gs_vec3 C = gs_v3(p[4], p[5], p[6]), e1 = gs_v3(p[11], p[12], p[13]), e2 = gs_v3(p[14], p[15], p[16]);
     gs_vec3 w = gs_v3_sub(q, C);
     double phi = atan2(gs_v3_dot(w, e2), gs_v3_dot(w, e1));
-    double a = golden_min(sc_d2_plus, phi - 0.3, phi + 0.3, q, p), b = golden_min(sc_d2_minus, phi - 0.3, phi + 0.3, q, p);
+    double a = golden_min(sc_d2_plus, phi - 0.3, phi + 0.3, q, p),
+           b = golden_min(sc_d2_minus, phi - 0.3, phi + 0.3, q, p);
     return sqrt(fmin(a, b));
 }
 
@@ -154,17 +154,17 @@ static double dist_ellipse_h(gs_vec3 q, const double *p)
 
 typedef struct ssi_case {
     const char *name;
-    const char *a, *b;       /* surface specs */
+    const char *a, *b; /* surface specs */
     dist_fn dist;
     double prm[20];
-    int ncomp;               /* expected components */
-    int closed;              /* expected closed ones */
-    int ntangent;            /* expected tangential points */
+    int ncomp;    /* expected components */
+    int closed;   /* expected closed ones */
+    int ntangent; /* expected tangential points */
     gs_vec3 tangent[2];
-    double length;           /* expected total length of the interpolants, m */
-    double length_tol;       /* allowed |difference| beyond the eps-dependent term, m */
-    double kappa;            /* largest curvature of the exact curve, 1/m */
-    double eps_min;          /* smallest eps tried */
+    double length;     /* expected total length of the interpolants, m */
+    double length_tol; /* allowed |difference| beyond the eps-dependent term, m */
+    double kappa;      /* largest curvature of the exact curve, 1/m */
+    double eps_min;    /* smallest eps tried */
 } ssi_case;
 
 /* Largest sampled distance of a component's interpolant from the exact curve. */
@@ -242,8 +242,8 @@ static void run_case(const ssi_case *k)
                      k->name, eps, gs_ssi_method_name(o.method), len, k->length, fabs(len - k->length), len_tol);
             if (k->ntangent || r.ntangent) {
                 int found = 0;
-                gt_check((int)r.ntangent == k->ntangent, "%s eps %g %s: %zu tangential points, expected %d",
-                         k->name, eps, gs_ssi_method_name(o.method), r.ntangent, k->ntangent);
+                gt_check((int)r.ntangent == k->ntangent, "%s eps %g %s: %zu tangential points, expected %d", k->name,
+                         eps, gs_ssi_method_name(o.method), r.ntangent, k->ntangent);
                 for (t = 0; t < (size_t)k->ntangent; t++) {
                     size_t i;
                     double best = INFINITY;
@@ -535,9 +535,8 @@ int main(void)
 
     /* 7. tangential contact with no curve: a point reported, no component */
     {
-        static const char *pairs[][2] = {{"sphere:r=1", "plane:nz=1,d=1"},
-                                         {"sphere:r=1", "sphere:r=1,cx=2"},
-                                         {"sphere:r=1", "sphere:r=0.5,cx=0.5"}};
+        static const char *pairs[][2] = {
+            {"sphere:r=1", "plane:nz=1,d=1"}, {"sphere:r=1", "sphere:r=1,cx=2"}, {"sphere:r=1", "sphere:r=0.5,cx=0.5"}};
         static const gs_vec3 contact[] = {{0, 0, 1}, {1, 0, 0}, {1, 0, 0}};
         size_t i;
         for (i = 0; i < 3; i++) {

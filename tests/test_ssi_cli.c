@@ -42,7 +42,8 @@ static void bad(const char *args, const char *expect)
     int rc, before;
     snprintf(dir, sizeof dir, "%s", gt_tmpdir());
     before = count_files(dir);
-    snprintf(cmd, sizeof cmd, "%s ssi %s --out %s/bad.csv --plot %s/bad.svg", gt_build_path("grecosim"), args, dir, dir);
+    snprintf(cmd, sizeof cmd, "%s ssi %s --out %s/bad.csv --plot %s/bad.svg", gt_build_path("grecosim"), args, dir,
+             dir);
     rc = gt_run(cmd, out, sizeof out);
     gt_check(rc == 2 && lines(out) == 1 && strncmp(out, "grecosim: ", 10) == 0 && (!expect || strstr(out, expect)) &&
                  count_files(dir) == before,
@@ -104,8 +105,8 @@ int main(void)
         fclose(f);
         gt_check(header_ok, "CSV first line is exactly component,kind,x,y,z");
         gt_check(points == 12 && controls == 22 && order_ok,
-                 "CSV: 11 points + the first repeated = %d point rows, %d control rows (2 per segment), in order", points,
-                 controls);
+                 "CSV: 11 points + the first repeated = %d point rows, %d control rows (2 per segment), in order",
+                 points, controls);
         gt_check(first[0] == last[0] && first[1] == last[1] && first[2] == last[2],
                  "closed component ends with its first point repeated");
         gt_check(worst_on < 1e-9, "interpolation points on both spheres (implicit equations), worst %.2g m", worst_on);

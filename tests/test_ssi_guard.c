@@ -58,8 +58,8 @@ int main(void)
             o.method = (gs_ssi_method)m;
             a.kmax *= scale[i];
             b.kmax *= scale[i];
-            if (!gt_check(gs_ssi(&a, &b, &o, &r, &err) == GS_OK && r.ncomp == 1, "kmax x %g %s: one component", scale[i],
-                          gs_ssi_method_name(o.method)))
+            if (!gt_check(gs_ssi(&a, &b, &o, &r, &err) == GS_OK && r.ncomp == 1, "kmax x %g %s: one component",
+                          scale[i], gs_ssi_method_name(o.method)))
                 continue;
             {
                 const gs_ssi_component *c = &r.comp[0];

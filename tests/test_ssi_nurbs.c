@@ -62,7 +62,8 @@ static double dist_level(gs_vec3 q)
     double px = q.x, py = q.y, d = 1e-6;
     int it;
     for (it = 0; it < 60; it++) {
-        double gx = (f_xy(px + d, py) - f_xy(px - d, py)) / (2 * d), gy = (f_xy(px, py + d) - f_xy(px, py - d)) / (2 * d);
+        double gx = (f_xy(px + d, py) - f_xy(px - d, py)) / (2 * d),
+               gy = (f_xy(px, py + d) - f_xy(px, py - d)) / (2 * d);
         double g2 = gx * gx + gy * gy, r = f_xy(px, py) - H_CUT, tx, ty, w;
         px -= r * gx / g2;
         py -= r * gy / g2;
@@ -210,8 +211,8 @@ static void run_all(const gs_surface *sa, const gs_surface *sb, const char *labe
                      label, eps, gs_ssi_method_name(o.method), npts[m], closed_pts[m], worst, eps, rebuilds);
             /* chords of sagitta e on curvature k are short by k e / 3 relatively: tol for k <= 3 / m */
             tol = exact * eps + 1e-6;
-            gt_check(fabs(len - exact) <= tol, "%s eps %g %s: length %.7f, exact %.7f, |diff| %.2g <= %.2g", label,
-                     eps, gs_ssi_method_name(o.method), len, exact, fabs(len - exact), tol);
+            gt_check(fabs(len - exact) <= tol, "%s eps %g %s: length %.7f, exact %.7f, |diff| %.2g <= %.2g", label, eps,
+                     gs_ssi_method_name(o.method), len, exact, fabs(len - exact), tol);
             gs_ssi_result_release(&r);
         }
         gt_check((double)npts[2] * (eps >= 1e-2 ? 2.0 : 3.0) <= (double)npts[1],
@@ -241,7 +242,8 @@ int main(void)
             gs_vec3 p = gs_nurbs_surface_point(&bump, u, v);
             worst = fmax(worst, fabs(p.x - (-3 + 6 * u)) + fabs(p.y - (-3 + 6 * v)) + fabs(p.z - f_xy(p.x, p.y)));
         }
-        gt_check(worst < 1e-12, "bump patch: x = -3 + 6u, y = -3 + 6v, z = f(x, y) (own Cox-de Boor), worst %.2g", worst);
+        gt_check(worst < 1e-12, "bump patch: x = -3 + 6u, y = -3 + 6v, z = f(x, y) (own Cox-de Boor), worst %.2g",
+                 worst);
     }
     closed_len = ray_length(0, 0, 0, 2 * GS_PI, 3);
     arc_len = ray_length(-3, 0, -GS_PI / 2, GS_PI / 2, 3);
@@ -293,7 +295,8 @@ int main(void)
         printf("%s", out);
         gt_check(rc == 0 && strstr(out, "5 components, 0 tangential points") && strstr(out, ": closed, ") &&
                      !strstr(out, "EXCEEDS"),
-                 "grecosim ssi --a FILE.igs#%d --b FILE.igs#%d: exit %d, 5 components, within eps", de_bump, de_cut, rc);
+                 "grecosim ssi --a FILE.igs#%d --b FILE.igs#%d: exit %d, 5 components, within eps", de_bump, de_cut,
+                 rc);
         snprintf(cmd, sizeof cmd, "%s ssi --a '%s#999' --b '%s#%d' --eps 1e-3", gt_build_path("grecosim"), path, path,
                  de_cut);
         rc = gt_run(cmd, out, sizeof out);

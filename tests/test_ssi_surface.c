@@ -107,8 +107,8 @@ int main(void)
         lo = fmin(ka, kb);
         worst = fmax(worst, fmax(fabs(k1 - hi), fabs(k2 - lo)));
     }
-    gt_check(worst < 1e-12 && fabs(s.kmax - 2) < 1e-15, "torus R=2 r=0.5: k vs 1/r and cos v/(R + r cos v), worst %.2g; bound %g",
-             worst, s.kmax);
+    gt_check(worst < 1e-12 && fabs(s.kmax - 2) < 1e-15,
+             "torus R=2 r=0.5: k vs 1/r and cos v/(R + r cos v), worst %.2g; bound %g", worst, s.kmax);
     gs_surface_ellipsoid(&s, gs_v3(0, 0, 0), 3, 2, 1, &err);
     gs_surface_curvatures(&s, 0, 0, &k1, &k2, &err); /* vertex (3, 0, 0): 3/2^2 and 3/1^2 */
     gt_check(fabs(k1 - 3) < 1e-12 && fabs(k2 - 0.75) < 1e-12 && fabs(s.kmax - 3) < 1e-15,
@@ -142,8 +142,9 @@ int main(void)
 
     /* bad specs */
     {
-        const char *bad[] = {"sphere", "sphere:r=0", "sphere:r=1,q=2", "cylinder:r=1,ax=0,ay=0,az=0",
-                             "torus:R=1,r=2", "plane:d=1", "ellipsoid:a=1,b=2", "cone:r=1", "sphere:r=abc", "sphere:r"};
+        const char *bad[] = {"sphere",        "sphere:r=0", "sphere:r=1,q=2",    "cylinder:r=1,ax=0,ay=0,az=0",
+                             "torus:R=1,r=2", "plane:d=1",  "ellipsoid:a=1,b=2", "cone:r=1",
+                             "sphere:r=abc",  "sphere:r"};
         for (i = 0; i < (int)(sizeof bad / sizeof *bad); i++) {
             gs_status st = gs_surface_parse(bad[i], &s, &err);
             gt_check(st == GS_ERR_ARG && strchr(err.msg, '\n') == NULL, "bad spec '%s': %s", bad[i],

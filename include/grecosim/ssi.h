@@ -25,15 +25,15 @@
 
 #include "grecosim/surface.h"
 
-#define GS_SSI_SIN_TANGENT 0.01     /* sine of the normals' angle below which a point is tangential */
-#define GS_SSI_MAX_POINTS 3000000   /* stage-1 points allowed per component */
-#define GS_SSI_DEFAULT_GRID 48      /* seed grid per parameter direction */
-#define GS_SSI_REFINEMENTS 3        /* rebuilds with smaller tolerances when a measurement exceeds eps */
+#define GS_SSI_SIN_TANGENT 0.01   /* sine of the normals' angle below which a point is tangential */
+#define GS_SSI_MAX_POINTS 3000000 /* stage-1 points allowed per component */
+#define GS_SSI_DEFAULT_GRID 48    /* seed grid per parameter direction */
+#define GS_SSI_REFINEMENTS 3      /* rebuilds with smaller tolerances when a measurement exceeds eps */
 
 typedef enum gs_ssi_method {
-    GS_SSI_LINEAR = 0,        /* the constant-step polygon itself, at tolerance eps */
-    GS_SSI_ADAPTIVE_LINEAR,   /* chords with steps sqrt(8 (eps - eps_c) / k_i) */
-    GS_SSI_CUBIC              /* cubic Bezier with steps ((384/3)(eps - eps_c) / |c''''|_i)^(1/4) */
+    GS_SSI_LINEAR = 0,      /* the constant-step polygon itself, at tolerance eps */
+    GS_SSI_ADAPTIVE_LINEAR, /* chords with steps sqrt(8 (eps - eps_c) / k_i) */
+    GS_SSI_CUBIC            /* cubic Bezier with steps ((384/3)(eps - eps_c) / |c''''|_i)^(1/4) */
 } gs_ssi_method;
 
 typedef enum gs_ssi_end {
@@ -44,10 +44,10 @@ typedef enum gs_ssi_end {
 } gs_ssi_end;
 
 typedef struct gs_ssi_opts {
-    double eps_m;          /* tolerance, m (> 0) */
-    double eps_c_m;        /* stage-1 tolerance, 0 < eps_c < eps; 0: eps / 10 (LINEAR: stage 1 at eps) */
+    double eps_m;   /* tolerance, m (> 0) */
+    double eps_c_m; /* stage-1 tolerance, 0 < eps_c < eps; 0: eps / 10 (LINEAR: stage 1 at eps) */
     gs_ssi_method method;
-    int seed_grid;         /* seed grid samples per direction; 0: GS_SSI_DEFAULT_GRID */
+    int seed_grid; /* seed grid samples per direction; 0: GS_SSI_DEFAULT_GRID */
 } gs_ssi_opts;
 
 typedef struct gs_ssi_component {
@@ -87,8 +87,7 @@ void gs_ssi_result_release(gs_ssi_result *r);
 /* Intersect a and b (copied; unbounded ones clipped as above).  GS_ERR_ARG for a bad tolerance,
  * GS_ERR_RANGE when a component would need more than GS_SSI_MAX_POINTS stage-1 points,
  * GS_ERR_NOMEM.  On failure *res is left empty. */
-gs_status gs_ssi(const gs_surface *a, const gs_surface *b, const gs_ssi_opts *opts, gs_ssi_result *res,
-                 gs_err *err);
+gs_status gs_ssi(const gs_surface *a, const gs_surface *b, const gs_ssi_opts *opts, gs_ssi_result *res, gs_err *err);
 
 /* Number of distinct interpolation points of a component (closed: npts - 1). */
 size_t gs_ssi_component_points(const gs_ssi_component *c);

@@ -35,23 +35,22 @@ typedef enum gs_surface_kind {
 
 typedef struct gs_surface {
     gs_surface_kind kind;
-    const gs_nurbs_surface *nurbs; /* GS_SURF_NURBS: the surface (checked), not owned */
-    gs_vec3 centre;                /* analytic: centre (plane: the point d n), m */
-    gs_vec3 ex, ey, ez;            /* analytic: orthonormal frame; ez the axis / pole / normal */
-    double ra, rb, rc;             /* ellipsoid semi-axes along ex, ey, ez (m); cylinder: ra = r;
-                                      torus: ra = R (major), rb = r (minor) */
+    const gs_nurbs_surface *nurbs;     /* GS_SURF_NURBS: the surface (checked), not owned */
+    gs_vec3 centre;                    /* analytic: centre (plane: the point d n), m */
+    gs_vec3 ex, ey, ez;                /* analytic: orthonormal frame; ez the axis / pole / normal */
+    double ra, rb, rc;                 /* ellipsoid semi-axes along ex, ey, ez (m); cylinder: ra = r;
+                                          torus: ra = R (major), rb = r (minor) */
     double u_min, u_max, v_min, v_max; /* parameter domain (may be infinite: cylinder v, plane) */
-    int periodic_u, periodic_v;    /* 1: the parameter wraps with period u_max - u_min */
-    double kmax;                   /* bound on |k1|, |k2| over the domain, 1/m (NURBS: sampled,
-                                      see gs_surface_nurbs) */
+    int periodic_u, periodic_v;        /* 1: the parameter wraps with period u_max - u_min */
+    double kmax;                       /* bound on |k1|, |k2| over the domain, 1/m (NURBS: sampled,
+                                          see gs_surface_nurbs) */
 } gs_surface;
 
 /* Constructors.  GS_ERR_ARG for a non-positive size, a zero axis or normal, torus r >= R. */
 gs_status gs_surface_ellipsoid(gs_surface *s, gs_vec3 centre, double a, double b, double c, gs_err *err);
 gs_status gs_surface_sphere(gs_surface *s, gs_vec3 centre, double r, gs_err *err);
 gs_status gs_surface_cylinder(gs_surface *s, gs_vec3 centre, gs_vec3 axis, double r, gs_err *err);
-gs_status gs_surface_torus(gs_surface *s, gs_vec3 centre, gs_vec3 axis, double major_r, double minor_r,
-                           gs_err *err);
+gs_status gs_surface_torus(gs_surface *s, gs_vec3 centre, gs_vec3 axis, double major_r, double minor_r, gs_err *err);
 /* The plane n . x = d (n need not be unit; the equation is scaled with it). */
 gs_status gs_surface_plane(gs_surface *s, gs_vec3 n, double d, gs_err *err);
 /* A view of ns (checked with gs_nurbs_surface_check).  kmax is the largest |k1|, |k2| found on a
@@ -78,8 +77,7 @@ void gs_surface_bbox(const gs_surface *s, gs_vec3 *lo, gs_vec3 *hi);
 void gs_surface_set_pole_axis(gs_surface *s, gs_vec3 dir);
 
 /* skl[k][l] = d^(k+l) S / du^k dv^l at (u, v) for k + l <= nder (0..3), others zero. */
-void gs_surface_derivs(const gs_surface *s, double u, double v, int nder,
-                       gs_vec3 skl[GS_NURBS_SDIM][GS_NURBS_SDIM]);
+void gs_surface_derivs(const gs_surface *s, double u, double v, int nder, gs_vec3 skl[GS_NURBS_SDIM][GS_NURBS_SDIM]);
 gs_vec3 gs_surface_point(const gs_surface *s, double u, double v);
 /* Unit normal unit(S_u x S_v).  GS_ERR_RANGE at a degenerate point (normal (0,0,0)). */
 gs_status gs_surface_normal(const gs_surface *s, double u, double v, gs_vec3 *normal, gs_err *err);

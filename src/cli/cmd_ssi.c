@@ -14,13 +14,16 @@
 #include "grecosim/ssi.h"
 
 static cli_opt ssi_opts[] = {
-    {"a", "SURFACE", "first surface: FILE.igs#N (the surface entity with DE number N) | sphere:r=,cx=,cy=,cz= | cylinder:r=,cx=,cy=,cz=,ax=,ay=,az= | "
-                     "torus:R=,r=,cx=,cy=,cz=,ax=,ay=,az= | plane:nx=,ny=,nz=,d= | ellipsoid:a=,b=,c=,cx=,cy=,cz= "
-                     "(metres; centres default to the origin, axes to z)", NULL, NULL},
+    {"a", "SURFACE",
+     "first surface: FILE.igs#N (the surface entity with DE number N) | sphere:r=,cx=,cy=,cz= | "
+     "cylinder:r=,cx=,cy=,cz=,ax=,ay=,az= | "
+     "torus:R=,r=,cx=,cy=,cz=,ax=,ay=,az= | plane:nx=,ny=,nz=,d= | ellipsoid:a=,b=,c=,cx=,cy=,cz= "
+     "(metres; centres default to the origin, axes to z)",
+     NULL, NULL},
     {"b", "SURFACE", "second surface (as --a)", NULL, NULL},
     {"eps", "E", "tolerance: largest distance of the interpolant from the true curve, m (required)", NULL, NULL},
-    {"eps-c", "E", "tolerance of the stage-1 constant-step polygon, m, below eps (default eps/10; linear: eps)",
-     NULL, NULL},
+    {"eps-c", "E", "tolerance of the stage-1 constant-step polygon, m, below eps (default eps/10; linear: eps)", NULL,
+     NULL},
     {"method", "M", "linear | adaptive-linear | cubic (default cubic)", NULL, NULL},
     {"out", "FILE.csv", "interpolation points: component,kind,x,y,z (kind point or control)", NULL, NULL},
     {"plot", "FILE.svg", "the components (and tangential points) in the xy, xz and yz projections", NULL, NULL},
@@ -199,7 +202,8 @@ static gs_status write_svg(const char *path, const gs_ssi_result *r, const char 
                         colours[c % 10]);
         }
         for (i = 0; i < r->ntangent; i++)
-            fprintf(o.f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"5\" fill=\"none\" stroke=\"black\" stroke-width=\"1.5\"/>\n",
+            fprintf(o.f,
+                    "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"5\" fill=\"none\" stroke=\"black\" stroke-width=\"1.5\"/>\n",
                     PX(r->tangent[i]), PY(r->tangent[i]));
 #undef PX
 #undef PY

@@ -57,8 +57,8 @@ typedef struct ipt_vec {
 
 typedef struct ssi_ctx {
     gs_surface sa, sb;
-    double scale;   /* size of the problem, m */
-    double tol;     /* Newton tolerance, m */
+    double scale; /* size of the problem, m */
+    double tol;   /* Newton tolerance, m */
     double kmax_a, kmax_b;
     gs_err *err;
     /* spatial hash of the accepted components' stage-1 points */
@@ -566,7 +566,7 @@ typedef struct branch_out {
     ipt_vec pts;
     gs_ssi_end end;
     int closed;
-    int restart;       /* a sine below c was met: c_new */
+    int restart; /* a sine below c was met: c_new */
     double c_new;
     int have_tangent;
     ipt tangent;
@@ -774,9 +774,9 @@ static int point_geometry(const ssi_ctx *x, const ipt *pt, curve_geom *g)
         gs_surface_derivs(s[i], pt->q[2 * i], pt->q[2 * i + 1], 3, skl[i]);
         N[i] = gs_v3_unit(gs_v3_cross(skl[i][1][0], skl[i][0][1]));
         tangent_params(skl[i][1][0], skl[i][0][1], t, &up[i], &vp[i]);
-        A[i] = gs_v3_add(gs_v3_add(gs_v3_scale(skl[i][2][0], up[i] * up[i]),
-                                   gs_v3_scale(skl[i][1][1], 2 * up[i] * vp[i])),
-                         gs_v3_scale(skl[i][0][2], vp[i] * vp[i]));
+        A[i] =
+            gs_v3_add(gs_v3_add(gs_v3_scale(skl[i][2][0], up[i] * up[i]), gs_v3_scale(skl[i][1][1], 2 * up[i] * vp[i])),
+                      gs_v3_scale(skl[i][0][2], vp[i] * vp[i]));
     }
     rhs[0] = gs_v3_dot(N[0], A[0]);
     rhs[1] = gs_v3_dot(N[1], A[1]);
@@ -784,7 +784,7 @@ static int point_geometry(const ssi_ctx *x, const ipt *pt, curve_geom *g)
     if (solve3_rows(N[0], N[1], t, rhs, &c2))
         return -1;
     for (i = 0; i < 2; i++) {
-        gs_vec3 (*d)[GS_NURBS_SDIM] = skl[i];
+        gs_vec3(*d)[GS_NURBS_SDIM] = skl[i];
         double u1 = up[i], v1 = vp[i], u2, v2;
         tangent_params(d[1][0], d[0][1], gs_v3_sub(c2, A[i]), &upp[i], &vpp[i]);
         u2 = upp[i];
@@ -915,7 +915,8 @@ typedef struct bez {
 
 static void bez_split(const bez *in, bez *l, bez *r)
 {
-    gs_vec3 p01 = gs_v3_scale(gs_v3_add(in->b[0], in->b[1]), 0.5), p12 = gs_v3_scale(gs_v3_add(in->b[1], in->b[2]), 0.5),
+    gs_vec3 p01 = gs_v3_scale(gs_v3_add(in->b[0], in->b[1]), 0.5),
+            p12 = gs_v3_scale(gs_v3_add(in->b[1], in->b[2]), 0.5),
             p23 = gs_v3_scale(gs_v3_add(in->b[2], in->b[3]), 0.5);
     gs_vec3 p012 = gs_v3_scale(gs_v3_add(p01, p12), 0.5), p123 = gs_v3_scale(gs_v3_add(p12, p23), 0.5);
     gs_vec3 m = gs_v3_scale(gs_v3_add(p012, p123), 0.5);
@@ -1006,8 +1007,8 @@ static bez make_seg(const dense_comp *dc, const double *s, size_t i, size_t j, i
 
 /* Choose the interpolation points (indices into dc->pts) and their segments.  idx gets the
  * indices (first 0, last n - 1), segs the segments; counts in *nidx. */
-static gs_status stage2(const ssi_ctx *x, const dense_comp *dc, gs_ssi_method method, double budget,
-                        size_t **idx_out, bez **seg_out, size_t *nidx, gs_err *err)
+static gs_status stage2(const ssi_ctx *x, const dense_comp *dc, gs_ssi_method method, double budget, size_t **idx_out,
+                        bez **seg_out, size_t *nidx, gs_err *err)
 {
     size_t n = dc->pts.n, i = 0, cnt = 0, cap = 64, wcap;
     size_t *idx = NULL;
@@ -1381,7 +1382,8 @@ static gs_status setup(ssi_ctx *x, const gs_surface *a, const gs_surface *b, gs_
     x->scale = fmin(box_diag(la, ha), box_diag(lb, hb));
     if (!(x->scale > 0) || !isfinite(x->scale))
         return gs_err_set(err, GS_ERR_ARG, "ssi: a surface has an empty or infinite extent");
-    x->tol = 1e-12 * fmax(x->scale, fmax(fmax(fabs(la.x), fabs(ha.x)), fmax(fmax(fabs(la.y), fabs(ha.y)), fmax(fabs(la.z), fabs(ha.z)))));
+    x->tol = 1e-12 * fmax(x->scale, fmax(fmax(fabs(la.x), fabs(ha.x)),
+                                         fmax(fmax(fabs(la.y), fabs(ha.y)), fmax(fabs(la.z), fabs(ha.z)))));
     x->kmax_a = x->sa.kmax;
     x->kmax_b = x->sb.kmax;
     return GS_OK;

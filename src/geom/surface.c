@@ -84,8 +84,7 @@ gs_status gs_surface_cylinder(gs_surface *s, gs_vec3 centre, gs_vec3 axis, doubl
     return GS_OK;
 }
 
-gs_status gs_surface_torus(gs_surface *s, gs_vec3 centre, gs_vec3 axis, double major_r, double minor_r,
-                           gs_err *err)
+gs_status gs_surface_torus(gs_surface *s, gs_vec3 centre, gs_vec3 axis, double major_r, double minor_r, gs_err *err)
 {
     gs_status st;
     if (!(minor_r > 0) || !(major_r > minor_r) || !isfinite(major_r))
@@ -180,8 +179,7 @@ static gs_status parse_keys(const char *spec, const char *body, spec_key *keys, 
         if (!end)
             end = p + strlen(p);
         if (!eq || eq > end)
-            return gs_err_set(err, GS_ERR_ARG, "surface '%s': expected key=value, got '%.*s'", spec,
-                              (int)(end - p), p);
+            return gs_err_set(err, GS_ERR_ARG, "surface '%s': expected key=value, got '%.*s'", spec, (int)(end - p), p);
         kl = (size_t)(eq - p);
         vl = (size_t)(end - eq - 1);
         if (kl == 0 || kl >= sizeof key || vl >= sizeof val)
@@ -257,8 +255,9 @@ gs_status gs_surface_parse(const char *spec, gs_surface *s, gs_err *err)
         st = gs_surface_ellipsoid(s, c, key_val(k, "a"), key_val(k, "b"), key_val(k, "c"), err);
     } else if (strcmp(name, "cylinder") == 0 || strcmp(name, "torus") == 0) {
         int torus = name[0] == 't';
-        spec_key k[] = {{"r", 0, 0},  {"cx", 0, 0}, {"cy", 0, 0}, {"cz", 0, 0}, {"ax", 0, 0},
-                        {"ay", 0, 0}, {"az", 0, 0}, {torus ? "R" : NULL, 0, 0}, {NULL, 0, 0}};
+        spec_key k[] = {{"r", 0, 0},  {"cx", 0, 0}, {"cy", 0, 0}, {"cz", 0, 0},
+                        {"ax", 0, 0}, {"ay", 0, 0}, {"az", 0, 0}, {torus ? "R" : NULL, 0, 0},
+                        {NULL, 0, 0}};
         gs_vec3 ax;
         if ((st = parse_keys(spec, body, k, err)) != GS_OK)
             return st;
@@ -276,9 +275,10 @@ gs_status gs_surface_parse(const char *spec, gs_surface *s, gs_err *err)
             return st;
         st = gs_surface_plane(s, gs_v3(key_val(k, "nx"), key_val(k, "ny"), key_val(k, "nz")), key_val(k, "d"), err);
     } else {
-        return gs_err_set(err, GS_ERR_ARG,
-                          "surface '%s': unknown surface '%s' (sphere, cylinder, torus, plane, ellipsoid, or FILE.igs#N)",
-                          spec, name);
+        return gs_err_set(
+            err, GS_ERR_ARG,
+            "surface '%s': unknown surface '%s' (sphere, cylinder, torus, plane, ellipsoid, or FILE.igs#N)", spec,
+            name);
     }
     if (st != GS_OK && err) {
         gs_err e2 = *err;
@@ -439,8 +439,7 @@ static gs_vec3 comb(gs_vec3 a, double ka, gs_vec3 b, double kb, gs_vec3 c, doubl
     return gs_v3(a.x * ka + b.x * kb + c.x * kc, a.y * ka + b.y * kb + c.y * kc, a.z * ka + b.z * kb + c.z * kc);
 }
 
-void gs_surface_derivs(const gs_surface *s, double u, double v, int nder,
-                       gs_vec3 skl[GS_NURBS_SDIM][GS_NURBS_SDIM])
+void gs_surface_derivs(const gs_surface *s, double u, double v, int nder, gs_vec3 skl[GS_NURBS_SDIM][GS_NURBS_SDIM])
 {
     int k, l;
     double cu[4], su[4], cv[4], sv[4];
