@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "grecosim/nurbs_model.h"
 #include "grecosim/osmesa.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
@@ -59,6 +60,38 @@ void cli_help(const cli_cmd *cmd)
     printf("  %-24s %s\n", "--help", "show this help");
 }
 
+/* ---- repeatable flags: a metavariable ending in "..." (cli.h); the values of every occurrence,
+ * in order, pointing into argv ---- */
+#define CLI_REPEAT_MAX 256
+static const cli_opt *repeat_opt[CLI_REPEAT_MAX];
+static const char *repeat_val[CLI_REPEAT_MAX];
+static int repeat_n;
+
+static int is_repeatable(const cli_opt *o)
+{
+    size_t n = o->arg ? strlen(o->arg) : 0;
+    return n > 3 && strcmp(o->arg + n - 3, "...") == 0;
+}
+
+int cli_get_all(const cli_cmd *cmd, const char *name, const char **out, int max)
+{
+    const cli_opt *o;
+    int i, n = 0;
+    for (o = cmd->opts; o->name; o++)
+        if (strcmp(o->name, name) == 0)
+            break;
+    if (!o->name)
+        return 0;
+    for (i = 0; i < repeat_n; i++)
+        if (repeat_opt[i] == o) {
+            if (n < max)
+                out[n] = repeat_val[i];
+            n++;
+        }
+    return n;
+}
+/* ---- end repeatable flags ---- */
+
 int cli_parse(cli_cmd *cmd, int argc, char **argv)
 {
     int i;
@@ -85,8 +118,26 @@ int cli_parse(cli_cmd *cmd, int argc, char **argv)
                 break;
         if (!o->name)
             return cli_usage_error("%s: unknown flag '--%s' (see 'grecosim %s --help')", cmd->name, name, cmd->name);
-        if (o->value)
+        if (o->value && !is_repeatable(o))
             return cli_usage_error("%s: --%s given twice", cmd->name, name);
+        if (is_repeatable(o)) {
+            const char *val;
+            if (eq)
+                val = eq + 1;
+            else if (i + 1 >= argc)
+                return cli_usage_error("%s: --%s needs a value (%s)", cmd->name, name, o->arg);
+            else
+                val = argv[++i];
+            if (!*val)
+                return cli_usage_error("%s: --%s: empty value", cmd->name, name);
+            if (repeat_n == CLI_REPEAT_MAX)
+                return cli_usage_error("%s: more than %d repeated flags", cmd->name, CLI_REPEAT_MAX);
+            repeat_opt[repeat_n] = o;
+            repeat_val[repeat_n++] = val;
+            if (!o->value)
+                o->value = val;
+            continue;
+        }
         if (!o->arg) {
             if (eq)
                 return cli_usage_error("%s: --%s takes no value", cmd->name, name);
@@ -166,6 +217,8 @@ gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err
         return gs_err_set(err, GS_ERR_ARG, "%s: give exactly one of --target SPEC or --model FILE", cmd->name);
     if (cs && (gs_parse_double(cs, &chord) || !(chord > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--chord: '%s' must be a positive length in metres", cs);
+    if (model && gs_is_iges_path(model))
+        return cli_load_iges(model, chord, fmax_hz, m, NULL, NULL, err);
     if (model)
         return gs_model_load(model, m, err);
     if (chord <= 0 && fmax_hz > 0)
@@ -184,6 +237,41 @@ gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err
             chord = 1e-3;
     }
     return gs_target_build(spec, chord, m, err);
+}
+
+/* ---- IGES models (--model FILE.igs) ---- */
+
+void cli_iges_warn(const char *msg, void *ud)
+{
+    (void)ud;
+    cli_warn("%s", msg);
+}
+
+double cli_nurbs_chord(const gs_nurbs_model *md, double chord_m, double fmax_hz)
+{
+    double size;
+    if (chord_m > 0)
+        return chord_m;
+    if (fmax_hz > 0)
+        return GS_C0 / fmax_hz * GS_DEFAULT_CHORD_WAVELENGTHS;
+    size = gs_nurbs_model_size(md);
+    return size > 0 ? size / 2000.0 : 1e-3;
+}
+
+gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh *m, gs_nurbs_model *keep,
+                        gs_tess_report *rep, gs_err *err)
+{
+    gs_nurbs_model md;
+    gs_status st;
+    gs_nurbs_model_init(&md);
+    if ((st = gs_iges_read(path, &md, NULL, cli_iges_warn, NULL, err)))
+        return st;
+    st = gs_nurbs_model_tessellate(&md, cli_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
+    if (!st && keep)
+        *keep = md;
+    else
+        gs_nurbs_model_release(&md);
+    return st;
 }
 
 gs_status cli_load_machine(const cli_cmd *cmd, gs_machine *m, gs_err *err)

@@ -14,7 +14,8 @@
 /* One flag of a command: "--name ARG", described by help (with unit and default). */
 typedef struct cli_opt {
     const char *name;   /* without the leading "--" */
-    const char *arg;    /* metavariable ("N FILE": the flag takes two values), or NULL for a switch */
+    const char *arg;    /* metavariable ("N FILE": the flag takes two values; ending in "...": the
+                           flag may be repeated, cli_get_all), or NULL for a switch */
     const char *help;
     const char *value;  /* parsed value (switch: "1"), NULL if absent */
     const char *value2; /* the second value of a two-value flag */
@@ -35,6 +36,9 @@ int cli_parse(cli_cmd *cmd, int argc, char **argv);
 void cli_help(const cli_cmd *cmd);
 const char *cli_get(const cli_cmd *cmd, const char *name);
 const char *cli_get2(const cli_cmd *cmd, const char *name); /* second value of a two-value flag */
+/* Every value of a repeatable flag in command-line order: stores up to max in out, returns how
+ * many were given (cli_get gives the first). */
+int cli_get_all(const cli_cmd *cmd, const char *name, const char **out, int max);
 
 /* Print "grecosim: msg" and return the exit code for the status. */
 int cli_fail(gs_status st, const gs_err *err);
@@ -57,6 +61,15 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
  * frequency fmax_hz (0 if none): chord = --chord, or lambda/300, or without a frequency 1/2000 of
  * the target's size. */
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err);
+/* IGES models: warnings through cli_warn (a gs_warn_fn); the chord for a NURBS model (chord_m if
+ * > 0, else lambda/300 at fmax_hz, else 1/2000 of the model's size); read and tessellate path
+ * (the model kept in *keep, init'ed, when keep is not NULL; the report in *rep if not NULL). */
+struct gs_nurbs_model;
+struct gs_tess_report;
+void cli_iges_warn(const char *msg, void *ud);
+double cli_nurbs_chord(const struct gs_nurbs_model *md, double chord_m, double fmax_hz);
+gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh *m, struct gs_nurbs_model *keep,
+                        struct gs_tess_report *rep, gs_err *err);
 /* --machine FILE or the built-in default. */
 gs_status cli_load_machine(const cli_cmd *cmd, gs_machine *m, gs_err *err);
 /* --renderer fast|sim. */
@@ -84,7 +97,11 @@ int cmd_hwbench(cli_cmd *cmd);
 int cmd_compare(cli_cmd *cmd);
 int cmd_preview(cli_cmd *cmd);
 int cmd_info(cli_cmd *cmd);
+int cmd_convert(cli_cmd *cmd);
 extern cli_cmd cli_cmd_rcs, cli_cmd_render, cli_cmd_targets, cli_cmd_profile, cli_cmd_trace, cli_cmd_hwbench,
     cli_cmd_compare, cli_cmd_preview, cli_cmd_info;
+extern cli_cmd cli_cmd_convert;
+int cmd_ssi(cli_cmd *cmd);
+extern cli_cmd cli_cmd_ssi;
 
 #endif

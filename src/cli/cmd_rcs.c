@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "grecosim/curvature.h"
 #include "grecosim/exr.h"
 #include "grecosim/io.h"
 #include "grecosim/sbr.h"
@@ -12,7 +13,7 @@
 
 static cli_opt rcs_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj, metres", NULL, NULL},
+    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
     {"freq", "F", "frequency sweep, Hz: START:STOP:STEP (inclusive) or one value (required)", NULL, NULL},
     {"theta", "A", "theta sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
@@ -23,7 +24,7 @@ static cli_opt rcs_opts[] = {
     {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},
     {"silhouette", "on|off", "with --quad sinc: add the silhouette term of PO from the model (default on)", NULL, NULL},
     {"subpixel-edges", "on|off", "with --quad sinc: place the model's edges to sub-pixel accuracy (default on)", NULL, NULL},
-    {"chord", "M", "chordal error of built-in targets, m (default wavelength/300)", NULL, NULL},
+    {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300)", NULL, NULL},
     {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"compute", "c|opencl", "where the pixel sums run: c (default) or opencl (the first GPU, else the first device; GS_CL_PLATFORM, GS_CL_DEVICE pick one)", NULL, NULL},
@@ -36,8 +37,14 @@ static cli_opt rcs_opts[] = {
     /* ---- end multiple reflections ---- */
     {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
-    {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency", NULL, NULL},
+    {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
     {"quiet", NULL, "with --out: print nothing but errors and warnings", NULL, NULL},
+    /* ---- materials (issue 8 section 1) ---- */
+    {"material", "NAME=KIND...", "material of the model's faces named NAME (OBJ usemtl; 'default': faces without one), repeatable; KIND: pec, impedance:eta=RE[+IMj] (Z_s/eta_0) or resistive:rs=R (R_s/eta_0); other faces PEC (docs/conventions.md, Materials)", NULL, NULL},
+    {"materials", "FILE", "material file: one 'NAME = KIND' per line, # comments; --material entries override it", NULL, NULL},
+    /* ---- end materials ---- */
+    /* ---- GO check (src/greco/curvature.c) ---- */
+    {"go-check", NULL, "also estimate GO, pi |R1 R2| at the specular points from the image's curvature, and print it beside PO (CSV columns go_m2,go_dbsm,go_kind)", NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_rcs = {"rcs",
@@ -46,7 +53,11 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "Monostatic radar cross section by GRECO: one accelerator frame per aspect, physical\n"
                        "optics summed over its pixels for every frequency.  CSV columns:\n"
                        "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im (re, im: the scattering\n"
-                       "amplitude S_pq in metres, sigma = |S|^2; see docs/conventions.md).",
+                       "amplitude S_pq in metres, sigma = |S|^2; see docs/conventions.md).  With --go-check\n"
+                       "also go_m2,go_dbsm,go_kind: the GO estimate pi |R1 R2| summed over the aspect's\n"
+                       "specular points, and point, none (no specular point resolved), singly (one radius\n"
+                       "beyond the image's resolution: a cylinder's line) or flat (a plate); go_m2 and\n"
+                       "go_dbsm are nan unless point.",
                        rcs_opts,
                        cmd_rcs};
 
@@ -87,11 +98,20 @@ static void fmt_db(char *buf, size_t n, double db)
         snprintf(buf, n, "%.4f", db);
 }
 
-static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL])
+/* The GO estimate of a row as dBsm text: "nan" where undefined. */
+static void fmt_go(char *buf, size_t n, const gs_rcs_row *r)
+{
+    if (r->go_kind != GS_GO_POINT || !(r->go_m2 > 0))
+        snprintf(buf, n, "nan");
+    else
+        snprintf(buf, n, "%.4f", gs_dbsm(r->go_m2));
+}
+
+static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t r;
     int p;
-    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im\n");
+    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s\n", go ? ",go_m2,go_dbsm,go_kind" : "");
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
             double complex s = rows[r].S.s[p];
@@ -100,8 +120,17 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
             if (!sel[p])
                 continue;
             fmt_db(db, sizeof db, gs_dbsm(sig));
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%s,%.10g,%.10g\n", rows[r].theta_deg, rows[r].phi_deg,
+            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%s,%.10g,%.10g", rows[r].theta_deg, rows[r].phi_deg,
                     rows[r].freq_hz, gs_pol_name((gs_pol)p), sig, db, creal(s), cimag(s));
+            if (go) {
+                char gdb[32];
+                fmt_go(gdb, sizeof gdb, &rows[r]);
+                if (rows[r].go_kind == GS_GO_POINT)
+                    fprintf(f, ",%.10g,%s,%s", rows[r].go_m2, gdb, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+                else
+                    fprintf(f, ",nan,nan,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+            }
+            fputc('\n', f);
         }
 }
 
@@ -240,7 +269,7 @@ done:
     return st;
 }
 
-static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL])
+static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t step = nrows > 12 ? (nrows + 11) / 12 : 1, r;
     int p;
@@ -248,6 +277,8 @@ static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS
     for (p = 0; p < GS_NPOL; p++)
         if (sel[p])
             printf(" %9s", gs_pol_name((gs_pol)p));
+    if (go)
+        printf(" %9s %6s", "GO", "kind");
     printf("   (dBsm)\n");
     for (r = 0; r < nrows; r += step) {
         printf("%9.3f %9.3f %12.6g", rows[r].theta_deg, rows[r].phi_deg, rows[r].freq_hz / 1e9);
@@ -258,11 +289,57 @@ static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS
                 fmt_db(db, sizeof db, gs_dbsm(creal(s) * creal(s) + cimag(s) * cimag(s)));
                 printf(" %9s", db);
             }
+        if (go) {
+            char gdb[32];
+            fmt_go(gdb, sizeof gdb, &rows[r]);
+            printf(" %9s %6s", gdb, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+        }
         printf("\n");
     }
     if (step > 1)
         printf("(every %zu-th of %zu rows)\n", step, nrows);
 }
+
+/* ---- materials ----
+ * --materials FILE, then every --material (which override the file's entries), resolved against
+ * the model's material names: a --material NAME the model lacks is an error (a typo would
+ * silently leave those faces PEC); a file's entry the model lacks is a warning (one file may
+ * describe the materials of several models); a named material of the model with no entry is PEC,
+ * with a warning when any material was given. *mats stays NULL when no material is given. */
+static int load_materials(const cli_cmd *cmd, const gs_mesh *mesh, gs_material **mats)
+{
+    gs_mat_specs specs;
+    gs_err err = {{0}};
+    gs_status st;
+    const char *vals[256], *file = cli_get(cmd, "materials");
+    int n = cli_get_all(cmd, "material", vals, 256), i;
+    size_t k;
+    *mats = NULL;
+    if (n == 0 && !file)
+        return 0;
+    if (n > 256)
+        return cli_usage_error("--material: given %d times (at most 256)", n);
+    gs_mat_specs_init(&specs);
+    for (i = 0; i < n; i++)
+        if ((st = gs_mat_specs_add(&specs, vals[i], &err)))
+            goto fail;
+    if (file && (st = gs_mat_specs_load(&specs, file, &err)))
+        goto fail;
+    if ((st = gs_mat_specs_resolve(&specs, mesh, mats, &err)))
+        goto fail;
+    for (k = 0; k < specs.n; k++)
+        if (!specs.v[k].used)
+            cli_warn("%s: material '%s' is not in the model (ignored)", specs.v[k].origin, specs.v[k].name);
+    for (k = 1; k < mesh->nmats; k++)
+        if (gs_mat_specs_find(&specs, mesh->mat_names[k]) < 0)
+            cli_warn("material '%s' of the model has no --material or --materials entry: PEC", mesh->mat_names[k]);
+    gs_mat_specs_release(&specs);
+    return 0;
+fail:
+    gs_mat_specs_release(&specs);
+    return cli_fail(st, &err);
+}
+/* ---- end materials ---- */
 
 int cmd_rcs(cli_cmd *cmd)
 {
@@ -282,6 +359,7 @@ int cmd_rcs(cli_cmd *cmd)
     int wrote_exr = 0;
     cli_progress prog;
     gs_outfile of;
+    gs_material *mats = NULL;
 
     memset(&job, 0, sizeof job);
     gs_mesh_init(&mesh);
@@ -408,6 +486,14 @@ int cmd_rcs(cli_cmd *cmd)
         }
     }
     /* ---- end multiple reflections ---- */
+    /* ---- materials ---- */
+    if ((rc = load_materials(cmd, &mesh, &mats))) {
+        gs_mesh_release(&mesh);
+        return rc;
+    }
+    job.mats = mats;
+    /* ---- end materials ---- */
+    job.go_check = cli_get(cmd, "go-check") != NULL; /* GO check */
     job.mesh = &mesh;
     job.machine = &mach;
     job.req.ppw = ppw;
@@ -420,6 +506,7 @@ int cmd_rcs(cli_cmd *cmd)
     st = gs_rcs_run(&job, &rows, &nrows, &tm, &err);
     cli_progress_end(&prog);
     if (st) {
+        free(mats);
         gs_mesh_release(&mesh);
         return cli_fail(st, &err);
     }
@@ -446,7 +533,7 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        write_csv(of.f, rows, nrows, sel);
+        write_csv(of.f, rows, nrows, sel, job.go_check);
         if ((st = gs_outfile_commit(&of, &err))) {
             if (plot)
                 remove(plot);
@@ -454,7 +541,7 @@ int cmd_rcs(cli_cmd *cmd)
             goto done;
         }
         if (!cli_get(cmd, "quiet")) {
-            print_summary(rows, nrows, sel);
+            print_summary(rows, nrows, sel, job.go_check);
             printf("%zu aspects x %zu frequencies; image up to %d x %d px; %zu triangles\n",
                    job.theta_deg.n * job.phi_deg.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
             if (job.bounces >= 2) /* ---- multiple reflections ---- */
@@ -472,7 +559,7 @@ int cmd_rcs(cli_cmd *cmd)
                 printf("wrote %s\n", exr);
         }
     } else {
-        write_csv(stdout, rows, nrows, sel);
+        write_csv(stdout, rows, nrows, sel, job.go_check);
         if (fflush(stdout) != 0)
             rc = cli_usage_error("standard output: write failed");
     }
@@ -480,6 +567,7 @@ done:
     if (rc != CLI_EXIT_OK && wrote_exr)
         remove(exr);
     free(rows);
+    free(mats);
     gs_mesh_release(&mesh);
     return rc;
 }

@@ -2,6 +2,7 @@
  * Sweeps over aspect and frequency: one frame per aspect, every frequency summed from it.
  */
 #include "grecosim/greco.h"
+#include "grecosim/curvature.h"
 #include "grecosim/po_cl.h"
 #include "grecosim/sbr.h"
 
@@ -97,6 +98,7 @@ typedef struct rcs_worker {
     double complex *ipo;
     gs_cl *cl;         /* this worker's OpenCL context (GS_COMPUTE_OPENCL), opened on first use */
     gs_sbr sbr;        /* multiple reflections: this worker's ray contributions (bounces >= 2) */
+    gs_po_mat *mat;    /* materials: this worker's polarimetric sum, opened on first use */
     gs_rcs_times tm;
     gs_status st;
     gs_err err;
@@ -113,6 +115,7 @@ typedef struct rcs_shared {
     pthread_mutex_t lock;  /* guards next, done, stop and the progress callback */
     size_t next, done;
     int stop;
+    int mat_on;            /* materials: some face is not PEC (the polarimetric sum) */
 } rcs_shared;
 
 /* The whole chain for aspect a: view, frame, decode, model terms, sums, rows. */
@@ -129,6 +132,7 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     double t0, t1, t2, t3, ppw, trace_dt = 0;
     gs_status st;
     gs_rcs_row *rows = sh->rows + a * nf;
+    gs_go_est go; /* GO check */
 
     st = gs_view_fit(&v, job->mesh, th * GS_PI / 180.0, ph * GS_PI / 180.0, &sh->req, &capped, &w->err);
     if (st)
@@ -155,7 +159,10 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     if (st)
         return st;
     t2 = now_s();
-    if (job->compute == GS_COMPUTE_OPENCL) {
+    if (sh->mat_on) {
+        /* materials: the polarimetric sum after the rows replaces the PEC pixel sum */
+        memset(w->ipo, 0, nf * sizeof *w->ipo);
+    } else if (job->compute == GS_COMPUTE_OPENCL) {
         if (!w->cl) {
             /* platform and device discovery is not safe to run in two threads at once */
             pthread_mutex_lock(&sh->lock);
@@ -179,16 +186,39 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     } else {
         gs_po_integral(&w->pf, job->quad, sh->freqs, nf, w->ipo);
     }
+    /* ---- GO check: pi |R1 R2| at the frame's specular points (curvature.c) ---- */
+    go.go_m2 = NAN;
+    go.kind = GS_GO_NONE;
+    if (job->go_check && (st = gs_go_estimate(&w->fb, &v, &go, &w->err)))
+        return st;
+    /* ---- end GO check ---- */
     if (job->silhouette && model)
         gs_rim_integral(&w->rim, sh->freqs, nf, w->ipo);
     if (job->edges && model)
         gs_edgefix_integral(&w->ef, sh->freqs, nf, w->ipo);
     for (f = 0; f < nf; f++) {
+        memset(&rows[f], 0, sizeof rows[f]); /* padding too: rows compare bytewise */
         rows[f].theta_deg = th;
         rows[f].phi_deg = ph;
         rows[f].freq_hz = sh->freqs[f];
         gs_po_smatrix_pec(w->ipo[f], sh->freqs[f], &rows[f].S);
+        rows[f].go_m2 = go.go_m2;
+        rows[f].go_kind = (int)go.kind;
     }
+    /* ---- materials (issue 8 section 1): the polarimetric S replaces the PEC one (before any
+     * other term is added to the rows) ---- */
+    if (sh->mat_on) {
+        if (!w->mat && (st = gs_po_mat_open(&w->mat, job->mesh, job->mats, &w->err)))
+            return st;
+        if ((st = gs_po_mat_aspect(w->mat, job->machine, sh->render, &v, &w->fb, &w->pf, job->quad,
+                                   job->silhouette && model ? &w->rim : NULL, job->edges && model ? &w->ef : NULL,
+                                   sh->freqs, nf, rows, &w->err)))
+            return st;
+        gs_po_mat_id_stats(w->mat, &rs); /* the ID pass is a second frame on the machine */
+        w->tm.sim_cycles += rs.sim_cycles;
+        w->tm.sim_frame_s += rs.sim_frame_s;
+    }
+    /* ---- end materials ---- */
     /* ---- multiple reflections: bounces 2..N added to the rows' S (src/greco/sbr.c) ---- */
     if (job->bounces >= 2) {
         double tt = now_s();
@@ -297,6 +327,13 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
     if (job->bounces >= 2 && (st = gs_tracer_open(&sh.tracer, job->mesh, (gs_tracer_kind)job->tracer, err)))
         goto done;
     /* ---- end multiple reflections ---- */
+    /* ---- materials ---- */
+    sh.mat_on = gs_materials_active(job->mesh, job->mats);
+    if (sh.mat_on && job->compute == GS_COMPUTE_OPENCL) {
+        st = gs_err_set(err, GS_ERR_ARG, "--compute opencl: non-PEC materials are summed in C only (use --compute c)");
+        goto done;
+    }
+    /* ---- end materials ---- */
     for (t = 0; t < nthr; t++) {
         w[t].sh = &sh;
         gs_po_frame_init(&w[t].pf);
@@ -359,6 +396,7 @@ done:
             free(w[t].ipo);
             if (w[t].cl)
                 gs_cl_close(w[t].cl);
+            gs_po_mat_close(w[t].mat);
             gs_po_frame_release(&w[t].pf);
             gs_rim_release(&w[t].rim);
             gs_edgefix_release(&w[t].ef);

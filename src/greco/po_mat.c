@@ -1,0 +1,749 @@
+/*
+ * Physical optics with materials: the polarimetric pixel sum (include/grecosim/greco.h,
+ * "materials"; docs/conventions.md, "Materials").
+ *
+ * For a surface element with unit normal n lit by a plane wave from r, the PO currents of the
+ * total (incident + locally reflected) field, J = n x (H_i + H_r) and M = -n x (E_i + E_r) (for a
+ * resistive sheet J = n x (H_above - H_below), M = 0), radiate back toward r the field
+ *     e_p . E_s = -j k/(4 pi R) e^{-jkR} sum over the surface of 2 (n . r) W_pq e^{j 2 k r.x} dS,
+ *     W = -(Gamma_TE s s^T + Gamma_TM p p^T),  s = unit(n x r), p = r x s,
+ * in the local TE/TM basis diag(-Gamma_TE, -Gamma_TM): a TE (TM) incident wave scatters back
+ * TE (TM) only, by symmetry of the plane of incidence; PEC (Gamma = -1) gives W = I and the PEC
+ * chain's S = -j (2 sqrt(pi)/lambda) I.  W is symmetric (S_HV = S_VH) and does not depend on the
+ * frequency, so each pixel's weights are computed once per frame and the three sums VV, HH, HV
+ * are taken per frequency with the PEC chain's pixel terms (bit for bit the same when W = I).
+ *
+ * Silhouette term: the PEC term comes from the endpoint integral, per unit length of contour,
+ * (1/R) integral_0^inf s e^{j 2 k s} ds = -1/(4 k^2 R) (s the height below the silhouette, c =
+ * n . r = s/R).  With a material the integrand carries W(c = s/R); turning the path to s = j t /
+ * (2k) (W is analytic and bounded where Re c, Im c >= 0 for a passive material) gives
+ *     -1/(4 k^2 R) integral_0^inf t e^{-t} W(j t / (2 k R)) dt,
+ * taken by an 8-point Gauss-Laguerre rule: the term of the PEC chain times that mean of W
+ * (exact to all orders of the endpoint expansion; W(0) in the limit k R |eta| >> 1, the PEC
+ * value where k R |eta| << 1).  Sub-pixel edge polygons lie in a face's plane: weighted by W
+ * at that plane's normal with the face's material.
+ *
+ * Material boundaries that are no edge of the model are placed to sub-pixel accuracy (the part
+ * of each crossed pixel on the other face's side, weighted by the difference of the weights),
+ * and inside the silhouette band a pixel whose material differs from the one at the silhouette
+ * keeps the part of its term that the window tapers away (see band_classes).
+ */
+#include "grecosim/greco.h"
+#include "grecosim/idpass.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A material boundary: an edge shared by faces of two classes. */
+typedef struct seam_edge {
+    gs_vec3 a, b;              /* end points, m */
+    int32_t face[2];
+} seam_edge;
+
+struct gs_po_mat {
+    const gs_mesh *mesh;
+    int nclass;                /* distinct materials among the faces */
+    gs_material *cls;          /* nclass materials */
+    uint16_t *face_class;      /* mesh->nfaces classes */
+    gs_idpass ip;              /* the ID pass (nclass > 1) */
+    double complex *w;         /* 3 weights (VV, HH, HV) per covered pixel */
+    size_t wcap;
+    double complex *ew;        /* 3 weights per edge polygon */
+    size_t ewcap;
+    double lt[GS_PO_MAT_LAGUERRE], lw[GS_PO_MAT_LAGUERRE];
+    /* material boundaries that are no edge of the model (nclass > 1) */
+    size_t nseam;
+    seam_edge *seam;
+    gs_edgefix sp;             /* this aspect's boundary correction polygons */
+    size_t spcap;
+    double complex *sw;        /* 3 weights per polygon */
+    size_t swcap;
+    int *rimcls;               /* per frame pixel: the class at the silhouette its band ends in */
+    int *order;                /* band pixels by increasing n_z */
+    size_t rimcap;
+};
+
+void gs_po_mat_laguerre(int n, double *t, double *w)
+{
+    /* generalised Gauss-Laguerre, alpha = 1: Newton on L_n^(1) from the usual starting guesses
+     * (Numerical Recipes' gaulag), weights Gamma(n + alpha) / (Gamma(n) n L_n' L_{n-1}) */
+    const double alf = 1.0;
+    double z = 0, sum = 0;
+    int i, j, it;
+    for (i = 0; i < n; i++) {
+        double p1 = 1, p2 = 0, p3, pp = 1, z1;
+        if (i == 0)
+            z = (1.0 + alf) * (3.0 + 0.92 * alf) / (1.0 + 2.4 * n + 1.8 * alf);
+        else if (i == 1)
+            z += (15.0 + 6.25 * alf) / (1.0 + 0.9 * alf + 2.5 * n);
+        else {
+            double ai = i - 1;
+            z += ((1.0 + 2.55 * ai) / (1.9 * ai) + 1.26 * ai * alf / (1.0 + 3.5 * ai)) * (z - t[i - 2]) /
+                 (1.0 + 0.3 * alf);
+        }
+        for (it = 0; it < 100; it++) {
+            p1 = 1.0;
+            p2 = 0.0;
+            for (j = 1; j <= n; j++) {
+                p3 = p2;
+                p2 = p1;
+                p1 = ((2 * j - 1 + alf - z) * p2 - (j - 1 + alf) * p3) / j;
+            }
+            pp = (n * p1 - (n + alf) * p2) / z;
+            z1 = z;
+            z = z1 - p1 / pp;
+            if (fabs(z - z1) <= 1e-14 * fabs(z))
+                break;
+        }
+        t[i] = z;
+        w[i] = -exp(lgamma(alf + n) - lgamma((double)n)) / (pp * n * p2);
+        sum += w[i];
+    }
+    for (i = 0; i < n; i++)
+        w[i] /= sum;
+}
+
+static int same_material(const gs_material *a, const gs_material *b)
+{
+    if (a->kind != b->kind)
+        return 0;
+    if (a->kind == GS_MAT_IMPEDANCE)
+        return a->eta == b->eta;
+    if (a->kind == GS_MAT_RESISTIVE)
+        return a->rs == b->rs;
+    return 1;
+}
+
+/* ---- material boundaries to sub-pixel accuracy ----
+ *
+ * A boundary between two materials that is no edge of the model (edges are corrected by
+ * gs_edgefix, each polygon with its face's weight) is left on the pixel grid by the ID pass: a
+ * pixel takes the material of the face at its centre.  As gs_edgefix does for edges, every pixel
+ * the boundary crosses gets the part on the other face's side, clipped to the boundary's slab,
+ * integrated exactly over that face's plane with weight W(other) - W(pixel's), both at that
+ * plane's normal. */
+
+static gs_status grow(double complex **a, size_t *cap, size_t n, gs_err *err);
+
+typedef struct half_edge {
+    double key[6];             /* the end points, lexicographically ordered */
+    int32_t face;
+} half_edge;
+
+static int cmp_vec(const gs_vec3 *a, const gs_vec3 *b)
+{
+    if (a->x != b->x)
+        return a->x < b->x ? -1 : 1;
+    if (a->y != b->y)
+        return a->y < b->y ? -1 : 1;
+    if (a->z != b->z)
+        return a->z < b->z ? -1 : 1;
+    return 0;
+}
+
+static int cmp_half(const void *pa, const void *pb)
+{
+    const half_edge *a = pa, *b = pb;
+    int k;
+    for (k = 0; k < 6; k++)
+        if (a->key[k] != b->key[k])
+            return a->key[k] < b->key[k] ? -1 : 1;
+    return a->face < b->face ? -1 : a->face > b->face;
+}
+
+static int cmp_pair(const void *pa, const void *pb)
+{
+    const int32_t *a = pa, *b = pb;
+    if (a[0] != b[0])
+        return a[0] < b[0] ? -1 : 1;
+    return a[1] < b[1] ? -1 : a[1] > b[1];
+}
+
+static gs_status find_seams(gs_po_mat *pm, gs_err *err)
+{
+    const gs_mesh *m = pm->mesh;
+    size_t nh = 3 * m->nfaces, i, f, npair = 0, cap = 0;
+    half_edge *h = malloc((nh ? nh : 1) * sizeof *h);
+    int32_t(*pairs)[2] = malloc((m->nedges ? m->nedges : 1) * sizeof *pairs);
+    if (!h || !pairs) {
+        free(h);
+        free(pairs);
+        return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory");
+    }
+    /* the model's own two-face edges (creases): gs_edgefix corrects those */
+    for (i = 0; i < m->nedges; i++)
+        if (m->edges[i].face[1] >= 0) {
+            int32_t a = m->edges[i].face[0], b = m->edges[i].face[1];
+            pairs[npair][0] = a < b ? a : b;
+            pairs[npair][1] = a < b ? b : a;
+            npair++;
+        }
+    qsort(pairs, npair, sizeof *pairs, cmp_pair);
+    for (f = 0; f < m->nfaces; f++) {
+        int k;
+        for (k = 0; k < 3; k++) {
+            const gs_vec3 *p = &m->pos[m->tri[f][k]], *q = &m->pos[m->tri[f][(k + 1) % 3]];
+            half_edge *e = &h[3 * f + (size_t)k];
+            if (cmp_vec(p, q) > 0) {
+                const gs_vec3 *t = p;
+                p = q;
+                q = t;
+            }
+            e->key[0] = p->x, e->key[1] = p->y, e->key[2] = p->z;
+            e->key[3] = q->x, e->key[4] = q->y, e->key[5] = q->z;
+            e->face = (int32_t)f;
+        }
+    }
+    qsort(h, nh, sizeof *h, cmp_half);
+    for (i = 0; i + 1 < nh; i++) {
+        int32_t fa = h[i].face, fb = h[i + 1].face, key[2];
+        if (memcmp(h[i].key, h[i + 1].key, sizeof h[i].key) != 0)
+            continue;
+        if (pm->face_class[fa] == pm->face_class[fb])
+            continue;
+        key[0] = fa < fb ? fa : fb;
+        key[1] = fa < fb ? fb : fa;
+        if (npair && bsearch(key, pairs, npair, sizeof *pairs, cmp_pair))
+            continue;
+        if (pm->nseam == cap) {
+            size_t nc = cap ? 2 * cap : 64;
+            seam_edge *ns = realloc(pm->seam, nc * sizeof *ns);
+            if (!ns) {
+                free(h);
+                free(pairs);
+                return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory");
+            }
+            pm->seam = ns;
+            cap = nc;
+        }
+        pm->seam[pm->nseam].a = gs_v3(h[i].key[0], h[i].key[1], h[i].key[2]);
+        pm->seam[pm->nseam].b = gs_v3(h[i].key[3], h[i].key[4], h[i].key[5]);
+        pm->seam[pm->nseam].face[0] = fa;
+        pm->seam[pm->nseam].face[1] = fb;
+        pm->nseam++;
+        i++; /* this pair is used */
+    }
+    free(h);
+    free(pairs);
+    return GS_OK;
+}
+
+/* Screen plane of face f: h = h0 + gx x + gy y; 0 if edge-on. */
+static int face_plane(const gs_mesh *m, size_t f, const gs_view *v, double *h0, double *gx, double *gy, double n[3])
+{
+    gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
+    gs_vec3 nn = gs_v3_unit(gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(c, a)));
+    double nx = gs_v3_dot(nn, v->ex), ny = gs_v3_dot(nn, v->ey), nz = gs_v3_dot(nn, v->ez), len;
+    if (fabs(nz) < 1e-3)
+        return 0;
+    *h0 = gs_v3_dot(nn, a) / nz;
+    *gx = -nx / nz;
+    *gy = -ny / nz;
+    /* the normal toward the radar */
+    len = sqrt(1 + *gx * *gx + *gy * *gy);
+    n[0] = -*gx / len;
+    n[1] = -*gy / len;
+    n[2] = 1 / len;
+    return 1;
+}
+
+static double side_of(const double a[2], const double b[2], double x, double y)
+{
+    return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
+}
+
+/* Clip polygon (n vertices) by a x + b y + c >= 0; returns the new count (at most 8). */
+static int clip_half(double *poly, int n, double a, double b, double c)
+{
+    double out[2 * (GS_EDGEFIX_MAXV + 4)];
+    int i, k = 0;
+    for (i = 0; i < n; i++) {
+        const double *p = poly + 2 * i, *q = poly + 2 * ((i + 1) % n);
+        double dp = a * p[0] + b * p[1] + c, dq = a * q[0] + b * q[1] + c;
+        if (dp >= 0 && k < GS_EDGEFIX_MAXV + 3) {
+            out[2 * k] = p[0];
+            out[2 * k + 1] = p[1];
+            k++;
+        }
+        if ((dp >= 0) != (dq >= 0) && k < GS_EDGEFIX_MAXV + 3) {
+            double t = dp / (dp - dq);
+            out[2 * k] = p[0] + t * (q[0] - p[0]);
+            out[2 * k + 1] = p[1] + t * (q[1] - p[1]);
+            k++;
+        }
+    }
+    if (k > GS_EDGEFIX_MAXV)
+        k = 0;
+    memcpy(poly, out, sizeof(double) * 2 * (size_t)k);
+    return k;
+}
+
+/* Append polygon poly (nv vertices, absolute screen metres) on plane (h0, gx, gy) with weights W
+ * to pm->sp / pm->sw. */
+static gs_status seam_push(gs_po_mat *pm, const double *poly, int nv, double h0, double gx, double gy,
+                           const double complex W[3], gs_err *err)
+{
+    gs_edgefix *e = &pm->sp;
+    double cx = 0, cy = 0, area = 0;
+    size_t i;
+    int k;
+    for (k = 0; k < nv; k++) {
+        const double *p = poly + 2 * k, *q = poly + 2 * ((k + 1) % nv);
+        double cr = p[0] * q[1] - q[0] * p[1];
+        area += cr;
+        cx += (p[0] + q[0]) * cr;
+        cy += (p[1] + q[1]) * cr;
+    }
+    if (fabs(area) < 1e-300)
+        return GS_OK;
+    cx /= 3 * area;
+    cy /= 3 * area;
+    area *= 0.5;
+    if (e->n == pm->spcap) {
+        size_t nc = pm->spcap ? 2 * pm->spcap : 256;
+        int ok = 1;
+#define SEAM_GROW(field, per)                                                                      \
+    do {                                                                                           \
+        void *q_ = ok ? realloc(e->field, nc * (per) * sizeof *e->field) : NULL;                   \
+        if (q_)                                                                                    \
+            e->field = q_;                                                                         \
+        else                                                                                       \
+            ok = 0;                                                                                \
+    } while (0)
+        SEAM_GROW(xy, 2 * GS_EDGEFIX_MAXV);
+        SEAM_GROW(nv, 1);
+        SEAM_GROW(cx, 1);
+        SEAM_GROW(cy, 1);
+        SEAM_GROW(h0, 1);
+        SEAM_GROW(gx, 1);
+        SEAM_GROW(gy, 1);
+        SEAM_GROW(area, 1);
+        SEAM_GROW(sign, 1);
+        SEAM_GROW(face, 1);
+#undef SEAM_GROW
+        if (!ok || grow(&pm->sw, &pm->swcap, nc, err))
+            return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory for boundary polygons");
+        pm->spcap = nc;
+    }
+    i = e->n++;
+    for (k = 0; k < nv; k++) {
+        int src = area > 0 ? k : nv - 1 - k;
+        e->xy[i * 2 * GS_EDGEFIX_MAXV + 2 * (size_t)k] = poly[2 * src] - cx;
+        e->xy[i * 2 * GS_EDGEFIX_MAXV + 2 * (size_t)k + 1] = poly[2 * src + 1] - cy;
+    }
+    e->nv[i] = (unsigned char)nv;
+    e->cx[i] = cx;
+    e->cy[i] = cy;
+    e->h0[i] = h0 + gx * cx + gy * cy;
+    e->gx[i] = gx;
+    e->gy[i] = gy;
+    e->area[i] = fabs(area);
+    e->sign[i] = 1.0;
+    e->face[i] = -1;
+    for (k = 0; k < 3; k++)
+        pm->sw[3 * i + (size_t)k] = W[k];
+    return GS_OK;
+}
+
+static gs_status seam_extract(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, gs_err *err)
+{
+    const gs_mesh *m = pm->mesh;
+    double D = v->pixel_m, zstep = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
+    size_t s;
+    gs_status st;
+    pm->sp.n = 0;
+    for (s = 0; s < pm->nseam; s++) {
+        const seam_edge *se = &pm->seam[s];
+        double A[2], B[2], len, pl[2][3], nrm[2][3], tx, ty;
+        int fside[2], ok[2], k, cls[2];
+        long i, j, i0, i1, j0, j1;
+        A[0] = gs_v3_dot(se->a, v->ex);
+        A[1] = gs_v3_dot(se->a, v->ey);
+        B[0] = gs_v3_dot(se->b, v->ex);
+        B[1] = gs_v3_dot(se->b, v->ey);
+        len = hypot(B[0] - A[0], B[1] - A[1]);
+        if (!(len > 1e-6 * D))
+            continue;
+        tx = (B[0] - A[0]) / len;
+        ty = (B[1] - A[1]) / len;
+        for (k = 0; k < 2; k++) {
+            size_t f = (size_t)se->face[k];
+            double best = 0;
+            int c;
+            cls[k] = pm->face_class[f];
+            ok[k] = face_plane(m, f, v, &pl[k][0], &pl[k][1], &pl[k][2], nrm[k]);
+            for (c = 0; c < 3; c++) {
+                gs_vec3 p = m->pos[m->tri[f][c]];
+                double sd = side_of(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
+                if (fabs(sd) > fabs(best))
+                    best = sd;
+            }
+            fside[k] = best > 0 ? 1 : -1;
+        }
+        /* a fold seen edge-on or both faces on one side: no boundary in the image to place */
+        if (!ok[0] || !ok[1] || fside[0] == fside[1])
+            continue;
+        i0 = (long)floor((fmin(A[0], B[0]) - v->x0_m) / D) - 1;
+        i1 = (long)floor((fmax(A[0], B[0]) - v->x0_m) / D) + 1;
+        j0 = (long)floor((fmin(A[1], B[1]) - v->y0_m) / D) - 1;
+        j1 = (long)floor((fmax(A[1], B[1]) - v->y0_m) / D) + 1;
+        if (i0 < 0)
+            i0 = 0;
+        if (j0 < 0)
+            j0 = 0;
+        if (i1 >= fb->width)
+            i1 = fb->width - 1;
+        if (j1 >= fb->height)
+            j1 = fb->height - 1;
+        for (j = j0; j <= j1; j++)
+            for (i = i0; i <= i1; i++) {
+                double x0 = v->x0_m + (double)i * D, y0 = v->y0_m + (double)j * D, xc = x0 + 0.5 * D, yc = y0 + 0.5 * D;
+                double s1 = side_of(A, B, x0, y0), s2 = side_of(A, B, x0 + D, y0), s3 = side_of(A, B, x0 + D, y0 + D),
+                       s4 = side_of(A, B, x0, y0 + D);
+                size_t p = (size_t)j * (size_t)fb->width + (size_t)i;
+                double poly[2 * (GS_EDGEFIX_MAXV + 4)], hp, tol, nxl, nyl;
+                double complex Wo[3], Wp[3], dW[3];
+                int owner, other, cp, n, q;
+                if ((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0))
+                    continue;
+                if (!gs_frame_covered(fb, p))
+                    continue;
+                cp = gs_idpass_class(&pm->ip, p);
+                if (cp == cls[0])
+                    owner = 0;
+                else if (cp == cls[1])
+                    owner = 1;
+                else
+                    continue; /* something else shows here */
+                other = 1 - owner;
+                /* the pixel must show the owner's plane (not a nearer or farther surface) */
+                hp = gs_view_height(v, fb, fb->z[p]);
+                tol = 8.0 * zstep + 0.01 * D * (1 + hypot(pl[owner][1], pl[owner][2])) + D * 0.5 *
+                      (fabs(pl[owner][1] - pl[other][1]) + fabs(pl[owner][2] - pl[other][2]));
+                if (fabs(hp - (pl[owner][0] + pl[owner][1] * xc + pl[owner][2] * yc)) > tol)
+                    continue;
+                poly[0] = x0, poly[1] = y0, poly[2] = x0 + D, poly[3] = y0;
+                poly[4] = x0 + D, poly[5] = y0 + D, poly[6] = x0, poly[7] = y0 + D;
+                n = clip_half(poly, 4, tx, ty, -(tx * A[0] + ty * A[1]));
+                n = clip_half(poly, n, -tx, -ty, tx * B[0] + ty * B[1]);
+                if (n < 3)
+                    continue;
+                /* the part on the other face's side */
+                nxl = -(B[1] - A[1]) * fside[other];
+                nyl = (B[0] - A[0]) * fside[other];
+                n = clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
+                if (n < 3)
+                    continue;
+                gs_material_po_weight(&pm->cls[cls[other]], nrm[other], Wo);
+                gs_material_po_weight(&pm->cls[cls[owner]], nrm[other], Wp);
+                for (q = 0; q < 3; q++)
+                    dW[q] = Wo[q] - Wp[q];
+                if ((st = seam_push(pm, poly, n, pl[other][0], pl[other][1], pl[other][2], dW, err)))
+                    return st;
+            }
+    }
+    return GS_OK;
+}
+
+gs_status gs_po_mat_open(gs_po_mat **out, const gs_mesh *mesh, const gs_material *mats, gs_err *err)
+{
+    gs_po_mat *pm = calloc(1, sizeof *pm);
+    size_t f, nm = mesh->nmats ? mesh->nmats : 1, k;
+    int *map = NULL;
+    *out = NULL;
+    if (!pm)
+        return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory");
+    gs_idpass_init(&pm->ip);
+    pm->mesh = mesh;
+    pm->cls = malloc(nm * sizeof *pm->cls);
+    pm->face_class = malloc((mesh->nfaces ? mesh->nfaces : 1) * sizeof *pm->face_class);
+    map = malloc(nm * sizeof *map);
+    if (!pm->cls || !pm->face_class || !map) {
+        free(map);
+        gs_po_mat_close(pm);
+        return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory");
+    }
+    for (k = 0; k < nm; k++)
+        map[k] = -1;
+    for (f = 0; f < mesh->nfaces; f++) {
+        size_t id = mesh->mat ? mesh->mat[f] : 0;
+        if (id >= nm)
+            id = 0;
+        if (map[id] < 0) {
+            int c;
+            for (c = 0; c < pm->nclass; c++)
+                if (same_material(&pm->cls[c], &mats[id]))
+                    break;
+            if (c == pm->nclass)
+                pm->cls[pm->nclass++] = mats[id];
+            map[id] = c;
+        }
+        pm->face_class[f] = (uint16_t)map[id];
+    }
+    if (pm->nclass == 0) {
+        pm->cls[0].kind = GS_MAT_PEC;
+        pm->nclass = 1;
+    }
+    free(map);
+    gs_po_mat_laguerre(GS_PO_MAT_LAGUERRE, pm->lt, pm->lw);
+    gs_edgefix_init(&pm->sp);
+    if (pm->nclass > 1 && find_seams(pm, err)) {
+        gs_po_mat_close(pm);
+        return GS_ERR_NOMEM;
+    }
+    *out = pm;
+    return GS_OK;
+}
+
+void gs_po_mat_close(gs_po_mat *pm)
+{
+    if (!pm)
+        return;
+    gs_idpass_release(&pm->ip);
+    free(pm->cls);
+    free(pm->face_class);
+    free(pm->w);
+    free(pm->ew);
+    free(pm->seam);
+    gs_edgefix_release(&pm->sp);
+    free(pm->sw);
+    free(pm->rimcls);
+    free(pm->order);
+    free(pm);
+}
+
+int gs_po_mat_classes(const gs_po_mat *pm) { return pm->nclass; }
+
+void gs_po_mat_id_stats(const gs_po_mat *pm, gs_render_stats *rs)
+{
+    if (pm->nclass > 1)
+        *rs = pm->ip.stats;
+    else
+        memset(rs, 0, sizeof *rs);
+}
+
+static gs_status grow(double complex **a, size_t *cap, size_t n, gs_err *err)
+{
+    double complex *p;
+    if (n <= *cap)
+        return GS_OK;
+    p = realloc(*a, 3 * n * sizeof *p);
+    if (!p)
+        return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory for %zu weights", n);
+    *a = p;
+    *cap = n;
+    return GS_OK;
+}
+
+/* The same sinc as po.c's (the PEC chain's pixel terms, bit for bit). */
+static double sinc(double u)
+{
+    if (fabs(u) < 1e-4)
+        return 1.0 - u * u / 6.0;
+    return sin(u) / u;
+}
+
+/* ---- material boundaries inside the silhouette band ----
+ *
+ * On curved surfaces the pixel sum is tapered by the window w(n_z) and the tapered-away part,
+ * (1 - w) W T summed over the band, is represented by the silhouette term, weighted with the
+ * material of the face at the silhouette (W_r).  Where a band pixel's material differs from the
+ * one at the end of its band, (1 - w) (W - W_r) T is not represented: it is added back by
+ * giving the pixel the weight (W - (1 - w) W_r) / w (its term already carries w).  The
+ * silhouette's class for each band pixel is carried inward from the silhouette: pixels with
+ * n_z < GS_PO_WIN_NZ1 in order of increasing n_z take the class of their outward neighbour (the
+ * one in the direction of the in-plane normal) when it continues the surface, else their own. */
+#define BAND_BUCKETS 1024
+
+static gs_status band_classes(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, gs_err *err)
+{
+    size_t npix = (size_t)fb->width * (size_t)fb->height, p, nb = 0, cnt[BAND_BUCKETS + 1], k;
+    double cmax = (double)((1u << fb->colour_bits) - 1), zstep = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
+    if (npix > pm->rimcap) {
+        int *a = realloc(pm->rimcls, npix * sizeof *a), *b;
+        if (a)
+            pm->rimcls = a;
+        b = a ? realloc(pm->order, npix * sizeof *b) : NULL;
+        if (!b)
+            return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory for %zu pixels", npix);
+        pm->order = b;
+        pm->rimcap = npix;
+    }
+    memset(cnt, 0, sizeof cnt);
+    for (p = 0; p < npix; p++) {
+        double nz;
+        pm->rimcls[p] = -1;
+        if (!gs_frame_covered(fb, p))
+            continue;
+        nz = 2.0 * fb->rgb[3 * p + 2] / cmax - 1.0;
+        if (nz < GS_PO_WIN_NZ1)
+            cnt[(int)(fmax(nz, 0.0) / GS_PO_WIN_NZ1 * BAND_BUCKETS)]++;
+    }
+    /* counting sort by n_z */
+    for (k = 0, nb = 0; k <= BAND_BUCKETS; k++) {
+        size_t c = cnt[k];
+        cnt[k] = nb;
+        nb += c;
+    }
+    for (p = 0; p < npix; p++) {
+        double nz;
+        if (!gs_frame_covered(fb, p))
+            continue;
+        nz = 2.0 * fb->rgb[3 * p + 2] / cmax - 1.0;
+        if (nz < GS_PO_WIN_NZ1)
+            pm->order[cnt[(int)(fmax(nz, 0.0) / GS_PO_WIN_NZ1 * BAND_BUCKETS)]++] = (int)p;
+    }
+    for (k = 0; k < nb; k++) {
+        size_t pp = (size_t)pm->order[k], q;
+        int i = (int)(pp % (size_t)fb->width), j = (int)(pp / (size_t)fb->width), di, dj, own = gs_idpass_class(&pm->ip, pp);
+        double n[3], rho, hp, hq;
+        gs_hw_decode_normal(fb, pp, n);
+        rho = hypot(n[0], n[1]);
+        pm->rimcls[pp] = own;
+        if (!(rho > 0))
+            continue;
+        di = (int)lround(n[0] / rho);
+        dj = (int)lround(n[1] / rho);
+        if (i + di < 0 || j + dj < 0 || i + di >= fb->width || j + dj >= fb->height)
+            continue;
+        q = (size_t)(j + dj) * (size_t)fb->width + (size_t)(i + di);
+        if (!gs_frame_covered(fb, q) || pm->rimcls[q] < 0)
+            continue;
+        /* the same surface: its height within the slope's reach of one step */
+        hp = gs_view_height(v, fb, fb->z[pp]);
+        hq = gs_view_height(v, fb, fb->z[q]);
+        if (fabs(hq - hp) > 2.0 * v->pixel_m * (1.0 + rho / fmax(n[2], 1e-3)) + 8 * zstep)
+            continue;
+        pm->rimcls[pp] = pm->rimcls[q];
+    }
+    return GS_OK;
+}
+
+gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn render, const gs_view *v,
+                           const gs_frame *fb, const gs_po_frame *pf, gs_quad quad, const gs_rim *rim,
+                           const gs_edgefix *ef, const double *freq_hz, size_t nfreq, gs_rcs_row *rows,
+                           gs_err *err)
+{
+    size_t i, f;
+    double d2 = pf->pixel_m * pf->pixel_m;
+    gs_status st;
+    int band;
+
+    if (pm->nclass > 1 && (st = gs_idpass_render(&pm->ip, mach, pm->mesh, pm->face_class, pm->nclass, v, render, err)))
+        return st;
+    if (pm->nclass > 1 && (pm->ip.fb.width != fb->width || pm->ip.fb.height != fb->height))
+        return gs_err_set(err, GS_ERR_INTERNAL, "material ID pass: frame %dx%d, GRECO frame %dx%d", pm->ip.fb.width,
+                          pm->ip.fb.height, fb->width, fb->height);
+    if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef && (st = seam_extract(pm, v, fb, err)))
+        return st;
+    band = pm->nclass > 1 && pf->has_w && rim;
+    if (band && (st = band_classes(pm, v, fb, err)))
+        return st;
+    if ((st = grow(&pm->w, &pm->wcap, pf->n, err)))
+        return st;
+    for (i = 0; i < pf->n; i++) {
+        int c = 0;
+        double n[3];
+        if (pm->nclass > 1 && (c = gs_idpass_class(&pm->ip, pf->pix[i])) < 0)
+            return gs_err_set(err, GS_ERR_INTERNAL,
+                              "material ID pass: pixel %zu is covered in the GRECO frame but has no material code",
+                              pf->pix[i]);
+        gs_hw_decode_normal(fb, pf->pix[i], n);
+        gs_material_po_weight(&pm->cls[c], n, pm->w + 3 * i);
+        if (band && pf->w[i] < 1.0 && pm->rimcls[pf->pix[i]] >= 0 && pm->rimcls[pf->pix[i]] != c) {
+            double complex Wr[3];
+            double wi = pf->w[i];
+            int q;
+            gs_material_po_weight(&pm->cls[pm->rimcls[pf->pix[i]]], n, Wr);
+            for (q = 0; q < 3; q++)
+                pm->w[3 * i + (size_t)q] = (pm->w[3 * i + (size_t)q] - (1.0 - wi) * Wr[q]) / wi;
+        }
+    }
+    if (ef) {
+        if ((st = grow(&pm->ew, &pm->ewcap, ef->n, err)))
+            return st;
+        for (i = 0; i < ef->n; i++) {
+            double n[3], len = sqrt(1.0 + ef->gx[i] * ef->gx[i] + ef->gy[i] * ef->gy[i]);
+            int32_t fc = ef->face[i];
+            const gs_material *m = &pm->cls[fc >= 0 && (size_t)fc < pm->mesh->nfaces ? pm->face_class[fc] : 0];
+            /* h = h0 + gx x + gy y: the plane's normal toward the radar is (-gx, -gy, 1) */
+            n[0] = -ef->gx[i] / len;
+            n[1] = -ef->gy[i] / len;
+            n[2] = 1.0 / len;
+            gs_material_po_weight(m, n, pm->ew + 3 * i);
+        }
+    }
+    for (f = 0; f < nfreq; f++) {
+        double k = 2.0 * GS_PI * freq_hz[f] / GS_C0, kd = k * pf->pixel_m, lambda = GS_C0 / freq_hz[f];
+        double acc[6] = {0, 0, 0, 0, 0, 0}; /* re, im of VV, HH, HV */
+        double complex Ipq[3], co;
+        int q;
+        for (i = 0; i < pf->n; i++) {
+            double ph = 2.0 * k * pf->h_m[i];
+            double w = quad == GS_QUAD_SINC ? sinc(kd * pf->sx[i]) * sinc(kd * pf->sy[i]) : 1.0;
+            double t, u;
+            const double complex *W = pm->w + 3 * i;
+            if (pf->has_w)
+                w *= pf->w[i];
+            t = w * cos(ph);
+            u = w * sin(ph);
+            for (q = 0; q < 3; q++) {
+                double wr = creal(W[q]), wi = cimag(W[q]);
+                acc[2 * q] += wr * t - wi * u;
+                acc[2 * q + 1] += wr * u + wi * t;
+            }
+        }
+        for (q = 0; q < 3; q++)
+            Ipq[q] = d2 * (acc[2 * q] + I * acc[2 * q + 1]);
+        if (rim) {
+            double complex racc[3] = {0, 0, 0};
+            size_t s;
+            for (s = 0; s < rim->n; s++) {
+                double complex term = gs_rim_term(rim, freq_hz[f], s), W[3] = {1, 1, 0};
+                int32_t fc = rim->face[s];
+                const gs_material *m = &pm->cls[fc >= 0 && (size_t)fc < pm->mesh->nfaces ? pm->face_class[fc] : 0];
+                if (!gs_material_is_pec(m)) {
+                    int g;
+                    W[0] = W[1] = W[2] = 0;
+                    for (g = 0; g < GS_PO_MAT_LAGUERRE; g++) {
+                        double complex Wg[3], c = I * pm->lt[g] * rim->kap[s] / (2.0 * k);
+                        gs_material_po_weight_c(m, c, rim->ox[s], rim->oy[s], Wg);
+                        for (q = 0; q < 3; q++)
+                            W[q] += pm->lw[g] * Wg[q];
+                    }
+                }
+                for (q = 0; q < 3; q++)
+                    racc[q] += W[q] * term;
+            }
+            for (q = 0; q < 3; q++)
+                Ipq[q] += racc[q];
+        }
+        if (ef) {
+            double complex eacc[3] = {0, 0, 0};
+            for (i = 0; i < ef->n; i++) {
+                double complex term = gs_edgefix_term(ef, freq_hz[f], i);
+                for (q = 0; q < 3; q++)
+                    eacc[q] += pm->ew[3 * i + (size_t)q] * term;
+            }
+            for (q = 0; q < 3; q++)
+                Ipq[q] += eacc[q];
+        }
+        if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef) {
+            double complex sacc[3] = {0, 0, 0};
+            for (i = 0; i < pm->sp.n; i++) {
+                double complex term = gs_edgefix_term(&pm->sp, freq_hz[f], i);
+                for (q = 0; q < 3; q++)
+                    sacc[q] += pm->sw[3 * i + (size_t)q] * term;
+            }
+            for (q = 0; q < 3; q++)
+                Ipq[q] += sacc[q];
+        }
+        co = -I * (2.0 * sqrt(GS_PI) / lambda);
+        rows[f].S.s[GS_POL_VV] = co * Ipq[0];
+        rows[f].S.s[GS_POL_HH] = co * Ipq[1];
+        rows[f].S.s[GS_POL_HV] = co * Ipq[2];
+        rows[f].S.s[GS_POL_VH] = co * Ipq[2];
+    }
+    return GS_OK;
+}
