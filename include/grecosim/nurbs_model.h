@@ -96,28 +96,36 @@ gs_status gs_nurbs_model_tessellate(const gs_nurbs_model *md, double chord_m, gs
 /* Largest dimension of the model's bounding box (of control points), m; 0 for an empty model. */
 double gs_nurbs_model_size(const gs_nurbs_model *md);
 
-/* ---- IGES (5.3 subset: docs/geometry.md) ----------------------------------------------- */
+/* ---- IGES (5.3 subset: docs/iges.md) --------------------------------------------------- */
 
 /* Called once per warning (a tolerated variant of the format), message "FILE:LINE: why". */
 typedef void (*gs_warn_fn)(const char *msg, void *ud);
 
 typedef struct gs_iges_info {
-    double unit_m;         /* the file's model unit in metres (Global section) */
+    double unit_m;         /* one model-space unit of the file in metres (Global unit flag, divided
+                              by the model space scale) */
     int entities;          /* directory entries read */
-    int skipped;           /* entities of unsupported types ignored (each warned once per type) */
-    int blanked;           /* faces not rendered: blanked or physically dependent bases */
+    int skipped;           /* entities of unsupported types ignored (each type warned once) */
+    int blanked;           /* not rendered because of their status: blanked (BB = 01) faces,
+                              shells and solids, and blanked or physically dependent 128s that no
+                              face uses (the bases of trimmed faces are not counted) */
 } gs_iges_info;
 
 /* Read path into md (init'ed, empty): faces from 144 (trimmed surface), 143 (bounded surface),
- * the B-rep set 186/514/510/508/504/502 and independent, visible 128s; 124 transforms applied,
- * units converted to metres, 314 colours as materials named "iges_color_<DE>" (or the colour's
- * name when it has one).  Parse errors: GS_ERR_PARSE "FILE:LINE: why" (LINE the line number in
- * the file); warn may be NULL.  On failure md is left empty. */
+ * the B-rep set 186/514/510/508/504/502 and independent, visible 128s not already a face's base;
+ * 124 transforms applied, units converted to metres, 314 colours as materials named by the
+ * colour's CNAME or "iges_color_<DE>".  Parse errors: GS_ERR_PARSE "FILE:LINE: why" (LINE the
+ * line number in the file; in a file without line breaks, the 80-column record's number); no
+ * surface to render is GS_ERR_PARSE too.  info and warn may be NULL.  On failure md is left
+ * empty. */
 gs_status gs_iges_read(const char *path, gs_nurbs_model *md, gs_iges_info *info, gs_warn_fn warn,
                        void *warn_ud, gs_err *err);
-/* Write md as IGES 5.3 in metres: 128 per surface, 126 per trimming curve, 142 curves on surface,
- * 144 trimmed surfaces (untrimmed faces: a 144 whose outer boundary is the domain's rectangle),
- * bases marked physically dependent.  Atomic (src/io/outfile.c). */
+/* Write md as IGES 5.3 in metres: 128 per surface (physically dependent), 126 per trimming curve
+ * (parameter space), a 102 for a loop of several curves, 142 curves on surface (BPTR, PREF 1),
+ * 144 trimmed surfaces (an untrimmed face: N1 = 0, the outer boundary is the domain's); a
+ * reversed face is written with u and v swapped (exactly S_v x S_u); materials as 314 colours.
+ * Reals to 17 digits: a read-back gives the same knots, weights and points.  GS_ERR_ARG for an
+ * empty or invalid model.  Atomic (src/io/outfile.c). */
 gs_status gs_iges_write(const char *path, const gs_nurbs_model *md, gs_err *err);
 
 /* 1 if path ends in .igs or .iges (any case). */

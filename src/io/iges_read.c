@@ -1338,12 +1338,15 @@ static gs_status faces_186(ig_reader *r, int i)
 
 /* ---------------------------------------------------------------- the file ---- */
 
+/* Types read (as faces or their parts) or ignored without a warning: annotation (200-232),
+ * definitions (300-320), structure (400-430), points and directions. */
 static int is_known(int t)
 {
-    static const int known[] = {0,   100, 102, 106, 110, 116, 124, 126, 128, 141, 142, 143, 144, 186,
-                                314, 502, 504, 508, 510, 514, 116, 123, 132, 134, 406, 402, 212, 214,
-                                216, 218, 222, 228, 230, 202, 204, 206, 208, 210, 220, 404, 410, 304};
+    static const int known[] = {0,   100, 102, 106, 110, 116, 123, 124, 126, 128, 132, 134,
+                                141, 142, 143, 144, 186, 314, 502, 504, 508, 510, 514};
     size_t k;
+    if ((t >= 200 && t <= 232) || (t >= 300 && t <= 320) || (t >= 400 && t <= 430))
+        return 1;
     for (k = 0; k < sizeof known / sizeof *known; k++)
         if (known[k] == t)
             return 1;
