@@ -10,7 +10,8 @@ cli_cmd cli_cmd_targets = {"targets",
                            "",
                            "the built-in targets, their parameters and defaults",
                            "List the built-in targets with their parameters (metres) and defaults.\n"
-                           "Use them as --target NAME[:key=value,...].",
+                           "Use them as --target NAME[:key=value,...]; every target but almond also takes\n"
+                           "repr=mesh|nurbs (the exact NURBS model, tessellated to the same chord).",
                            targets_opts,
                            cmd_targets};
 
@@ -24,5 +25,7 @@ int cmd_targets(cli_cmd *cmd)
         for (p = t->params; p && p->key; p++)
             printf("    %-8s %-12s %s\n", p->key, p->def, p->help);
     }
+    printf("every target but almond also takes repr=mesh|nurbs (default mesh: the analytic tessellation; nurbs:\n"
+           "its exact NURBS model, tessellated to the same chord)\n");
     return 0;
 }

@@ -27,6 +27,8 @@
  */
 #include "grecosim/targets.h"
 
+#include "grecosim/nurbs_model.h"
+#include "targets_spec.h"
 #include "weld.h"
 
 #include <errno.h>
@@ -39,8 +41,6 @@
 #define TGT_CREASE_RAD (30.0 * GS_PI / 180.0)   /* crease angle for gs_mesh_find_edges */
 #define TGT_MAX_TURN_RAD (15.0 * GS_PI / 180.0) /* normal turn between neighbouring vertices */
 #define TGT_SAFETY 0.98                         /* fraction of the chord the bounds may use */
-#define TGT_MAX_PARAMS 4
-#define TGT_SPEC_MAX 256
 #define TGT_MAX_RINGS 1000000
 #define TGT_MIN_RING 8                          /* fewest vertices on a section-body ring */
 #define TGT_MAX_CYL_ROWS 1000.0                 /* most bands along a cylinder's side */
@@ -1170,19 +1170,23 @@ static void key_list(const gs_target_info *t, char *buf, size_t cap)
     }
 }
 
-gs_status gs_target_build(const char *spec, double chord_m, gs_mesh *m, gs_err *err)
+gs_status gs_target_spec_parse(const char *spec, gs_target_spec *ps, gs_err *err)
 {
-    char buf[TGT_SPEC_MAX], *name, *rest, keys[128];
-    const char *txt[TGT_MAX_PARAMS];
-    double val[TGT_MAX_PARAMS];
+    char *buf = ps->buf, *name, *rest, keys[128];
+    const char **txt = ps->txt;
+    double *val = ps->val;
+    const char *repr = NULL;
     const gs_target_info *t = NULL;
     size_t ti, np = 0, i;
-    gs_mesh out;
-    gs_status st;
+
+    ps->spec = spec;
+    ps->target = NULL;
+    ps->index = -1;
+    ps->repr_nurbs = 0;
 
     if (!spec)
         return gs_err_set(err, GS_ERR_ARG, "target: no spec given");
-    if (strlen(spec) >= sizeof buf)
+    if (strlen(spec) >= sizeof ps->buf)
         return gs_err_set(err, GS_ERR_ARG, "target '%.40s...': spec longer than %d characters", spec,
                           TGT_SPEC_MAX - 1);
     memcpy(buf, spec, strlen(spec) + 1);
@@ -1227,6 +1231,23 @@ gs_status gs_target_build(const char *spec, double chord_m, gs_mesh *m, gs_err *
             *eq = '\0';
             key = trim(item);
             value = trim(eq + 1);
+            /* BEGIN repr (mesh|nurbs): every target but almond has an exact NURBS form */
+            if (strcmp(key, "repr") == 0) {
+                if (repr)
+                    return gs_err_set(err, GS_ERR_ARG, "target '%s': duplicate key 'repr'", spec);
+                if (strcmp(value, "mesh") != 0 && strcmp(value, "nurbs") != 0)
+                    return gs_err_set(err, GS_ERR_ARG, "target '%s': repr must be one of mesh|nurbs, got '%s'", spec,
+                                      value);
+                if (strcmp(value, "nurbs") == 0 && !gs_target_has_nurbs(t->name))
+                    return gs_err_set(err, GS_ERR_ARG,
+                                      "target '%s': %s has no NURBS form (repr=nurbs: " GS_TARGETS_NURBS_LIST ")", spec,
+                                      t->name);
+                repr = value;
+                ps->repr_nurbs = strcmp(value, "nurbs") == 0;
+                item = next;
+                continue;
+            }
+            /* END repr */
             for (i = 0; i < np; i++)
                 if (strcmp(t->params[i].key, key) == 0)
                     break;
@@ -1275,6 +1296,19 @@ gs_status gs_target_build(const char *spec, double chord_m, gs_mesh *m, gs_err *
             return gs_err_set(err, GS_ERR_ARG, "target '%s': %s must be positive (%s), got '%s'", spec, p->key,
                               p->help, txt[i]);
     }
+    ps->target = t;
+    ps->index = (int)ti;
+    return GS_OK;
+}
+
+gs_status gs_target_build(const char *spec, double chord_m, gs_mesh *m, gs_err *err)
+{
+    gs_target_spec ps;
+    gs_mesh out;
+    gs_status st;
+
+    if ((st = gs_target_spec_parse(spec, &ps, err)))
+        return st;
     if (!(chord_m > 0) || !isfinite(chord_m))
         return gs_err_set(err, GS_ERR_ARG, "target '%s': chord must be a positive finite length in metres, got %g",
                           spec, chord_m);
@@ -1285,7 +1319,25 @@ gs_status gs_target_build(const char *spec, double chord_m, gs_mesh *m, gs_err *
     if ((st = gs_mesh_reserve(&out, 0, 0, 1)) == GS_OK) {
         gs_err local;
         local.msg[0] = '\0';
-        st = builders[ti](val, txt, chord_m, spec, &out, &local);
+        if (ps.repr_nurbs) { /* BEGIN repr=nurbs: the exact NURBS model, tessellated at the same chord */
+            gs_nurbs_model md;
+            gs_mesh tess;
+            gs_err terr;
+            gs_nurbs_model_init(&md);
+            gs_mesh_init(&tess);
+            st = gs_target_build_nurbs(spec, &md, &local);
+            if (!st && (st = gs_nurbs_model_tessellate(&md, chord_m, &tess, NULL, &terr)))
+                gs_err_set(&local, st, "target '%s': %s", spec, terr.msg);
+            gs_nurbs_model_release(&md);
+            if (!st) {
+                gs_mesh_release(&out);
+                out = tess;
+            } else {
+                gs_mesh_release(&tess);
+            }
+        } else { /* END repr=nurbs */
+            st = builders[ps.index](ps.val, ps.txt, chord_m, spec, &out, &local);
+        }
         if (st) {
             if (!local.msg[0])
                 gs_err_set(&local, st, "target '%s': %s", spec,
