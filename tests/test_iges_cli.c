@@ -137,6 +137,24 @@ int main(void)
         gt_check(rc == 0 && l && fabs(err_db) < 0.1, "rcs --model plane_inch.igs at 10 GHz, normal incidence: %.6g m^2, "
                  "closed form %.6g m^2, error %.4f dB (< 0.1)", got, ref, err_db);
     }
+    /* a built-in target's exact NURBS form through IGES: sphere r = 0.5 m, ka = 63 at 6 GHz, where
+     * PO tends to the optics limit pi r^2 (the Mie series' ripple there is below 0.1 dB) */
+    snprintf(a, sizeof a, "%s/sphere.igs", dir);
+    rc = run("convert --target sphere:r=0.5 --out %s%s%s", a, "", "");
+    gt_check(rc == 0 && strstr(out, "1 faces"), "convert --target sphere:r=0.5 --out sphere.igs: exit %d: %s", rc, out);
+    rc = run("rcs --model %s --freq 6e9 --theta 30 --phi 10%s%s", a, "", "");
+    {
+        double ref = M_PI * 0.25, got = 0, err_db;
+        const char *l = strstr(out, "\n30,10,6000000000,VV,");
+        if (l)
+            got = atof(l + strlen("\n30,10,6000000000,VV,"));
+        err_db = 10 * log10(got / ref);
+        gt_check(rc == 0 && l && fabs(err_db) < 0.25, "rcs --model sphere.igs (written by convert) at 6 GHz: %.6g m^2, "
+                 "pi r^2 = %.6g m^2, error %.4f dB (< 0.25)", got, ref, err_db);
+    }
+    rc = run("convert --target almond --out %s/almond.igs%s%s", dir, "", "");
+    gt_check(rc == 2 && lines(out) == 1 && strstr(out, "no NURBS form"), "convert --target almond (no NURBS form) to "
+             "IGES: exit %d (2): %s", rc, out);
     gt_cleanup_tmpdir();
     return gt_finish("test_iges_cli");
 }

@@ -72,9 +72,7 @@ int cmd_convert(cli_cmd *cmd)
                                        "(write .stl instead)", model);
             st = gs_iges_read(model, &md, NULL, cli_iges_warn, NULL, &err);
         } else {
-            /* built-in targets' NURBS forms (gs_target_build_nurbs) are not in this build yet */
-            return cli_usage_error("convert: --target %s: IGES output from a built-in target needs its exact NURBS "
-                                   "form, not available in this build (write .stl instead)", spec);
+            st = gs_target_build_nurbs(spec, &md, &err);
         }
         if (!st)
             st = gs_iges_write(out, &md, &err);
