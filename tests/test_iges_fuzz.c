@@ -3,7 +3,8 @@
  * a record delimiter moved) of valid files, from a fixed seed.  Every read must end in GS_OK with
  * a model that passes gs_nurbs_model_check, or in an error whose one-line message starts with the
  * file's name, with the model left empty; under SANITIZE=address,undefined nothing may be
- * reported.  Prints how the cases ended. */
+ * reported.  Prints how the cases ended.  GS_FUZZ_CASES and GS_FUZZ_SEED (environment) change
+ * the number of cases and the seed for longer runs by hand. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +12,7 @@
 #include "grecosim/nurbs_model.h"
 #include "testutil.h"
 
-#define NCASES 3000
+#define NCASES_DEFAULT 3000
 
 /* the last seed is a file gs_iges_write makes here (a sphere and a plate with a hole) */
 static const char *seeds[] = {"tests/data/iges/hole.igs", "tests/data/iges/brep.igs", "tests/data/iges/colour.igs",
@@ -96,19 +97,26 @@ int main(void)
     char *base[NSEEDS];
     size_t len[NSEEDS], k;
     uint64_t rng = 0x1234abcd5678ef01ULL;
+    unsigned long long seed0;
     char path[1024];
-    int ok = 0, parse = 0, other = 0, bad = 0, warned = 0, c;
+    int ok = 0, parse = 0, other = 0, bad = 0, warned = 0, c, ncases = NCASES_DEFAULT;
+    const char *env = getenv("GS_FUZZ_CASES");
+    if (env && atoi(env) > 0)
+        ncases = atoi(env);
+    if ((env = getenv("GS_FUZZ_SEED")) && strtoull(env, NULL, 0))
+        rng = strtoull(env, NULL, 0);
     snprintf(path, sizeof path, "%s/seed.igs", gt_tmpdir());
     if (!gt_check(written_seed(path), "write the seed %s with gs_iges_write", path))
         return gt_finish("test_iges_fuzz");
     seeds[NSEEDS - 1] = path;
+    seed0 = (unsigned long long)rng;
     for (k = 0; k < NSEEDS; k++) {
         base[k] = slurp(seeds[k], &len[k]);
         if (!gt_check(base[k] != NULL, "read seed file %s", seeds[k]))
             return gt_finish("test_iges_fuzz");
     }
     snprintf(path, sizeof path, "%s/fuzz.igs", gt_tmpdir());
-    for (c = 0; c < NCASES; c++) {
+    for (c = 0; c < ncases; c++) {
         int s = (int)gt_rand_range(&rng, 0, NSEEDS - 1), kind = (int)gt_rand_range(&rng, 0, 7), nmut, m, nw = 0;
         size_t n = len[s];
         char *b = malloc(n + 64 * 8 + 64);
@@ -189,9 +197,9 @@ int main(void)
         }
         gs_nurbs_model_release(&md);
     }
-    gt_check(bad == 0 && ok + parse + other == NCASES,
-             "%d mutated files (seed 0x1234abcd5678ef01): %d read (model checked), %d parse errors with FILE:..., %d "
-             "other errors, %d with warnings, %d bad outcomes (0)", NCASES, ok, parse, other, warned, bad);
+    gt_check(bad == 0 && ok + parse + other == ncases,
+             "%d mutated files (seed 0x%llx): %d read (model checked), %d parse errors with FILE:..., %d other errors, "
+             "%d with warnings, %d bad outcomes (0)", ncases, seed0, ok, parse, other, warned, bad);
     for (k = 0; k < NSEEDS; k++)
         free(base[k]);
     gt_cleanup_tmpdir();
