@@ -663,8 +663,11 @@ gs_status ig_params(ig_file *f, int i)
     while ((size_t)d->pd - 1 + n < f->count[IG_P]) {
         const char *rec = f->rec + (r0 + n) * IG_REC;
         char bp[8];
+        int e = 7;
         memcpy(bp, rec + 65, 7);
-        bp[7] = 0;
+        while (e > 0 && bp[e - 1] == ' ')
+            e--;
+        bp[e] = 0; /* right- or left-justified */
         if (gs_parse_int(bp + strspn(bp, " "), &back) || back != ig_seq(i)) {
             if (n == 0) {
                 if (gs_parse_int(bp + strspn(bp, " "), &back))
