@@ -219,6 +219,85 @@ out:
     gs_nurbs_model_release(&md);
 }
 
+static void bounded(void)
+{
+    const char *file = DATA "bounded.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    const gs_nurbs_face *f;
+    double worst = 0;
+    int c, k, n = 0;
+    if (!gt_check(st == GS_OK && md.nfaces == 1, "%s: read, %d face (%s)", file, md.nfaces, st ? err.msg : "ok"))
+        goto out;
+    f = &md.faces[0];
+    if (!gt_check(f->de == 25 && f->nloops == 2 && f->loops[0].ncurves == 4,
+                  "bounded.igs: the 143 (DE %d, 25), %d loops (2), the outer first although listed second: %d curves "
+                  "(4)", f->de, f->nloops, f->nloops ? f->loops[0].ncurves : 0))
+        goto out;
+    /* the hole: the model-space circle projected, a polyline with its vertices on the circle */
+    for (c = 0; c < f->loops[1].ncurves; c++)
+        for (k = 0; k < f->loops[1].curves[c].ncp; k++, n++) {
+            gs_vec3 p = gs_nurbs_curve_get_point(&f->loops[1].curves[c], k, NULL);
+            worst = fmax(worst, fabs(hypot(p.x - 0.5, p.y - 0.5) - 0.2));
+        }
+    gt_check(f->loops[1].curves[0].degree == 1 && n >= 17 && worst < 1e-12,
+             "bounded.igs: hole projected from the model-space 100 arc: degree %d polyline, %d points, worst |r - 0.2| "
+             "%.3g (< 1e-12)", f->loops[1].curves[0].degree, n, worst);
+    gt_check(!gs_nurbs_face_contains(f, 0.5, 0.5) && gs_nurbs_face_contains(f, 0.1, 0.9),
+             "bounded.igs: (0.5, 0.5) in the hole, (0.1, 0.9) on the plate");
+out:
+    gs_nurbs_model_release(&md);
+}
+
+static void cptr(void)
+{
+    const char *file = DATA "cptr.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9}, off = 0;
+    int c, k;
+    if (!gt_check(st == GS_OK && md.nfaces == 1 && md.faces[0].nloops == 1, "%s: read (%s)", file,
+                  st ? err.msg : "ok"))
+        goto out;
+    for (c = 0; c < md.faces[0].loops[0].ncurves; c++)
+        for (k = 0; k < md.faces[0].loops[0].curves[c].ncp; k++) {
+            gs_vec3 p = gs_nurbs_curve_get_point(&md.faces[0].loops[0].curves[c], k, NULL);
+            lo[0] = fmin(lo[0], p.x);
+            lo[1] = fmin(lo[1], p.y);
+            hi[0] = fmax(hi[0], p.x);
+            hi[1] = fmax(hi[1], p.y);
+            /* every point on the rectangle's sides */
+            off = fmax(off, fmin(fmin(fabs(p.x - 0.1), fabs(p.x - 0.9)), fmin(fabs(p.y - 0.2), fabs(p.y - 0.8))));
+        }
+    gt_check(fabs(lo[0] - 0.1) < 1e-12 && fabs(hi[0] - 0.9) < 1e-12 && fabs(lo[1] - 0.2) < 1e-12 &&
+                 fabs(hi[1] - 0.8) < 1e-12 && off < 1e-12,
+             "cptr.igs: the 142's model-space loop (mm) projected: (u, v) box [%.15g, %.15g] x [%.15g, %.15g] "
+             "([0.1, 0.9] x [0.2, 0.8]), points off its sides by %.3g", lo[0], hi[0], lo[1], hi[1], off);
+out:
+    gs_nurbs_model_release(&md);
+}
+
+static void unsupported(void)
+{
+    const char *file = DATA "unsupported.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    gt_check(st == GS_OK && md.nfaces == 1 && info.skipped == 1 && w.n == 1 && strstr(w.all, "entity type 120") &&
+                 strstr(w.all, "unsupported.igs:4: "),
+             "unsupported.igs: %d face (1), %d skipped (1), %d warning (1, \"FILE:4: entity type 120 ...\")",
+             md.nfaces, info.skipped, w.n);
+    gs_nurbs_model_release(&md);
+}
+
 /* A malformed file: GS_ERR_PARSE, "FILE:LINE: " and a phrase, the model left empty. */
 static void bad(const char *file, int line, const char *phrase)
 {
@@ -398,6 +477,9 @@ int main(void)
     knots_fix();
     blanked();
     brep();
+    bounded();
+    cptr();
+    unsupported();
     bad(DATA "bad_truncated.igs", 6, "truncated");
     bad(DATA "bad_noterm.igs", 7, "no Terminate (T) section");
     bad(DATA "bad_section.igs", 4, "bad section letter 'X'");

@@ -121,6 +121,35 @@ ents.append(dict(type=514, form=1, status='00010000', params='1,17,1;'))        
 ents.append(dict(type=186, params='19,1,0;'))                                     # DE 21
 write('brep.igs', igs(ents))
 
+# 10. a 143 bounded surface on a 1 x 1 m plane: an outer 141 of four curves with both model-space
+# (110) and parameter-space (110) forms, and a hole 141 with only a model-space 100 circle of
+# radius 0.2 at (0.5, 0.5) (projected to parameter space)
+sq = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0)]
+ents = [plane(0.0, 0.0, 1.0, 1.0, status='00010000')]                            # DE 1
+for k in range(4):                                                                # DE 3..17: model, param
+    ents.append(line(sq[k], sq[(k + 1) % 4], status='00010000'))
+    ents.append(line(sq[k], sq[(k + 1) % 4], status='00010500'))
+ents.append(dict(type=141, status='00010000',                                     # DE 19
+                 params='1,1,1,4,' + ','.join('%d,1,1,%d' % (3 + 4 * k, 5 + 4 * k) for k in range(4)) + ';'))
+ents.append(dict(type=100, params='0.,0.5,0.5,0.7,0.5,0.7,0.5;', status='00010000'))  # DE 21
+ents.append(dict(type=141, status='00010000', params='0,2,1,1,21,1,0;'))          # DE 23
+ents.append(dict(type=143, params='1,1,2,23,19;'))                                # DE 25 (hole listed first)
+write('bounded.igs', igs(ents))
+
+# 11. a 144 whose outer 142 has only a model-space curve (CPTR): a 102 of four 110 lines around
+# [10, 90] x [20, 80] mm on a 100 x 100 mm plate (unit mm): (u, v) in [0.1, 0.9] x [0.2, 0.8]
+r = [(10.0, 20.0, 0.0), (90.0, 20.0, 0.0), (90.0, 80.0, 0.0), (10.0, 80.0, 0.0)]
+ents = [plane(0.0, 0.0, 100.0, 100.0, status='00010000')]                        # DE 1
+for k in range(4):                                                                # DE 3 5 7 9
+    ents.append(line(r[k], r[(k + 1) % 4], status='00010000'))
+ents.append(dict(type=102, params='4,3,5,7,9;', status='00010000'))               # DE 11
+ents.append(dict(type=142, params='0,1,0,11,2;', status='00010000'))              # DE 13
+ents.append(dict(type=144, params='1,1,0,13;'))                                   # DE 15
+write('cptr.igs', igs(ents, unit_flag=2, unit_name='MM'))
+
+# 12. an unsupported surface type (120 surface of revolution, never parsed) next to a 128
+write('unsupported.igs', igs([dict(type=120, params='3,3,0.,1.;'), plane(0.0, 0.0, 1.0, 1.0)]))
+
 # ---- malformed files ----
 good = igs([plane(0.0, 0.0, 10.0, 5.0)], unit_flag=1, unit_name='IN')
 # truncated: the file stops in the middle of a P record (no T section)
