@@ -2,7 +2,8 @@
  * entity written out by hand): units to metres, a 144 with a hole, 124 chains, 314 colours, the
  * tolerated variants (no line breaks, zero-padded sequence numbers with CRLF, a slightly
  * decreasing knot vector) each with its warning, blanked and dependent surfaces, a B-rep face
- * whose loop is projected from model space; then malformed files, each a GS_ERR_PARSE
+ * whose loop is projected from model space, a 143 with a projected hole, a 144 whose 142 has only
+ * a model-space curve, an unsupported type; then malformed files, each a GS_ERR_PARSE
  * "FILE:LINE: why" at the expected line, and a few more made here. The references are
  * hand-worked: the corners' coordinates in the file times the unit, the transforms applied by
  * hand. */
