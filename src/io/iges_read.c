@@ -33,6 +33,7 @@
 #define IG_PROJ_WARN 1e-3      /* projected curves farther than this fraction of the surface size */
 #define IG_PROJ_MIN 17         /* samples of a projected model-space curve, at least */
 #define IG_PROJ_MAX 1025       /* and at most */
+#define IG_PROJ_RESTARTS 16    /* grid restarts of the point inversion per curve, at most */
 
 typedef struct ig_xf {
     double r[3][3]; /* x' = r x + t */
@@ -641,7 +642,8 @@ static gs_status project_curve(ig_reader *r, int de_i, const gs_nurbs_surface *s
     for (k = 0; k < n; k++) {
         gs_vec3 p = gs_nurbs_curve_point(c, t0 + (t1 - t0) * k / (n - 1));
         double d = invert_point(s, dom, p, &u, &v, k > 0);
-        if (k > 0 && d > 1e-9 * size) {
+        if (k > 0 && d > 1e-9 * size && restarts < IG_PROJ_RESTARTS) {
+            restarts++;
             double u2 = u, v2 = v, d2 = invert_point(s, dom, p, &u2, &v2, 0);
             if (d2 < d) {
                 d = d2;
