@@ -621,7 +621,7 @@ static gs_status project_curve(ig_reader *r, int de_i, const gs_nurbs_surface *s
                                gs_nurbs_curve *uv)
 {
     double dom[4], t0, t1, u = 0, v = 0, worst = 0, size = 0;
-    int spans = 0, n, k;
+    int spans = 0, n, k, restarts = 0;
     gs_err e;
     gs_status st;
     gs_nurbs_surface_domain(s, &dom[0], &dom[1], &dom[2], &dom[3]);
