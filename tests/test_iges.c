@@ -362,6 +362,7 @@ static void edits(void)
     warns w;
     gs_err err;
     gs_status st;
+    int k;
     if (!gt_check(base && n == 8 * 81, "plane_inch.igs: %zu bytes (8 records of 81)", base ? n : 0))
         return;
     b = malloc(n + 81);
@@ -453,6 +454,16 @@ static void edits(void)
     st = load(path, &md, &info, &w, &err);
     gt_check(st == GS_OK && info.unit_m == 1e-6 && w.n == 1 && strstr(w.all, "disagrees"),
              "unit flag 9 (microns) with name IN: unit %.17g m (1e-6, the flag wins), %d warning", info.unit_m, w.n);
+    gs_nurbs_model_release(&md);
+    /* CR line ends (old Macintosh): read as lines */
+    memcpy(b, base, n);
+    for (k = 0; k < (int)n; k++)
+        if (b[k] == '\n')
+            b[k] = '\r';
+    spit(path, b, n);
+    st = load(path, &md, &info, &w, &err);
+    gt_check(st == GS_OK && md.nfaces == 1 && w.n == 0, "CR line ends: status %d, %d face, %d warnings", st,
+             md.nfaces, w.n);
     gs_nurbs_model_release(&md);
     /* an empty file */
     spit(path, "", 0);

@@ -105,17 +105,19 @@ static gs_status add_record(ig_file *f, const char *s, size_t len, long line, si
 
 static int is_trail(char c) { return c == ' ' || c == '\r' || c == '\t' || c == '\x1a' || c == 0; }
 
-/* Lines into 80-column records: CRLF, trailing blanks, records shorter than 80 columns but
+/* Lines into 80-column records: LF, CRLF or CR, trailing blanks, records shorter than 80 columns but
  * holding column 73, and files without line breaks (80-character records back to back). */
 static gs_status split_records(ig_file *f, const char *data, size_t size)
 {
     size_t p = 0, cap = 0;
     long line = 0;
     gs_status st;
+    /* LF or CRLF; old Macintosh files end lines with CR alone */
+    char nl = memchr(data, '\n', size) || !memchr(data, '\r', size) ? '\n' : '\r';
     while (p < size) {
         size_t e = p, len, lt;
         const char *s = data + p;
-        while (e < size && data[e] != '\n')
+        while (e < size && data[e] != nl)
             e++;
         len = e - p;
         line++;
