@@ -299,6 +299,31 @@ static void unsupported(void)
     gs_nurbs_model_release(&md);
 }
 
+/* The tessellated area of a trimmed file against the region's area: between area_lo and area_hi
+ * (hand-worked: the exact region, and it plus the perimeter of the curved holes times the largest
+ * sagitta their polygons may have). */
+static void tess_area(const char *file, double chord, double area_lo, double area_hi)
+{
+    gs_nurbs_model md;
+    gs_iges_info info;
+    gs_tess_report rep;
+    gs_mesh m;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    gs_mesh_init(&m);
+    if (!st)
+        st = gs_nurbs_model_tessellate(&md, chord, &m, &rep, &err);
+    if (gt_check(st == GS_OK, "%s: tessellate at %g m (%s)", file, chord, st ? err.msg : "ok")) {
+        double a = gt_mesh_area(&m);
+        gt_check(a >= area_lo - 1e-12 * area_lo && a <= area_hi + 1e-12 * area_hi && rep.max_err_m <= chord,
+                 "%s: %zu triangles, area %.10g m^2 in [%.10g, %.10g], max chordal error %.3g <= %g m", file, m.nfaces,
+                 a, area_lo, area_hi, rep.max_err_m, chord);
+    }
+    gs_mesh_release(&m);
+    gs_nurbs_model_release(&md);
+}
+
 /* A malformed file: GS_ERR_PARSE, "FILE:LINE: " and a phrase, the model left empty. */
 static void bad(const char *file, int line, const char *phrase)
 {
@@ -492,6 +517,13 @@ int main(void)
     bounded();
     cptr();
     unsupported();
+    /* hole: 100 mm square less a circle of 25 mm, its polygon inside the circle by at most the
+     * chord; bounded: 1 m square less a circle of 0.2 m drawn as a 65-point polyline (sagitta of
+     * its longest step, under 0.2 (1 - cos(pi / 24)) = 1.7e-3 m); cptr: 80 x 60 mm; brep: 2 x 1 m */
+    tess_area(DATA "hole.igs", 1e-5, 0.01 - GS_PI * 0.025 * 0.025, 0.01 - GS_PI * 0.025 * 0.025 + 2 * GS_PI * 0.025 * 1e-5);
+    tess_area(DATA "bounded.igs", 1e-4, 1 - GS_PI * 0.04, 1 - GS_PI * 0.04 + 2 * GS_PI * 0.2 * 0.2 * (1 - cos(GS_PI / 24)));
+    tess_area(DATA "cptr.igs", 1e-4, 0.08 * 0.06, 0.08 * 0.06);
+    tess_area(DATA "brep.igs", 1e-3, 2.0, 2.0);
     bad(DATA "bad_truncated.igs", 6, "truncated");
     bad(DATA "bad_noterm.igs", 7, "no Terminate (T) section");
     bad(DATA "bad_section.igs", 4, "bad section letter 'X'");

@@ -137,6 +137,27 @@ int main(void)
         gt_check(rc == 0 && l && fabs(err_db) < 0.1, "rcs --model plane_inch.igs at 10 GHz, normal incidence: %.6g m^2, "
                  "closed form %.6g m^2, error %.4f dB (< 0.1)", got, ref, err_db);
     }
+    /* trimmed faces at normal incidence: PO gives 4 pi A^2 / lambda^2 for any flat shape; A of the
+     * 80 x 60 mm rectangle of cptr.igs and of the 100 mm square less a 25 mm circle of hole.igs */
+    {
+        static const char *const files[] = {DATA "cptr.igs", DATA "hole.igs"};
+        const double areas[] = {0.08 * 0.06, 0.01 - M_PI * 0.025 * 0.025};
+        for (k = 0; k < 2; k++) {
+            double lambda = 299792458.0 / 10e9, ref = 4 * M_PI * areas[k] * areas[k] / (lambda * lambda), got = 0;
+            const char *l;
+            rc = run("rcs --model %s --freq 10e9 --theta 0 --phi 0%s%s", files[k], "", "");
+            l = strstr(out, "\n0,0,1e+10,VV,");
+            if (l)
+                got = atof(l + strlen("\n0,0,1e+10,VV,"));
+            gt_check(rc == 0 && l && fabs(10 * log10(got / ref)) < 0.1,
+                     "rcs --model %s (trimmed) at 10 GHz, normal incidence: %.6g m^2, 4 pi A^2/lambda^2 = %.6g m^2, "
+                     "error %.4f dB (< 0.1)", files[k], got, ref, 10 * log10(got / ref));
+        }
+    }
+    rc = run("info --model %s --chord 1e-5%s%s", DATA "hole.igs", "", "");
+    gt_check(rc == 0 && strstr(out, "faces 1 (1 trimmed), surfaces 1, trimming loops 2") && strstr(out, "triangles"),
+             "info --model hole.igs --chord 1e-5: exit %d, 1 trimmed face, 2 loops, triangles:\n%s", rc, out);
+
     /* a built-in target's exact NURBS form through IGES: sphere r = 0.5 m, ka = 63 at 6 GHz, where
      * PO tends to the optics limit pi r^2 (the Mie series' ripple there is below 0.1 dB) */
     snprintf(a, sizeof a, "%s/sphere.igs", dir);

@@ -180,7 +180,7 @@ static void cmp_face(int fi, const gs_nurbs_face *a, const gs_nurbs_face *b, dou
     }
 }
 
-/* The untrimmed faces only (the model's first two), for the tessellation round trip. */
+/* The whole model (sphere, torus, trimmed plate) tessellated, through binary STL and back. */
 static void stl_roundtrip(const gs_nurbs_model *md)
 {
     gs_nurbs_model sub = *md;
@@ -191,12 +191,11 @@ static void stl_roundtrip(const gs_nurbs_model *md)
     char path[1024];
     size_t i;
     double worst = 0;
-    sub.nfaces = 2;
     gs_mesh_init(&m);
     gs_mesh_init(&back);
     snprintf(path, sizeof path, "%s/rt.stl", gt_tmpdir());
     st = gs_nurbs_model_tessellate(&sub, 2e-3, &m, &rep, &e);
-    if (!gt_check(st == GS_OK, "tessellate sphere + torus at 2 mm: %s", st ? e.msg : "ok"))
+    if (!gt_check(st == GS_OK, "tessellate sphere, torus and trimmed plate at 2 mm: %s", st ? e.msg : "ok"))
         return;
     st = gs_stl_write(path, &m, &e);
     if (!st)
