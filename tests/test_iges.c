@@ -299,6 +299,46 @@ static void unsupported(void)
     gs_nurbs_model_release(&md);
 }
 
+/* A unit cube as a B-rep with projected edge loops and one inward surface flagged by its shell:
+ * the tessellation must be closed (no boundary edge) and enclose volume +1 m^3 (divergence
+ * theorem over the triangles, wound about their outward normals). */
+static void cube(void)
+{
+    const char *file = DATA "cube_brep.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    gs_tess_report rep;
+    gs_mesh m;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    int k, nrev = 0, rev_de = 0;
+    gs_mesh_init(&m);
+    if (!gt_check(st == GS_OK && md.nfaces == 6, "%s: read, %d faces (6) (%s)", file, md.nfaces, st ? err.msg : "ok"))
+        goto out;
+    for (k = 0; k < 6; k++)
+        if (md.faces[k].reversed) {
+            nrev++;
+            rev_de = md.faces[k].de;
+        }
+    gt_check(nrev == 1 && rev_de == 55, "cube_brep.igs: %d reversed face (1: the x = 1 face, 510 at DE 55, its 514 "
+             "flag 0), DE %d", nrev, rev_de);
+    st = gs_nurbs_model_tessellate(&md, 1e-3, &m, &rep, &err);
+    if (gt_check(st == GS_OK, "cube_brep.igs: tessellate (%s)", st ? err.msg : "ok")) {
+        double vol = 0;
+        size_t f, nb = gt_count_edges(&m, GS_EDGE_BOUNDARY);
+        for (f = 0; f < m.nfaces; f++) {
+            gs_vec3 a = m.pos[m.tri[f][0]], b = m.pos[m.tri[f][1]], c = m.pos[m.tri[f][2]];
+            vol += gs_v3_dot(a, gs_v3_cross(b, c)) / 6;
+        }
+        gt_check(nb == 0 && fabs(vol - 1) < 1e-12, "cube_brep.igs: %zu triangles, %zu boundary edges (0: closed), "
+                 "volume %.15g m^3 (1, outward)", m.nfaces, nb, vol);
+    }
+out:
+    gs_mesh_release(&m);
+    gs_nurbs_model_release(&md);
+}
+
 /* The tessellated area of a trimmed file against the region's area: between area_lo and area_hi
  * (hand-worked: the exact region, and it plus the perimeter of the curved holes times the largest
  * sagitta their polygons may have). */
@@ -515,6 +555,7 @@ int main(void)
     blanked();
     brep();
     bounded();
+    cube();
     cptr();
     unsupported();
     /* hole: 100 mm square less a circle of 25 mm, its polygon inside the circle by at most the

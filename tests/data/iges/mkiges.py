@@ -150,6 +150,54 @@ write('cptr.igs', igs(ents, unit_flag=2, unit_name='MM'))
 # 12. an unsupported surface type (120 surface of revolution, never parsed) next to a 128
 write('unsupported.igs', igs([dict(type=120, params='3,3,0.,1.;'), plane(0.0, 0.0, 1.0, 1.0)]))
 
+# 13. a unit cube as a B-rep: 186 -> 514 -> six 510 faces on bilinear 128s, each with a 508 loop of
+# four edges of one 504 edge list (model-space 110 lines between the 502's eight vertices, no
+# parameter-space curves: projected).  Five surfaces have S_u x S_v outward; the x = 1 one is
+# inward and its 514 orientation flag is 0 (the face is reversed).
+def bilin(p00, p10, p01, p11, status='00010000'):
+    p = '1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,'
+    p += ','.join('%r,%r,%r' % q for q in (p00, p10, p01, p11)) + ',0.,1.,0.,1.;'
+    return dict(type=128, params=p, status=status)
+
+
+V = [(float(k & 1), float((k >> 1) & 1), float((k >> 2) & 1)) for k in range(8)]
+E = [(a, b) for a in range(8) for b in range(a + 1, 8) if bin(a ^ b).count('1') == 1]   # 12 edges
+faces = []  # (p00, p10, p01, p11) as vertex indices, orientation flag
+for axis in range(3):
+    for c in range(2):
+        b1, b2 = [x for x in range(3) if x != axis]
+        def vid(i, j):
+            return (c << axis) | (i << b1) | (j << b2)
+        cyc = [vid(0, 0), vid(1, 0), vid(1, 1), vid(0, 1)]
+        # S_u along b1, S_v along b2: (e_b1 x e_b2) is +e_axis when (b1, b2, axis) is cyclic
+        plus = (b1, b2, axis) in ((0, 1, 2), (1, 2, 0), (2, 0, 1))
+        outward = plus == (c == 1)
+        uv = (vid(0, 0), vid(1, 0), vid(0, 1), vid(1, 1))
+        vu = (vid(0, 0), vid(0, 1), vid(1, 0), vid(1, 1))   # u and v swapped: the normal turned over
+        if axis == 0 and c == 1:   # inward on purpose, flag 0
+            corners = (vu if outward else uv), 0
+        else:
+            corners = (uv if outward else vu), 1
+        faces.append((corners[0], corners[1], cyc))
+ents = [bilin(*[V[k] for k in f[0]]) for f in faces]                             # DE 1..11
+ents += [line(V[a], V[b], status='00010000') for a, b in E]                       # DE 13..35
+ents.append(dict(type=502, form=1, status='00010000',                             # DE 37
+                 params='8,' + ','.join('%r,%r,%r' % v for v in V) + ';'))
+ents.append(dict(type=504, form=1, status='00010000',                             # DE 39
+                 params='12,' + ','.join('%d,37,%d,37,%d' % (13 + 2 * k, a + 1, b + 1) for k, (a, b) in enumerate(E))
+                 + ';'))
+for f in faces:                                                                   # DE 41..51
+    cyc = f[2]
+    idx = [E.index(tuple(sorted((cyc[k], cyc[(k + 1) % 4])))) + 1 for k in range(4)]
+    ents.append(dict(type=508, form=1, status='00010000',
+                     params='4,' + ','.join('0,39,%d,1,0' % i for i in idx) + ';'))
+for k in range(6):                                                                # DE 53..63
+    ents.append(dict(type=510, form=1, status='00010000', params='%d,1,1,%d;' % (1 + 2 * k, 41 + 2 * k)))
+ents.append(dict(type=514, form=1, status='00010000',                             # DE 65
+                 params='6,' + ','.join('%d,%d' % (53 + 2 * k, faces[k][1]) for k in range(6)) + ';'))
+ents.append(dict(type=186, params='65,1,0;'))                                     # DE 67
+write('cube_brep.igs', igs(ents))
+
 # ---- malformed files ----
 good = igs([plane(0.0, 0.0, 10.0, 5.0)], unit_flag=1, unit_name='IN')
 # truncated: the file stops in the middle of a P record (no T section)
