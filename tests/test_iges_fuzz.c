@@ -16,7 +16,8 @@
 
 /* the last seed is a file gs_iges_write makes here (a sphere and a plate with a hole) */
 static const char *seeds[] = {"tests/data/iges/hole.igs", "tests/data/iges/brep.igs", "tests/data/iges/colour.igs",
-                              "tests/data/iges/xform.igs", "tests/data/iges/knots_fix.igs", NULL};
+                              "tests/data/iges/xform.igs", "tests/data/iges/knots_fix.igs", "tests/data/iges/cube_brep.igs",
+                              "tests/data/iges/bounded.igs", "tests/data/iges/cptr.igs", NULL};
 #define NSEEDS (sizeof seeds / sizeof *seeds)
 
 static int written_seed(const char *path)
