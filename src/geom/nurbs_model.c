@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define CHECK_SAMPLES 16 /* curve samples per control point when its polygon leaves the domain */
+
 /* ---- lifecycle ------------------------------------------------------------------------- */
 
 void gs_trim_loop_init(gs_trim_loop *l)
@@ -131,7 +133,8 @@ gs_status gs_nurbs_model_add_face(gs_nurbs_model *md, gs_nurbs_face *f, gs_err *
  * INPUT:   loop, its index li, the face's domain and its larger side (for the gap tolerance).
  * OUTPUT:  GS_OK or GS_ERR_ARG naming face, loop and curve.
  * METHOD:  each curve passes gs_nurbs_curve_check; its control points lie in the domain
- *          enlarged by the tolerance (the curve is in their convex hull); each curve's end meets
+ *          enlarged by the tolerance (the curve is in their convex hull), or else its samples
+ *          do; each curve's end meets
  *          the next one's start (the last the first's) within GS_TRIM_GAP_TOL * side.
  */
 static gs_status check_loop(const gs_trim_loop *loop, int fi, int li, double u0, double u1,
@@ -150,10 +153,22 @@ static gs_status check_loop(const gs_trim_loop *loop, int fi, int li, double u0,
         for (k = 0; k < cv->ncp; k++) {
             gs_vec3 p = gs_nurbs_curve_get_point(cv, k, NULL);
             if (p.x < u0 - tol || p.x > u1 + tol || p.y < v0 - tol || p.y > v1 + tol)
-                return gs_err_set(err, GS_ERR_ARG,
-                                  "nurbs model: face %d loop %d curve %d: control point %d "
-                                  "(%g, %g) outside the domain [%g, %g] x [%g, %g]",
-                                  fi, li, c, k, p.x, p.y, u0, u1, v0, v1);
+                break;
+        }
+        if (k < cv->ncp) {
+            /* the control polygon leaves the domain (a rotated circle does): check the curve
+             * itself at CHECK_SAMPLES points per control point */
+            double t0, t1;
+            int n = CHECK_SAMPLES * cv->ncp, i;
+            gs_nurbs_curve_domain(cv, &t0, &t1);
+            for (i = 0; i <= n; i++) {
+                gs_vec3 p = gs_nurbs_curve_point(cv, t0 + (t1 - t0) * i / n);
+                if (p.x < u0 - tol || p.x > u1 + tol || p.y < v0 - tol || p.y > v1 + tol)
+                    return gs_err_set(err, GS_ERR_ARG,
+                                      "nurbs model: face %d loop %d curve %d: point (%g, %g) "
+                                      "outside the domain [%g, %g] x [%g, %g]",
+                                      fi, li, c, p.x, p.y, u0, u1, v0, v1);
+            }
         }
     }
     for (c = 0; c < loop->ncurves; c++) {

@@ -692,18 +692,18 @@ done:
 static int curves_match(const face_pre *fa, const bcurve *a, const face_pre *fb, const bcurve *b,
                         double tol, int *rev)
 {
-    int k;
+    double tk[3];
+    int k, same = 0, swapped = 0;
     if (gs_v3_norm(gs_v3_sub(a->x0, b->x0)) <= tol && gs_v3_norm(gs_v3_sub(a->x1, b->x1)) <= tol)
-        *rev = 0;
-    else if (gs_v3_norm(gs_v3_sub(a->x0, b->x1)) <= tol &&
-             gs_v3_norm(gs_v3_sub(a->x1, b->x0)) <= tol)
-        *rev = 1;
-    else
+        same = 1;
+    if (gs_v3_norm(gs_v3_sub(a->x0, b->x1)) <= tol && gs_v3_norm(gs_v3_sub(a->x1, b->x0)) <= tol)
+        swapped = 1;
+    if (!same && !swapped)
         return 0;
     for (k = 1; k <= 3; k++) {
         gs_vec3 p = curve_on_surface(fa, a, a->t0 + 0.25 * k * (a->t1 - a->t0));
         int j, best = 0;
-        double bd = HUGE_VAL, t, lo, hi;
+        double bd = HUGE_VAL, lo, hi;
         for (j = 0; j <= 32; j++) {
             double d = gs_v3_norm(gs_v3_sub(curve_on_surface(fb, b, b->t0 + (b->t1 - b->t0) * j / 32), p));
             if (d < bd) {
@@ -713,10 +713,17 @@ static int curves_match(const face_pre *fa, const bcurve *a, const face_pre *fb,
         }
         lo = b->t0 + (b->t1 - b->t0) * (best > 0 ? best - 1 : 0) / 32;
         hi = b->t0 + (b->t1 - b->t0) * (best < 32 ? best + 1 : 32) / 32;
-        t = nearest_on_curve(fb, b, p, lo, hi);
-        if (gs_v3_norm(gs_v3_sub(curve_on_surface(fb, b, t), p)) > tol)
+        tk[k - 1] = nearest_on_curve(fb, b, p, lo, hi);
+        if (gs_v3_norm(gs_v3_sub(curve_on_surface(fb, b, tk[k - 1]), p)) > tol)
             return 0;
     }
+    /* direction from the interior points (end points alone cannot tell for closed curves) */
+    if (tk[0] < tk[1] && tk[1] < tk[2] && same)
+        *rev = 0;
+    else if (tk[0] > tk[1] && tk[1] > tk[2] && swapped)
+        *rev = 1;
+    else
+        return 0;
     return 1;
 }
 

@@ -731,3 +731,4 @@ int cdt_flip(cdt *c, int t, int j)
     flip(c, t);
     return 1;
 }
+
