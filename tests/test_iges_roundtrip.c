@@ -4,7 +4,8 @@
  * by gs_iges_read.  Knots and weights must come back bit for bit (17 significant digits), control
  * points to 1 ulp of the division x = (w x) / w, evaluated points to 1e-15 of the size; the
  * reversed face comes back transposed (u, v swapped), its normal must be the opposite of
- * unit(S_u x S_v) at the swapped parameters.  Then a tessellation through binary STL and back. */
+ * unit(S_u x S_v) at the swapped parameters.  The same for the exact NURBS forms of the built-in
+ * targets (gs_target_build_nurbs).  Then a tessellation through binary STL and back. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -277,6 +278,32 @@ int main(void)
                  st, e.msg);
         st = gs_iges_write("/nonexistent-dir/x.igs", &md, &e);
         gt_check(st == GS_ERR_IO, "write into a missing folder: status %d (GS_ERR_IO), \"%s\"", st, e.msg);
+    }
+    /* the built-in targets' exact NURBS forms through IGES and back, face by face */
+    {
+        static const char *const specs[] = {"sphere:r=0.7", "plate:a=1,b=0.5", "disc:r=0.3", "cylinder:r=0.5,l=1",
+                                            "ellipsoid", "dihedral", "trihedral:shape=square", "ogive"};
+        size_t t;
+        for (t = 0; t < sizeof specs / sizeof *specs; t++) {
+            gs_nurbs_model tm, tb;
+            char tp[1024];
+            gs_nurbs_model_init(&tm);
+            gs_nurbs_model_init(&tb);
+            snprintf(tp, sizeof tp, "%s/target.igs", gt_tmpdir());
+            st = gs_target_build_nurbs(specs[t], &tm, &e);
+            if (!st)
+                st = gs_iges_write(tp, &tm, &e);
+            if (!st)
+                st = gs_iges_read(tp, &tb, NULL, NULL, NULL, &e);
+            if (gt_check(st == GS_OK && tb.nfaces == tm.nfaces, "target %s: NURBS form written and read back: %s, %d "
+                         "faces -> %d", specs[t], st ? e.msg : "ok", tm.nfaces, tb.nfaces)) {
+                printf("  target %s:\n", specs[t]);
+                for (f = 0; f < tm.nfaces; f++)
+                    cmp_face(f, &tm.faces[f], &tb.faces[f], gs_nurbs_model_size(&tm));
+            }
+            gs_nurbs_model_release(&tm);
+            gs_nurbs_model_release(&tb);
+        }
     }
     stl_roundtrip(&md);
     gs_nurbs_model_release(&back);
