@@ -2,7 +2,8 @@
  * entity written out by hand): units to metres, a 144 with a hole, 124 chains, 314 colours, the
  * tolerated variants (no line breaks, zero-padded sequence numbers with CRLF, a slightly
  * decreasing knot vector) each with its warning, blanked and dependent surfaces, a B-rep face
- * whose loop is projected from model space; then malformed files, each a GS_ERR_PARSE
+ * whose loop is projected from model space, a 143 with a projected hole, a 144 whose 142 has only
+ * a model-space curve, an unsupported type; then malformed files, each a GS_ERR_PARSE
  * "FILE:LINE: why" at the expected line, and a few more made here. The references are
  * hand-worked: the corners' coordinates in the file times the unit, the transforms applied by
  * hand. */
@@ -219,6 +220,150 @@ out:
     gs_nurbs_model_release(&md);
 }
 
+static void bounded(void)
+{
+    const char *file = DATA "bounded.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    const gs_nurbs_face *f;
+    double worst = 0;
+    int c, k, n = 0;
+    if (!gt_check(st == GS_OK && md.nfaces == 1, "%s: read, %d face (%s)", file, md.nfaces, st ? err.msg : "ok"))
+        goto out;
+    f = &md.faces[0];
+    if (!gt_check(f->de == 25 && f->nloops == 2 && f->loops[0].ncurves == 4,
+                  "bounded.igs: the 143 (DE %d, 25), %d loops (2), the outer first although listed second: %d curves "
+                  "(4)", f->de, f->nloops, f->nloops ? f->loops[0].ncurves : 0))
+        goto out;
+    /* the hole: the model-space circle projected, a polyline with its vertices on the circle */
+    for (c = 0; c < f->loops[1].ncurves; c++)
+        for (k = 0; k < f->loops[1].curves[c].ncp; k++, n++) {
+            gs_vec3 p = gs_nurbs_curve_get_point(&f->loops[1].curves[c], k, NULL);
+            worst = fmax(worst, fabs(hypot(p.x - 0.5, p.y - 0.5) - 0.2));
+        }
+    gt_check(f->loops[1].curves[0].degree == 1 && n >= 17 && worst < 1e-12,
+             "bounded.igs: hole projected from the model-space 100 arc: degree %d polyline, %d points, worst |r - 0.2| "
+             "%.3g (< 1e-12)", f->loops[1].curves[0].degree, n, worst);
+    gt_check(!gs_nurbs_face_contains(f, 0.5, 0.5) && gs_nurbs_face_contains(f, 0.1, 0.9),
+             "bounded.igs: (0.5, 0.5) in the hole, (0.1, 0.9) on the plate");
+out:
+    gs_nurbs_model_release(&md);
+}
+
+static void cptr(void)
+{
+    const char *file = DATA "cptr.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9}, off = 0;
+    int c, k;
+    if (!gt_check(st == GS_OK && md.nfaces == 1 && md.faces[0].nloops == 1, "%s: read (%s)", file,
+                  st ? err.msg : "ok"))
+        goto out;
+    for (c = 0; c < md.faces[0].loops[0].ncurves; c++)
+        for (k = 0; k < md.faces[0].loops[0].curves[c].ncp; k++) {
+            gs_vec3 p = gs_nurbs_curve_get_point(&md.faces[0].loops[0].curves[c], k, NULL);
+            lo[0] = fmin(lo[0], p.x);
+            lo[1] = fmin(lo[1], p.y);
+            hi[0] = fmax(hi[0], p.x);
+            hi[1] = fmax(hi[1], p.y);
+            /* every point on the rectangle's sides */
+            off = fmax(off, fmin(fmin(fabs(p.x - 0.1), fabs(p.x - 0.9)), fmin(fabs(p.y - 0.2), fabs(p.y - 0.8))));
+        }
+    gt_check(fabs(lo[0] - 0.1) < 1e-12 && fabs(hi[0] - 0.9) < 1e-12 && fabs(lo[1] - 0.2) < 1e-12 &&
+                 fabs(hi[1] - 0.8) < 1e-12 && off < 1e-12,
+             "cptr.igs: the 142's model-space loop (mm) projected: (u, v) box [%.15g, %.15g] x [%.15g, %.15g] "
+             "([0.1, 0.9] x [0.2, 0.8]), points off its sides by %.3g", lo[0], hi[0], lo[1], hi[1], off);
+out:
+    gs_nurbs_model_release(&md);
+}
+
+static void unsupported(void)
+{
+    const char *file = DATA "unsupported.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    gt_check(st == GS_OK && md.nfaces == 1 && info.skipped == 1 && w.n == 1 && strstr(w.all, "entity type 120") &&
+                 strstr(w.all, "unsupported.igs:4: "),
+             "unsupported.igs: %d face (1), %d skipped (1), %d warning (1, \"FILE:4: entity type 120 ...\")",
+             md.nfaces, info.skipped, w.n);
+    gs_nurbs_model_release(&md);
+}
+
+/* A unit cube as a B-rep with projected edge loops and one inward surface flagged by its shell:
+ * the tessellation must be closed (no boundary edge) and enclose volume +1 m^3 (divergence
+ * theorem over the triangles, wound about their outward normals). */
+static void cube(void)
+{
+    const char *file = DATA "cube_brep.igs";
+    gs_nurbs_model md;
+    gs_iges_info info;
+    gs_tess_report rep;
+    gs_mesh m;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    int k, nrev = 0, rev_de = 0;
+    gs_mesh_init(&m);
+    if (!gt_check(st == GS_OK && md.nfaces == 6, "%s: read, %d faces (6) (%s)", file, md.nfaces, st ? err.msg : "ok"))
+        goto out;
+    for (k = 0; k < 6; k++)
+        if (md.faces[k].reversed) {
+            nrev++;
+            rev_de = md.faces[k].de;
+        }
+    gt_check(nrev == 1 && rev_de == 55, "cube_brep.igs: %d reversed face (1: the x = 1 face, 510 at DE 55, its 514 "
+             "flag 0), DE %d", nrev, rev_de);
+    st = gs_nurbs_model_tessellate(&md, 1e-3, &m, &rep, &err);
+    if (gt_check(st == GS_OK, "cube_brep.igs: tessellate (%s)", st ? err.msg : "ok")) {
+        double vol = 0;
+        size_t f, nb = gt_count_edges(&m, GS_EDGE_BOUNDARY);
+        for (f = 0; f < m.nfaces; f++) {
+            gs_vec3 a = m.pos[m.tri[f][0]], b = m.pos[m.tri[f][1]], c = m.pos[m.tri[f][2]];
+            vol += gs_v3_dot(a, gs_v3_cross(b, c)) / 6;
+        }
+        gt_check(nb == 0 && fabs(vol - 1) < 1e-12, "cube_brep.igs: %zu triangles, %zu boundary edges (0: closed), "
+                 "volume %.15g m^3 (1, outward)", m.nfaces, nb, vol);
+    }
+out:
+    gs_mesh_release(&m);
+    gs_nurbs_model_release(&md);
+}
+
+/* The tessellated area of a trimmed file against the region's area: between area_lo and area_hi
+ * (hand-worked: the exact region, and it plus the perimeter of the curved holes times the largest
+ * sagitta their polygons may have). */
+static void tess_area(const char *file, double chord, double area_lo, double area_hi)
+{
+    gs_nurbs_model md;
+    gs_iges_info info;
+    gs_tess_report rep;
+    gs_mesh m;
+    warns w;
+    gs_err err;
+    gs_status st = load(file, &md, &info, &w, &err);
+    gs_mesh_init(&m);
+    if (!st)
+        st = gs_nurbs_model_tessellate(&md, chord, &m, &rep, &err);
+    if (gt_check(st == GS_OK, "%s: tessellate at %g m (%s)", file, chord, st ? err.msg : "ok")) {
+        double a = gt_mesh_area(&m);
+        gt_check(a >= area_lo - 1e-12 * area_lo && a <= area_hi + 1e-12 * area_hi && rep.max_err_m <= chord,
+                 "%s: %zu triangles, area %.10g m^2 in [%.10g, %.10g], max chordal error %.3g <= %g m", file, m.nfaces,
+                 a, area_lo, area_hi, rep.max_err_m, chord);
+    }
+    gs_mesh_release(&m);
+    gs_nurbs_model_release(&md);
+}
+
 /* A malformed file: GS_ERR_PARSE, "FILE:LINE: " and a phrase, the model left empty. */
 static void bad(const char *file, int line, const char *phrase)
 {
@@ -282,6 +427,7 @@ static void edits(void)
     warns w;
     gs_err err;
     gs_status st;
+    int k;
     if (!gt_check(base && n == 8 * 81, "plane_inch.igs: %zu bytes (8 records of 81)", base ? n : 0))
         return;
     b = malloc(n + 81);
@@ -374,6 +520,16 @@ static void edits(void)
     gt_check(st == GS_OK && info.unit_m == 1e-6 && w.n == 1 && strstr(w.all, "disagrees"),
              "unit flag 9 (microns) with name IN: unit %.17g m (1e-6, the flag wins), %d warning", info.unit_m, w.n);
     gs_nurbs_model_release(&md);
+    /* CR line ends (old Macintosh): read as lines */
+    memcpy(b, base, n);
+    for (k = 0; k < (int)n; k++)
+        if (b[k] == '\n')
+            b[k] = '\r';
+    spit(path, b, n);
+    st = load(path, &md, &info, &w, &err);
+    gt_check(st == GS_OK && md.nfaces == 1 && w.n == 0, "CR line ends: status %d, %d face, %d warnings", st,
+             md.nfaces, w.n);
+    gs_nurbs_model_release(&md);
     /* an empty file */
     spit(path, "", 0);
     st = load(path, &md, &info, &w, &err);
@@ -398,6 +554,17 @@ int main(void)
     knots_fix();
     blanked();
     brep();
+    bounded();
+    cube();
+    cptr();
+    unsupported();
+    /* hole: 100 mm square less a circle of 25 mm, its polygon inside the circle by at most the
+     * chord; bounded: 1 m square less a circle of 0.2 m drawn as a 65-point polyline (sagitta of
+     * its longest step, under 0.2 (1 - cos(pi / 24)) = 1.7e-3 m); cptr: 80 x 60 mm; brep: 2 x 1 m */
+    tess_area(DATA "hole.igs", 1e-5, 0.01 - GS_PI * 0.025 * 0.025, 0.01 - GS_PI * 0.025 * 0.025 + 2 * GS_PI * 0.025 * 1e-5);
+    tess_area(DATA "bounded.igs", 1e-4, 1 - GS_PI * 0.04, 1 - GS_PI * 0.04 + 2 * GS_PI * 0.2 * 0.2 * (1 - cos(GS_PI / 24)));
+    tess_area(DATA "cptr.igs", 1e-4, 0.08 * 0.06, 0.08 * 0.06);
+    tess_area(DATA "brep.igs", 1e-3, 2.0, 2.0);
     bad(DATA "bad_truncated.igs", 6, "truncated");
     bad(DATA "bad_noterm.igs", 7, "no Terminate (T) section");
     bad(DATA "bad_section.igs", 4, "bad section letter 'X'");

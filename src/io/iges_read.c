@@ -33,6 +33,7 @@
 #define IG_PROJ_WARN 1e-3      /* projected curves farther than this fraction of the surface size */
 #define IG_PROJ_MIN 17         /* samples of a projected model-space curve, at least */
 #define IG_PROJ_MAX 1025       /* and at most */
+#define IG_PROJ_RESTARTS 16    /* grid restarts of the point inversion per curve, at most */
 
 typedef struct ig_xf {
     double r[3][3]; /* x' = r x + t */
@@ -620,7 +621,7 @@ static gs_status project_curve(ig_reader *r, int de_i, const gs_nurbs_surface *s
                                gs_nurbs_curve *uv)
 {
     double dom[4], t0, t1, u = 0, v = 0, worst = 0, size = 0;
-    int spans = 0, n, k;
+    int spans = 0, n, k, restarts = 0;
     gs_err e;
     gs_status st;
     gs_nurbs_surface_domain(s, &dom[0], &dom[1], &dom[2], &dom[3]);
@@ -641,7 +642,8 @@ static gs_status project_curve(ig_reader *r, int de_i, const gs_nurbs_surface *s
     for (k = 0; k < n; k++) {
         gs_vec3 p = gs_nurbs_curve_point(c, t0 + (t1 - t0) * k / (n - 1));
         double d = invert_point(s, dom, p, &u, &v, k > 0);
-        if (k > 0 && d > 1e-9 * size) {
+        if (k > 0 && d > 1e-9 * size && restarts < IG_PROJ_RESTARTS) {
+            restarts++;
             double u2 = u, v2 = v, d2 = invert_point(s, dom, p, &u2, &v2, 0);
             if (d2 < d) {
                 d = d2;
@@ -1338,12 +1340,15 @@ static gs_status faces_186(ig_reader *r, int i)
 
 /* ---------------------------------------------------------------- the file ---- */
 
+/* Types read (as faces or their parts) or ignored without a warning: annotation (200-232),
+ * definitions (300-320), structure (400-430), points and directions. */
 static int is_known(int t)
 {
-    static const int known[] = {0,   100, 102, 106, 110, 116, 124, 126, 128, 141, 142, 143, 144, 186,
-                                314, 502, 504, 508, 510, 514, 116, 123, 132, 134, 406, 402, 212, 214,
-                                216, 218, 222, 228, 230, 202, 204, 206, 208, 210, 220, 404, 410, 304};
+    static const int known[] = {0,   100, 102, 106, 110, 116, 123, 124, 126, 128, 132, 134,
+                                141, 142, 143, 144, 186, 314, 502, 504, 508, 510, 514};
     size_t k;
+    if ((t >= 200 && t <= 232) || (t >= 300 && t <= 320) || (t >= 400 && t <= 430))
+        return 1;
     for (k = 0; k < sizeof known / sizeof *known; k++)
         if (known[k] == t)
             return 1;

@@ -121,6 +121,83 @@ ents.append(dict(type=514, form=1, status='00010000', params='1,17,1;'))        
 ents.append(dict(type=186, params='19,1,0;'))                                     # DE 21
 write('brep.igs', igs(ents))
 
+# 10. a 143 bounded surface on a 1 x 1 m plane: an outer 141 of four curves with both model-space
+# (110) and parameter-space (110) forms, and a hole 141 with only a model-space 100 circle of
+# radius 0.2 at (0.5, 0.5) (projected to parameter space)
+sq = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0)]
+ents = [plane(0.0, 0.0, 1.0, 1.0, status='00010000')]                            # DE 1
+for k in range(4):                                                                # DE 3..17: model, param
+    ents.append(line(sq[k], sq[(k + 1) % 4], status='00010000'))
+    ents.append(line(sq[k], sq[(k + 1) % 4], status='00010500'))
+ents.append(dict(type=141, status='00010000',                                     # DE 19
+                 params='1,1,1,4,' + ','.join('%d,1,1,%d' % (3 + 4 * k, 5 + 4 * k) for k in range(4)) + ';'))
+ents.append(dict(type=100, params='0.,0.5,0.5,0.7,0.5,0.7,0.5;', status='00010000'))  # DE 21
+ents.append(dict(type=141, status='00010000', params='0,2,1,1,21,1,0;'))          # DE 23
+ents.append(dict(type=143, params='1,1,2,23,19;'))                                # DE 25 (hole listed first)
+write('bounded.igs', igs(ents))
+
+# 11. a 144 whose outer 142 has only a model-space curve (CPTR): a 102 of four 110 lines around
+# [10, 90] x [20, 80] mm on a 100 x 100 mm plate (unit mm): (u, v) in [0.1, 0.9] x [0.2, 0.8]
+r = [(10.0, 20.0, 0.0), (90.0, 20.0, 0.0), (90.0, 80.0, 0.0), (10.0, 80.0, 0.0)]
+ents = [plane(0.0, 0.0, 100.0, 100.0, status='00010000')]                        # DE 1
+for k in range(4):                                                                # DE 3 5 7 9
+    ents.append(line(r[k], r[(k + 1) % 4], status='00010000'))
+ents.append(dict(type=102, params='4,3,5,7,9;', status='00010000'))               # DE 11
+ents.append(dict(type=142, params='0,1,0,11,2;', status='00010000'))              # DE 13
+ents.append(dict(type=144, params='1,1,0,13;'))                                   # DE 15
+write('cptr.igs', igs(ents, unit_flag=2, unit_name='MM'))
+
+# 12. an unsupported surface type (120 surface of revolution, never parsed) next to a 128
+write('unsupported.igs', igs([dict(type=120, params='3,3,0.,1.;'), plane(0.0, 0.0, 1.0, 1.0)]))
+
+# 13. a unit cube as a B-rep: 186 -> 514 -> six 510 faces on bilinear 128s, each with a 508 loop of
+# four edges of one 504 edge list (model-space 110 lines between the 502's eight vertices, no
+# parameter-space curves: projected).  Five surfaces have S_u x S_v outward; the x = 1 one is
+# inward and its 514 orientation flag is 0 (the face is reversed).
+def bilin(p00, p10, p01, p11, status='00010000'):
+    p = '1,1,1,1,0,0,1,0,0,0.,0.,1.,1.,0.,0.,1.,1.,1.,1.,1.,1.,'
+    p += ','.join('%r,%r,%r' % q for q in (p00, p10, p01, p11)) + ',0.,1.,0.,1.;'
+    return dict(type=128, params=p, status=status)
+
+
+V = [(float(k & 1), float((k >> 1) & 1), float((k >> 2) & 1)) for k in range(8)]
+E = [(a, b) for a in range(8) for b in range(a + 1, 8) if bin(a ^ b).count('1') == 1]   # 12 edges
+faces = []  # (p00, p10, p01, p11) as vertex indices, orientation flag
+for axis in range(3):
+    for c in range(2):
+        b1, b2 = [x for x in range(3) if x != axis]
+        def vid(i, j):
+            return (c << axis) | (i << b1) | (j << b2)
+        cyc = [vid(0, 0), vid(1, 0), vid(1, 1), vid(0, 1)]
+        # S_u along b1, S_v along b2: (e_b1 x e_b2) is +e_axis when (b1, b2, axis) is cyclic
+        plus = (b1, b2, axis) in ((0, 1, 2), (1, 2, 0), (2, 0, 1))
+        outward = plus == (c == 1)
+        uv = (vid(0, 0), vid(1, 0), vid(0, 1), vid(1, 1))
+        vu = (vid(0, 0), vid(0, 1), vid(1, 0), vid(1, 1))   # u and v swapped: the normal turned over
+        if axis == 0 and c == 1:   # inward on purpose, flag 0
+            corners = (vu if outward else uv), 0
+        else:
+            corners = (uv if outward else vu), 1
+        faces.append((corners[0], corners[1], cyc))
+ents = [bilin(*[V[k] for k in f[0]]) for f in faces]                             # DE 1..11
+ents += [line(V[a], V[b], status='00010000') for a, b in E]                       # DE 13..35
+ents.append(dict(type=502, form=1, status='00010000',                             # DE 37
+                 params='8,' + ','.join('%r,%r,%r' % v for v in V) + ';'))
+ents.append(dict(type=504, form=1, status='00010000',                             # DE 39
+                 params='12,' + ','.join('%d,37,%d,37,%d' % (13 + 2 * k, a + 1, b + 1) for k, (a, b) in enumerate(E))
+                 + ';'))
+for f in faces:                                                                   # DE 41..51
+    cyc = f[2]
+    idx = [E.index(tuple(sorted((cyc[k], cyc[(k + 1) % 4])))) + 1 for k in range(4)]
+    ents.append(dict(type=508, form=1, status='00010000',
+                     params='4,' + ','.join('0,39,%d,1,0' % i for i in idx) + ';'))
+for k in range(6):                                                                # DE 53..63
+    ents.append(dict(type=510, form=1, status='00010000', params='%d,1,1,%d;' % (1 + 2 * k, 41 + 2 * k)))
+ents.append(dict(type=514, form=1, status='00010000',                             # DE 65
+                 params='6,' + ','.join('%d,%d' % (53 + 2 * k, faces[k][1]) for k in range(6)) + ';'))
+ents.append(dict(type=186, params='65,1,0;'))                                     # DE 67
+write('cube_brep.igs', igs(ents))
+
 # ---- malformed files ----
 good = igs([plane(0.0, 0.0, 10.0, 5.0)], unit_flag=1, unit_name='IN')
 # truncated: the file stops in the middle of a P record (no T section)
