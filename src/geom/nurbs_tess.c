@@ -16,7 +16,8 @@
  *     the surface is found by point inversion (Newton on |S(u,v) - P|^2 from the sample's
  *     parameter point, The NURBS Book section 6.1), taking the smaller of that and the distance
  *     to S at the start point (both are distances to surface points, so both bound the true
- *     distance from above).  A triangle whose largest sample distance exceeds TESS_ACCEPT of the
+ *     distance from above; when the start point is already within TESS_NEWTON_SKIP of the
+ *     chord, that bound is taken without inversion).  A triangle whose largest sample distance exceeds TESS_ACCEPT of the
  *     chord (the margin covers the error between samples: for a quadratic error the samples miss
  *     at most about 1/36 of its peak) is refined, and the check repeats until every triangle
  *     passes.  Neighbouring vertex normals must also turn by at most TESS_MAX_TURN_RAD, so that
@@ -49,6 +50,7 @@
 #define TESS_WELD_REL 1e-9     /* weld distance, fraction of the model size */
 #define TESS_MAX_PASSES 24     /* verification/refinement passes per face */
 #define TESS_NEWTON_ITERS 8    /* point inversion iterations at most */
+#define TESS_NEWTON_SKIP 0.45  /* no inversion when the start point is already this close (x chord) */
 #define TESS_NEWTON_TOL 1e-4   /* point inversion stops when a step moves < this x chord */
 #define TESS_HESS_SAMPLES 5    /* samples per Bezier patch side for the a priori bounds */
 #define TESS_BOUNDARY_AIM 0.5  /* boundary curve sagitta aimed at, fraction of the chord */
@@ -181,6 +183,8 @@ static double surface_distance(const face_ctx *fc, gs_vec3 P, double u, double v
         dist = gs_v3_norm(r);
         if (dist < best)
             best = dist;
+        if (it == 0 && dist <= TESS_NEWTON_SKIP * fc->chord)
+            break; /* already an upper bound well inside the tolerance */
         if (it == TESS_NEWTON_ITERS || best <= 1e-6 * fc->chord)
             break;
         f = gs_v3_dot(d[1][0], r);
