@@ -8,7 +8,8 @@
  *    sample of every triangle in the plane and outside the hole by no more than the chord;
  *    minimum angle of the triangles (printed, with a floor);
  *  - watertightness of closed multi-face models: a cube of 6 bilinear faces, a cylinder with
- *    two disc caps trimmed by circles, a sphere split into 8 patches (gs_nurbs_surface_split):
+ *    two disc caps trimmed by circles (starting at the side's seam, and 1 rad off it: closed
+ *    curves shared cyclically), a sphere split into 8 patches (gs_nurbs_surface_split):
  *    every edge used by exactly two triangles in opposite directions, no boundary edge;
  *    distance to the analytic surface, normals;
  *  - a bilinear patch with two equal corners (a collapsed side): no NaN normals, no zero-area
@@ -454,7 +455,7 @@ static gs_vec3 cyl_normal(gs_vec3 p)
     return gs_v3_unit(gs_v3(p.x, p.y, 0));
 }
 
-static void test_cylinder(double tol)
+static void test_cylinder(double tol, double cap_start_offset_rad)
 {
     gs_nurbs_model md;
     gs_nurbs_face side, cap;
@@ -475,10 +476,12 @@ static void test_cylinder(double tol)
         cap.reversed = k == 0; /* bottom cap faces -z */
         cap.nloops = 1;
         cap.loops = new_loops(1);
-        circle_loop(&cap.loops[0], 0.5, 0.5, 0.5, a0);
+        circle_loop(&cap.loops[0], 0.5, 0.5, 0.5, a0 + (k ? -1 : 1) * cap_start_offset_rad);
         add_face(&md, &cap);
     }
-    check_closed("cylinder + 2 trimmed disc caps", &md, tol, cyl_dist, cyl_normal,
+    check_closed(cap_start_offset_rad == 0 ? "cylinder + 2 trimmed disc caps"
+                                           : "cylinder + caps whose circles start off the seam",
+                 &md, tol, cyl_dist, cyl_normal,
                  2 * PI * CYL_R * CYL_H + 2 * PI * CYL_R * CYL_R, 2 * (2 * PI * CYL_R) * tol * 2,
                  FLAT_MIN_ANGLE_DEG, 0);
     gs_nurbs_model_release(&md);
@@ -630,7 +633,8 @@ int main(void)
     test_plate_hole(1e-4);
     test_annulus(1e-3);
     test_cube();
-    test_cylinder(1e-3);
+    test_cylinder(1e-3, 0.0);
+    test_cylinder(1e-3, 1.0);
     test_sphere8(1e-2);
     test_sphere8(1e-3);
     test_sphere_hole(1e-3);

@@ -401,6 +401,8 @@ typedef struct bcurve {
     int loop_first;           /* 1 for the first curve of a loop */
     int master;               /* -1: sampled on its own; else the curve whose points it takes */
     int reversed;             /* with a master: runs the other way */
+    int cyclic;               /* with a master: both closed, starting at different points */
+    int shift;                /* cyclic: index of the master's sample where this curve starts */
     double lmax;              /* longest 3D segment wanted, m */
     int n;                    /* samples, both ends included */
     double *t;                /* n parameters on cv */
@@ -653,7 +655,9 @@ static gs_status sample_slave(const face_pre *fp, bcurve *b, const bcurve *m, do
         prevp = q;
     }
     for (k = 0; k < n; k++) {
-        int mk = b->reversed ? n - 1 - k : k;
+        int mk = b->cyclic ? (b->reversed ? ((b->shift - k) % (n - 1) + (n - 1)) % (n - 1)
+                                          : (b->shift + k) % (n - 1))
+                           : (b->reversed ? n - 1 - k : k);
         ml[k] = k ? ml[k - 1] + gs_v3_norm(gs_v3_sub(m->p[mk], b->p[k - 1])) : 0.0;
         b->p[k] = m->p[mk];
     }
@@ -694,15 +698,16 @@ done:
 /* 1 if boundary curves a and b (not collapsed) are the same 3D curve within tol; *rev set when
  * they run in opposite directions. */
 static int curves_match(const face_pre *fa, const bcurve *a, const face_pre *fb, const bcurve *b,
-                        double tol, int *rev)
+                        double tol, int *rev, int *cyclic)
 {
     double tk[3];
-    int k, same = 0, swapped = 0;
+    int k, same = 0, swapped = 0, closed;
     if (gs_v3_norm(gs_v3_sub(a->x0, b->x0)) <= tol && gs_v3_norm(gs_v3_sub(a->x1, b->x1)) <= tol)
         same = 1;
     if (gs_v3_norm(gs_v3_sub(a->x0, b->x1)) <= tol && gs_v3_norm(gs_v3_sub(a->x1, b->x0)) <= tol)
         swapped = 1;
-    if (!same && !swapped)
+    closed = gs_v3_norm(gs_v3_sub(a->x0, a->x1)) <= tol && gs_v3_norm(gs_v3_sub(b->x0, b->x1)) <= tol;
+    if (!same && !swapped && !closed)
         return 0;
     for (k = 1; k <= 3; k++) {
         gs_vec3 p = curve_on_surface(fa, a, a->t0 + 0.25 * k * (a->t1 - a->t0));
@@ -721,14 +726,77 @@ static int curves_match(const face_pre *fa, const bcurve *a, const face_pre *fb,
         if (gs_v3_norm(gs_v3_sub(curve_on_surface(fb, b, tk[k - 1]), p)) > tol)
             return 0;
     }
+    *cyclic = 0;
     /* direction from the interior points (end points alone cannot tell for closed curves) */
     if (tk[0] < tk[1] && tk[1] < tk[2] && same)
         *rev = 0;
     else if (tk[0] > tk[1] && tk[1] > tk[2] && swapped)
         *rev = 1;
-    else
+    else if (closed) {
+        /* closed curves starting at different points: the order of the three points on b,
+         * cyclically, gives the direction */
+        int up = (tk[0] < tk[1]) + (tk[1] < tk[2]) + (tk[2] < tk[0]);
+        if (up == 2)
+            *rev = 0;
+        else if (up == 1)
+            *rev = 1;
+        else
+            return 0;
+        *cyclic = 1;
+    } else
         return 0;
     return 1;
+}
+
+/*
+ * PURPOSE: make the (closed) master m hold a sample at the start point of its cyclic slave b,
+ *          and set b->shift to its index.
+ * METHOD:  the nearest sample of m to b's start; if it is farther than tol, the point of m's
+ *          curve nearest to it (golden section between the neighbouring samples) is inserted.
+ */
+static gs_status cyclic_start(const face_pre *fm, bcurve *m, bcurve *b, double tol)
+{
+    int k, best = 0;
+    double bd = HUGE_VAL, t, lo, hi, *nt;
+    gs_vec3 p, *np;
+    for (k = 0; k < m->n - 1; k++) {
+        double d = gs_v3_norm(gs_v3_sub(m->p[k], b->x0));
+        if (d < bd) {
+            bd = d;
+            best = k;
+        }
+    }
+    if (bd <= tol) {
+        b->shift = best;
+        return GS_OK;
+    }
+    /* between best - 1 and best + 1 (cyclically: the closed curve's ends are one point) */
+    lo = best > 0 ? m->t[best - 1] : m->t[0];
+    hi = m->t[best + 1];
+    t = nearest_on_curve(fm, m, b->x0, lo, hi);
+    if (best == 0 && t <= m->t[0]) { /* before the master's start: look at its end instead */
+        t = nearest_on_curve(fm, m, b->x0, m->t[m->n - 2], m->t[m->n - 1]);
+        best = m->n - 2;
+    }
+    p = curve_on_surface(fm, m, t);
+    nt = realloc(m->t, ((size_t)m->n + 1) * sizeof *nt);
+    if (!nt)
+        return GS_ERR_NOMEM;
+    m->t = nt;
+    np = realloc(m->p, ((size_t)m->n + 1) * sizeof *np);
+    if (!np)
+        return GS_ERR_NOMEM;
+    m->p = np;
+    k = t > m->t[best] ? best + 1 : best; /* insert before index k */
+    if (k == 0)
+        k = 1;
+    memmove(m->t + k + 1, m->t + k, (size_t)(m->n - k) * sizeof *m->t);
+    memmove(m->p + k + 1, m->p + k, (size_t)(m->n - k) * sizeof *m->p);
+    m->t[k] = t;
+    m->p[k] = p;
+    m->n++;
+    b->shift = k;
+    return GS_OK;
 }
 
 /* ---- one face: constrained Delaunay triangulation in scaled parameter space ------------ */
@@ -1467,13 +1535,15 @@ static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve 
         if (bc[i].collapsed || bc[i].master >= 0)
             continue;
         for (j = i + 1; j < nb; j++) {
-            int rev;
+            int rev, cyc;
             if (bc[j].collapsed || bc[j].master >= 0 || is_master[j])
                 continue;
-            if (!curves_match(&fps[bc[i].face], &bc[i], &fps[bc[j].face], &bc[j], match_tol, &rev))
+            if (!curves_match(&fps[bc[i].face], &bc[i], &fps[bc[j].face], &bc[j], match_tol, &rev,
+                              &cyc))
                 continue;
             bc[j].master = i;
             bc[j].reversed = rev;
+            bc[j].cyclic = cyc;
             is_master[i] = 1;
             bc[i].lmax = fmin(bc[i].lmax, bc[j].lmax);
         }
@@ -1482,10 +1552,14 @@ static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve 
         if (bc[i].master < 0)
             st = sample_own(&fps[bc[i].face], &bc[i]);
     for (i = 0; i < nb && st == GS_OK; i++)
+        if (bc[i].master >= 0 && bc[i].cyclic)
+            st = cyclic_start(&fps[bc[bc[i].master].face], &bc[bc[i].master], &bc[i], match_tol);
+    for (i = 0; i < nb && st == GS_OK; i++)
         if (bc[i].master >= 0) {
             st = sample_slave(&fps[bc[i].face], &bc[i], &bc[bc[i].master], match_tol);
             if (st == GS_ERR_RANGE) { /* not the same curve after all */
                 bc[i].master = -1;
+                bc[i].cyclic = 0;
                 st = sample_own(&fps[bc[i].face], &bc[i]);
             }
         }
