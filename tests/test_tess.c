@@ -111,17 +111,42 @@ static int cmp_edge(const void *x, const void *y)
     return p->dir - q->dir;
 }
 
-/* Edges not used exactly twice in opposite directions (0: closed and consistently oriented). */
+/* Position representative of every vertex: the lowest index at exactly its position (vertices
+ * at one position with different normals, as along a crease, are one point of the surface). */
+static const gs_mesh *sort_mesh;
+static int cmp_vert(const void *x, const void *y)
+{
+    const gs_vec3 *a = &sort_mesh->pos[*(const uint32_t *)x], *b = &sort_mesh->pos[*(const uint32_t *)y];
+    if (a->x != b->x)
+        return a->x < b->x ? -1 : 1;
+    if (a->y != b->y)
+        return a->y < b->y ? -1 : 1;
+    if (a->z != b->z)
+        return a->z < b->z ? -1 : 1;
+    return *(const uint32_t *)x < *(const uint32_t *)y ? -1 : 1;
+}
+
+/* Edges (by position) not used exactly twice in opposite directions (0: closed and consistently
+ * oriented). */
 static size_t open_edges(const gs_mesh *m)
 {
-    edge_rec *e = malloc(3 * m->nfaces * sizeof *e);
+    edge_rec *e = malloc(3 * m->nfaces * sizeof *e + 1);
+    uint32_t *order = malloc((m->nverts + 1) * sizeof *order), *rep = malloc((m->nverts + 1) * sizeof *rep);
     size_t n = 0, i, bad = 0;
     int k;
-    if (!e)
+    if (!e || !order || !rep)
         return (size_t)-1;
+    for (i = 0; i < m->nverts; i++)
+        order[i] = (uint32_t)i;
+    sort_mesh = m;
+    qsort(order, m->nverts, sizeof *order, cmp_vert);
+    for (i = 0; i < m->nverts; i++) {
+        const gs_vec3 *a = &m->pos[order[i]], *b = i ? &m->pos[order[i - 1]] : NULL;
+        rep[order[i]] = (b && a->x == b->x && a->y == b->y && a->z == b->z) ? rep[order[i - 1]] : order[i];
+    }
     for (i = 0; i < m->nfaces; i++)
         for (k = 0; k < 3; k++) {
-            uint32_t a = m->tri[i][k], b = m->tri[i][(k + 1) % 3];
+            uint32_t a = rep[m->tri[i][k]], b = rep[m->tri[i][(k + 1) % 3]];
             e[n].a = a < b ? a : b;
             e[n].b = a < b ? b : a;
             e[n].dir = a < b ? 1 : -1;
@@ -137,6 +162,8 @@ static size_t open_edges(const gs_mesh *m)
         i = j;
     }
     free(e);
+    free(order);
+    free(rep);
     return bad;
 }
 

@@ -84,8 +84,11 @@ typedef struct gs_tess_report {
 /* Tessellate every face into out (init'ed, empty), chordal error at most chord_m (> 0): every
  * point of every triangle within chord_m of the surface.  Vertex normals from the surfaces'
  * derivatives (at degenerate points the limit along the surface), never from triangles; adjacent
- * faces whose boundaries coincide in space share their boundary vertices (watertight where the
- * model is).  Faces' materials go to mesh materials of the same names; out->chord_m = chord_m;
+ * faces whose boundaries coincide in space share their boundary samples (watertight where the
+ * model is): one vertex where they join smoothly (normals within 30 deg; the normal is the
+ * normalised sum), one vertex per side at exactly the same position along a crease, each with its
+ * own face's normal (as gs_mesh_find_edges expects).  Method and measured figures:
+ * docs/geometry.md.  Faces' materials go to mesh materials of the same names; out->chord_m = chord_m;
  * edges marked with gs_mesh_find_edges (crease angle as built-in targets).  rep may be NULL.
  * GS_ERR_ARG for a bad model or tolerance, GS_ERR_RANGE if a face would need more than
  * GS_TESS_MAX_TRIS triangles at this tolerance (message gives the count), GS_ERR_NOMEM. */

@@ -26,8 +26,10 @@
  *     (pole, collapsed side) the normal is the limit from inside the domain: the normal at a
  *     point moved towards the domain's centre by TESS_DEGEN_STEP of the domain (then 1e3 and 1e6
  *     times more if still degenerate).
- * Across faces: vertices on face boundaries are welded by position within TESS_WELD_REL of the
- * model's size; triangles that collapse (two equal vertices, as at a pole) are dropped.
+ * Across faces: boundary curves that coincide in space are sampled once (boundary_setup), so both
+ * sides have the same points; boundary vertices within TESS_WELD_REL of the model's size are
+ * snapped to one position and become one vertex where their normals join (weld_boundary);
+ * triangles that collapse (two vertices at one position, as at a pole) are dropped.
  */
 #include "grecosim/nurbs_model.h"
 
@@ -47,6 +49,7 @@
 #define TESS_FACET_TURN_RAD (14.0 * GS_PI / 180.0) /* facet normal against its vertex normals */
 #define TESS_CREASE_RAD (30.0 * GS_PI / 180.0)   /* as TGT_CREASE_RAD in targets.c */
 #define TESS_DEGEN_STEP 1e-7   /* offset into the domain for limit normals, fraction of it */
+#define TESS_WELD_DEGEN_RAD 1e-3 /* limit normals at a degenerate point weld within this */
 #define TESS_WELD_REL 1e-9     /* weld distance, fraction of the model size */
 #define TESS_MAX_PASSES 24     /* verification/refinement passes per face */
 #define TESS_NEWTON_ITERS 8    /* point inversion iterations at most */
@@ -1335,55 +1338,100 @@ static int cmp_weld_key(const void *a, const void *b)
     return p->x < q->x ? -1 : (p->x > q->x ? 1 : (p->idx < q->idx ? -1 : p->idx > q->idx));
 }
 
+/* 1 if boundary vertices a and b at one position may be one mesh vertex: their normals agree
+ * (a smooth join) within TESS_CREASE_RAD, or within TESS_WELD_DEGEN_RAD when either is a limit
+ * normal at a degenerate point (a cone's tip keeps one vertex per direction). */
+static int normals_join(const tess_vert *a, const tess_vert *b)
+{
+    double lim = (a->degen || b->degen) ? TESS_WELD_DEGEN_RAD : TESS_CREASE_RAD;
+    return angle_between(a->n, b->n) <= lim;
+}
+
 /*
- * PURPOSE: rep[i] = representative of boundary vertex i (lowest index within tol), else i.
- * OUTPUT:  rep (nvert entries), *moved: the largest distance a vertex moves to its
- *          representative.
- * METHOD:  boundary vertices sorted by x; each one is compared with the following ones whose
- *          x is within tol; union-find by the lower representative.
+ * PURPOSE: weld the faces' boundary vertices.
+ * OUTPUT:  every boundary vertex within tol of others (a position cluster) gets the position of
+ *          the cluster's lowest vertex; rep[i] = the mesh vertex i becomes: the first vertex of its
+ *          cluster whose normal joins with i's (normals_join), else i itself, so that a crease
+ *          (a cube's edge) keeps one vertex per side with its own face's normal at one position,
+ *          and a smooth join (patches of a sphere) one vertex whose normal is the normalised
+ *          sum of the joined ones.  Interior vertices: rep[i] = i.  *moved: the largest distance
+ *          a vertex moved.
+ * METHOD:  boundary vertices sorted by x; pairs whose x differ by at most tol are compared;
+ *          union-find by the lower index gives the position clusters.
  */
-static gs_status weld_boundary(const tess_buf *b, double tol, uint32_t *rep, double *moved)
+static gs_status weld_boundary(tess_buf *b, double tol, uint32_t *rep, double *moved)
 {
     weld_key *keys;
+    uint32_t *pr, *next_head = NULL, *first_head = NULL;
+    gs_vec3 *sum = NULL;
     size_t i, j, nk = 0;
-    for (i = 0; i < b->nvert; i++)
-        rep[i] = (uint32_t)i;
+    gs_status st = GS_OK;
     *moved = 0.0;
     keys = malloc((b->nvert + 1) * sizeof *keys);
-    if (!keys)
-        return GS_ERR_NOMEM;
-    for (i = 0; i < b->nvert; i++)
+    pr = malloc((b->nvert + 1) * sizeof *pr);
+    next_head = malloc((b->nvert + 1) * sizeof *next_head);
+    first_head = malloc((b->nvert + 1) * sizeof *first_head);
+    sum = malloc((b->nvert + 1) * sizeof *sum);
+    if (!keys || !pr || !next_head || !first_head || !sum) {
+        st = GS_ERR_NOMEM;
+        goto done;
+    }
+    for (i = 0; i < b->nvert; i++) {
+        rep[i] = pr[i] = (uint32_t)i;
+        first_head[i] = next_head[i] = UINT32_MAX;
         if (b->vert[i].boundary) {
             keys[nk].x = b->vert[i].p.x;
             keys[nk].idx = (uint32_t)i;
             nk++;
         }
+    }
     qsort(keys, nk, sizeof *keys, cmp_weld_key);
     for (i = 0; i < nk; i++)
         for (j = i + 1; j < nk && keys[j].x - keys[i].x <= tol; j++) {
             uint32_t a = keys[i].idx, c = keys[j].idx, ra, rc;
             if (gs_v3_norm(gs_v3_sub(b->vert[a].p, b->vert[c].p)) > tol)
                 continue;
-            ra = a;
-            while (rep[ra] != ra)
-                ra = rep[ra];
-            rc = c;
-            while (rep[rc] != rc)
-                rc = rep[rc];
+            for (ra = a; pr[ra] != ra;)
+                ra = pr[ra];
+            for (rc = c; pr[rc] != rc;)
+                rc = pr[rc];
             if (ra < rc)
-                rep[rc] = ra;
+                pr[rc] = ra;
             else if (rc < ra)
-                rep[ra] = rc;
+                pr[ra] = rc;
         }
     for (i = 0; i < b->nvert; i++) {
-        uint32_t r = rep[i];
-        while (rep[r] != r)
-            r = rep[r];
-        rep[i] = r;
+        uint32_t r = pr[i], h;
+        if (!b->vert[i].boundary)
+            continue;
+        while (pr[r] != r)
+            r = pr[r];
+        pr[i] = r;
         *moved = fmax(*moved, gs_v3_norm(gs_v3_sub(b->vert[i].p, b->vert[r].p)));
+        b->vert[i].p = b->vert[r].p;
+        for (h = first_head[r]; h != UINT32_MAX; h = next_head[h])
+            if (normals_join(&b->vert[h], &b->vert[i]))
+                break;
+        if (h == UINT32_MAX) { /* a new mesh vertex at this position */
+            next_head[i] = first_head[r];
+            first_head[r] = (uint32_t)i;
+            sum[i] = b->vert[i].n;
+            rep[i] = (uint32_t)i;
+        } else {
+            rep[i] = h;
+            sum[h] = gs_v3_add(sum[h], b->vert[i].n);
+        }
     }
+    for (i = 0; i < b->nvert; i++)
+        if (b->vert[i].boundary && rep[i] == i && gs_v3_norm(sum[i]) > 0)
+            b->vert[i].n = gs_v3_unit(sum[i]);
+done:
     free(keys);
-    return GS_OK;
+    free(pr);
+    free(next_head);
+    free(first_head);
+    free(sum);
+    return st;
 }
 
 /* ---- the model ------------------------------------------------------------------------- */
@@ -1659,6 +1707,13 @@ gs_status gs_nurbs_model_tessellate(const gs_nurbs_model *md, double chord_m, gs
             v[k] = wrep[buf.tri[i][k]];
         if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2])
             continue; /* collapsed at a pole or a collapsed side */
+        {
+            const gs_vec3 *p0 = &buf.vert[v[0]].p, *p1 = &buf.vert[v[1]].p, *p2 = &buf.vert[v[2]].p;
+            if ((p0->x == p1->x && p0->y == p1->y && p0->z == p1->z) ||
+                (p1->x == p2->x && p1->y == p2->y && p1->z == p2->z) ||
+                (p0->x == p2->x && p0->y == p2->y && p0->z == p2->z))
+                continue; /* two vertices at one position (a tip with several normals) */
+        }
         for (k = 0; k < 3; k++) {
             if (map[v[k]] == UINT32_MAX) {
                 const tess_vert *t = &buf.vert[v[k]];
