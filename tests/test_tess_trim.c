@@ -12,6 +12,7 @@
  *    curves shared cyclically), a sphere split into 8 patches (gs_nurbs_surface_split):
  *    every edge used by exactly two triangles in opposite directions, no boundary edge;
  *    distance to the analytic surface, normals;
+ *  - a cone's tip: one vertex per direction, each with the limit normal along its meridian;
  *  - a bilinear patch with two equal corners (a collapsed side): no NaN normals, no zero-area
  *    triangles, the normal the plane's.
  */
@@ -626,6 +627,87 @@ static void test_sphere_hole(double tol)
     gs_nurbs_model_release(&md);
 }
 
+/* A cone (the revolution of a line that ends on the axis): its tip is a singular point whose
+ * limit normal depends on the direction of approach.  Every tip vertex must carry the cone's
+ * normal along its own meridian (z component r / sqrt(r^2 + h^2)) and lie, in azimuth, within
+ * the triangles it belongs to; no NaN, no zero-area triangle. */
+static void test_cone(double tol)
+{
+    const double r = 0.6, h = 1.0, nz = r / hypot(r, h);
+    gs_nurbs_model md;
+    gs_nurbs_face f;
+    gs_nurbs_curve prof;
+    gs_mesh m;
+    gs_tess_report rep;
+    gs_err err;
+    gs_vec3 n;
+    size_t t, v, tips = 0, bad_tip = 0, bad_az = 0;
+    double amin = HUGE_VAL, worst = 0;
+    int k, i, j;
+    gs_nurbs_model_init(&md);
+    gs_nurbs_face_init(&f);
+    gs_nurbs_curve_init(&prof);
+    gs_nurbs_curve_line(&prof, gs_v3(r, 0, 0), gs_v3(0, 0, h), NULL);
+    if (gs_nurbs_surface_revolve(&f.surf, &prof, gs_v3(0, 0, 0), gs_v3(0, 0, 1), 2 * PI, &err) != GS_OK)
+        die("revolve", &err);
+    gs_nurbs_surface_normal(&f.surf, 0.3, 0.5, &n, NULL);
+    f.reversed = n.z < 0; /* outward: up and away from the axis */
+    add_face(&md, &f);
+    gs_mesh_init(&m);
+    if (!gt_check(gs_nurbs_model_tessellate(&md, tol, &m, &rep, &err) == GS_OK, "cone tol %g: tessellate", tol)) {
+        printf("  %s\n", err.msg);
+        return;
+    }
+    for (t = 0; t < m.nfaces; t++) {
+        amin = fmin(amin, 0.5 * gs_v3_norm(gt_face_winding(&m, t)));
+        for (i = 0; i <= SAMPLE_ORDER; i++)
+            for (j = 0; i + j <= SAMPLE_ORDER; j++) {
+                gs_vec3 p = bary(&m, t, (double)i / SAMPLE_ORDER, (double)j / SAMPLE_ORDER);
+                /* distance to the generator in the (rho, z) half-plane */
+                double rho = hypot(p.x, p.y), ex = -r, ez = h, s2 = ((rho - r) * ex + p.z * ez) / (ex * ex + ez * ez);
+                s2 = s2 < 0 ? 0 : (s2 > 1 ? 1 : s2);
+                worst = fmax(worst, hypot(rho - r - s2 * ex, p.z - s2 * ez));
+            }
+        for (k = 0; k < 3; k++) {
+            gs_vec3 q = m.pos[m.tri[t][k]], nn = m.nrm[m.tri[t][k]];
+            if (fabs(q.z - h) < 1e-12 && hypot(q.x, q.y) < 1e-12) {
+                gs_vec3 a = m.pos[m.tri[t][(k + 1) % 3]], b = m.pos[m.tri[t][(k + 2) % 3]];
+                double az = atan2(nn.y, nn.x), aa = atan2(a.y, a.x), ab = atan2(b.y, b.x);
+                double lo = fmin(aa, ab), hi = fmax(aa, ab), slack = 1e-6;
+                if (hi - lo > PI) { /* across the -x axis */
+                    double x = lo;
+                    lo = hi;
+                    hi = x + 2 * PI;
+                    if (az < lo)
+                        az += 2 * PI;
+                }
+                bad_az += az < lo - slack || az > hi + slack;
+            }
+        }
+    }
+    for (v = 0; v < m.nverts; v++) {
+        gs_vec3 q = m.pos[v], nn = m.nrm[v];
+        if (!(isfinite(nn.x) && isfinite(nn.y) && isfinite(nn.z))) {
+            bad_tip++;
+            continue;
+        }
+        if (fabs(q.z - h) < 1e-12 && hypot(q.x, q.y) < 1e-12) {
+            tips++;
+            bad_tip += fabs(nn.z - nz) > 1e-5;
+        }
+    }
+    gt_check(worst <= tol && rep.max_err_m <= tol && amin > 1e-12 * tol * tol,
+             "cone r=%g h=%g tol %g: %zu triangles, closed-form max distance %.3g, reported %.3g, "
+             "smallest area %.3g", r, h, tol, m.nfaces, worst, rep.max_err_m, amin);
+    gt_check(tips > 4 && bad_tip == 0 && bad_az == 0,
+             "cone tip: %zu vertices at the tip (one per direction), %zu with a normal off the "
+             "cone's (z = %.4f) or NaN, %zu outside their triangles' azimuth range", tips, bad_tip,
+             nz, bad_az);
+    gs_mesh_release(&m);
+    gs_nurbs_curve_release(&prof);
+    gs_nurbs_model_release(&md);
+}
+
 /* A bilinear patch with p00 = p10: a triangle in the plane z = 0 with a collapsed side. */
 static void test_collapsed(void)
 {
@@ -680,6 +762,7 @@ int main(void)
     test_sphere8(1e-2);
     test_sphere8(1e-3);
     test_sphere_hole(1e-3);
+    test_cone(1e-3);
     test_collapsed();
     return gt_finish("test_tess_trim");
 }
