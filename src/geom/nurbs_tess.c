@@ -10,7 +10,9 @@
  *         (1/8) (M_uu hu^2 + 2 M_uv hu hv + M_vv hv^2)
  *     (the error of linear interpolation on a right triangle peaks at the hypotenuse's middle),
  *     and that distance bounds the distance from the triangle's point to the surface.  Steps are
- *     chosen so that this bound is TESS_AIM of the chord.
+ *     chosen so that this bound is TESS_AIM of the chord (normal components of the partials only:
+ *     the distance to the surface is the normal part of the deviation, to second order), and so
+ *     that the normal turns by at most TESS_TURN_AIM per step.
  *  2. Verification.  Every triangle is sampled at the points of a barycentric grid of order
  *     TESS_VERIFY_ORDER (edge midpoints and the centroid among them); each sample's distance to
  *     the surface is found by point inversion (Newton on |S(u,v) - P|^2 from the sample's
@@ -42,7 +44,7 @@
 #include <string.h>
 
 #define TESS_HESS_SAFETY 1.25  /* factor on sampled second-derivative maxima */
-#define TESS_AIM 0.7           /* a priori bound aimed at, fraction of the chord */
+#define TESS_AIM 1.1           /* a priori bound aimed at, fraction of the chord */
 #define TESS_ACCEPT 0.9        /* verified sample distance accepted, fraction of the chord */
 #define TESS_VERIFY_ORDER 6    /* barycentric grid order of the verification samples */
 #define TESS_MAX_TURN_RAD (15.0 * GS_PI / 180.0) /* normal turn along a triangle's edges */
@@ -52,6 +54,8 @@
 #define TESS_WELD_DEGEN_RAD 1e-3 /* limit normals at a degenerate point weld within this */
 #define TESS_WELD_REL 1e-9     /* weld distance, fraction of the model size */
 #define TESS_MAX_PASSES 24     /* verification/refinement passes per face */
+#define TESS_TURN_AIM (12.0 * GS_PI / 180.0) /* a priori normal turn per grid step */
+#define TESS_STALL_PASS 6      /* from this pass on, failures must decrease over 2 passes */
 #define TESS_NEWTON_ITERS 8    /* point inversion iterations at most */
 #define TESS_NEWTON_SKIP 0.45  /* no inversion when the start point is already this close (x chord) */
 #define TESS_NEWTON_TOL 1e-4   /* point inversion stops when a step moves < this x chord */
@@ -320,6 +324,7 @@ static gs_status apriori_grid(const face_ctx *fc, const dvec *bu, const dvec *bv
         for (j = 0; j < nsv; j++) {
             double ua = bu->v[i], ub = bu->v[i + 1], va = bv->v[j], vb = bv->v[j + 1];
             double muu = 0, muv = 0, mvv = 0, hu, hv, q, du = ub - ua, dv = vb - va;
+            double tu = HUGE_VAL, tv = HUGE_VAL; /* steps for the normal-turn limit */
             gs_vec3 d[GS_NURBS_SDIM][GS_NURBS_SDIM], n;
             for (a = 0; a < TESS_HESS_SAMPLES; a++)
                 for (b = 0; b < TESS_HESS_SAMPLES; b++) {
@@ -339,6 +344,13 @@ static gs_status apriori_grid(const face_ctx *fc, const dvec *bu, const dvec *bv
                     muu = fmax(muu, fabs(gs_v3_dot(d[2][0], n)));
                     muv = fmax(muv, fabs(gs_v3_dot(d[1][1], n)));
                     mvv = fmax(mvv, fabs(gs_v3_dot(d[0][2], n)));
+                    /* the normal turns by about |L| hu / |S_u| over a step hu (|N| hv / |S_v|) */
+                    if (fabs(gs_v3_dot(d[2][0], n)) > 0)
+                        tu = fmin(tu, TESS_TURN_AIM * gs_v3_norm(d[1][0]) /
+                                          (TESS_HESS_SAFETY * fabs(gs_v3_dot(d[2][0], n))));
+                    if (fabs(gs_v3_dot(d[0][2], n)) > 0)
+                        tv = fmin(tv, TESS_TURN_AIM * gs_v3_norm(d[0][1]) /
+                                          (TESS_HESS_SAFETY * fabs(gs_v3_dot(d[0][2], n))));
                 }
             muu *= TESS_HESS_SAFETY;
             muv *= TESS_HESS_SAFETY;
@@ -351,6 +363,8 @@ static gs_status apriori_grid(const face_ctx *fc, const dvec *bu, const dvec *bv
                 hu *= f;
                 hv *= f;
             }
+            hu = fmin(hu, tu);
+            hv = fmin(hv, tv);
             k = (int)fmin(1e6, ceil(du / hu - 1e-9));
             if (k > nu[i])
                 nu[i] = k;
@@ -996,9 +1010,13 @@ static int check_triangle(face_ctx *fc, const cdt *c, const face_mesh *fm, int t
          * creases (30 deg) */
         gs_vec3 g = gs_v3_unit(gs_v3_cross(gs_v3_sub(p[1], p[0]), gs_v3_sub(p[2], p[0])));
         int nd = (w[0]->degen != 0) + (w[1]->degen != 0) + (w[2]->degen != 0);
+        int nb = w[0]->boundary + w[1]->boundary + w[2]->boundary;
         if (fc->reversed)
             g = gs_v3_scale(g, -1.0);
-        for (k = 0; k < 3 && nd < 2; k++) /* two degenerate vertices: collapses, dropped */
+        /* two degenerate vertices: the triangle collapses and is dropped; two boundary vertices:
+         * the tilt comes from the fixed boundary chord, which interior refinement cannot
+         * change (it would only steepen it) */
+        for (k = 0; k < 3 && nd < 2 && nb < 2; k++)
             if (angle_between(g, w[k]->n) > TESS_FACET_TURN_RAD)
                 return 0;
     }
@@ -1188,7 +1206,7 @@ static gs_status tess_face(face_pre *fp, bcurve *bc, uint16_t mat, tess_buf *out
     face_mesh fm = {NULL, 0, 0};
     unsigned char *mu = NULL, *mv = NULL;
     double face_err = 0.0;
-    int k, pass, done_ok = 0, t;
+    int k, pass, done_ok = 0, t, fail_hist[3] = {0, 0, 0};
     size_t i;
     gs_status st = GS_OK;
     memset(&c, 0, sizeof c);
@@ -1261,6 +1279,14 @@ static gs_status tess_face(face_pre *fp, bcurve *bc, uint16_t mat, tess_buf *out
             done_ok = 1;
             break;
         }
+        if (pass >= TESS_STALL_PASS && failed >= fail_hist[(pass - 2) % 3]) {
+            st = gs_err_set(err, GS_ERR_INTERNAL,
+                            "nurbs tessellation: face %d: refinement does not converge at chord "
+                            "%g m (%d triangles still fail after %d passes)", face_index,
+                            fc->chord, failed, pass + 1);
+            goto done;
+        }
+        fail_hist[pass % 3] = failed;
         if ((st = split_marked(&fp->us, mu)) != GS_OK || (st = split_marked(&fp->vs, mv)) != GS_OK)
             goto fail;
     }
