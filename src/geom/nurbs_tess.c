@@ -421,6 +421,7 @@ typedef struct bcurve {
     int cyclic;               /* with a master: both closed, starting at different points */
     int shift;                /* cyclic: index of the master's sample where this curve starts */
     double lmax;              /* longest 3D segment wanted, m */
+    gs_vec3 lo, hi;           /* box of 9 samples (a quick test before matching) */
     int n;                    /* samples, both ends included */
     double *t;                /* n parameters on cv */
     gs_vec3 *p;               /* n 3D points */
@@ -726,6 +727,13 @@ static int curves_match(const face_pre *fa, const bcurve *a, const face_pre *fb,
     closed = gs_v3_norm(gs_v3_sub(a->x0, a->x1)) <= tol && gs_v3_norm(gs_v3_sub(b->x0, b->x1)) <= tol;
     if (!same && !swapped && !closed)
         return 0;
+    {
+        /* boxes of 9 samples: the same curve's boxes differ by at most the samples' spacing */
+        double ext = fmax(gs_v3_norm(gs_v3_sub(a->hi, a->lo)), gs_v3_norm(gs_v3_sub(b->hi, b->lo)));
+        if (gs_v3_norm(gs_v3_sub(a->lo, b->lo)) > 0.25 * ext + tol ||
+            gs_v3_norm(gs_v3_sub(a->hi, b->hi)) > 0.25 * ext + tol)
+            return 0;
+    }
     for (k = 1; k <= 3; k++) {
         gs_vec3 p = curve_on_surface(fa, a, a->t0 + 0.25 * k * (a->t1 - a->t0));
         int j, best = 0;
@@ -1592,10 +1600,13 @@ static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve 
                 gs_nurbs_curve_domain(b->cv, &b->t0, &b->t1);
                 b->x0 = curve_on_surface(fp, b, b->t0);
                 b->x1 = curve_on_surface(fp, b, b->t1);
-                for (k = 1; k <= 8; k++)
-                    dmax = fmax(dmax, gs_v3_norm(gs_v3_sub(
-                                          curve_on_surface(fp, b, b->t0 + (b->t1 - b->t0) * k / 8),
-                                          b->x0)));
+                b->lo = b->hi = b->x0;
+                for (k = 1; k <= 8; k++) {
+                    gs_vec3 q = curve_on_surface(fp, b, b->t0 + (b->t1 - b->t0) * k / 8);
+                    dmax = fmax(dmax, gs_v3_norm(gs_v3_sub(q, b->x0)));
+                    b->lo = gs_v3(fmin(b->lo.x, q.x), fmin(b->lo.y, q.y), fmin(b->lo.z, q.z));
+                    b->hi = gs_v3(fmax(b->hi.x, q.x), fmax(b->hi.y, q.y), fmax(b->hi.z, q.z));
+                }
                 b->collapsed = dmax <= weld_tol;
                 b->loop_first = ci == 0;
                 b->master = -1;
