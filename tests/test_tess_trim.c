@@ -8,9 +8,11 @@
  *    sample of every triangle in the plane and outside the hole by no more than the chord;
  *    minimum angle of the triangles (printed, with a floor);
  *  - watertightness of closed multi-face models: a cube of 6 bilinear faces, a cylinder with
- *    two disc caps trimmed by circles, a sphere split into 8 patches (gs_nurbs_surface_split):
+ *    two disc caps trimmed by circles (starting at the side's seam, and 1 rad off it: closed
+ *    curves shared cyclically), a sphere split into 8 patches (gs_nurbs_surface_split):
  *    every edge used by exactly two triangles in opposite directions, no boundary edge;
  *    distance to the analytic surface, normals;
+ *  - a cone's tip: one vertex per direction, each with the limit normal along its meridian;
  *  - a bilinear patch with two equal corners (a collapsed side): no NaN normals, no zero-area
  *    triangles, the normal the plane's.
  */
@@ -91,15 +93,42 @@ static int cmp_edge(const void *x, const void *y)
     return p->dir - q->dir;
 }
 
-/* Edges not used by exactly two triangles in opposite directions. */
+/* Position representative of every vertex: the lowest index at exactly its position (vertices
+ * at one position with different normals, as along a crease, are one point of the surface). */
+static const gs_mesh *sort_mesh;
+static int cmp_vert(const void *x, const void *y)
+{
+    const gs_vec3 *a = &sort_mesh->pos[*(const uint32_t *)x], *b = &sort_mesh->pos[*(const uint32_t *)y];
+    if (a->x != b->x)
+        return a->x < b->x ? -1 : 1;
+    if (a->y != b->y)
+        return a->y < b->y ? -1 : 1;
+    if (a->z != b->z)
+        return a->z < b->z ? -1 : 1;
+    return *(const uint32_t *)x < *(const uint32_t *)y ? -1 : 1;
+}
+
+/* Edges (by position) not used exactly twice in opposite directions (0: closed and consistently
+ * oriented). */
 static size_t open_edges(const gs_mesh *m)
 {
     edge_rec *e = malloc(3 * m->nfaces * sizeof *e + 1);
+    uint32_t *order = malloc((m->nverts + 1) * sizeof *order), *rep = malloc((m->nverts + 1) * sizeof *rep);
     size_t n = 0, i, bad = 0;
     int k;
+    if (!e || !order || !rep)
+        return (size_t)-1;
+    for (i = 0; i < m->nverts; i++)
+        order[i] = (uint32_t)i;
+    sort_mesh = m;
+    qsort(order, m->nverts, sizeof *order, cmp_vert);
+    for (i = 0; i < m->nverts; i++) {
+        const gs_vec3 *a = &m->pos[order[i]], *b = i ? &m->pos[order[i - 1]] : NULL;
+        rep[order[i]] = (b && a->x == b->x && a->y == b->y && a->z == b->z) ? rep[order[i - 1]] : order[i];
+    }
     for (i = 0; i < m->nfaces; i++)
         for (k = 0; k < 3; k++) {
-            uint32_t a = m->tri[i][k], b = m->tri[i][(k + 1) % 3];
+            uint32_t a = rep[m->tri[i][k]], b = rep[m->tri[i][(k + 1) % 3]];
             e[n].a = a < b ? a : b;
             e[n].b = a < b ? b : a;
             e[n].dir = a < b ? 1 : -1;
@@ -115,6 +144,8 @@ static size_t open_edges(const gs_mesh *m)
         i = j;
     }
     free(e);
+    free(order);
+    free(rep);
     return bad;
 }
 
@@ -432,6 +463,19 @@ static void test_cube(void)
         gt_check(gt_count_edges(&m, GS_EDGE_CREASE) > 0,
                  "cube: %zu crease edges found along the 12 cube edges",
                  gt_count_edges(&m, GS_EDGE_CREASE));
+        {
+            size_t wrongn = 0;
+            int k2;
+            for (t = 0; t < m.nfaces; t++) {
+                gs_vec3 c = bary(&m, t, 1.0 / 3, 1.0 / 3), want = cube_normal(c);
+                for (k2 = 0; k2 < 3; k2++)
+                    wrongn += gs_v3_norm(gs_v3_sub(m.nrm[m.tri[t][k2]], want)) > 1e-12;
+            }
+            gt_check(wrongn == 0 && m.nverts == 24,
+                     "cube: every triangle's vertex normals are its own face's normal (%zu wrong); "
+                     "%zu vertices (8 corners x 3 faces: creases keep one vertex per side)",
+                     wrongn, m.nverts);
+        }
         gs_mesh_release(&m);
     }
     gs_nurbs_model_release(&md);
@@ -454,7 +498,7 @@ static gs_vec3 cyl_normal(gs_vec3 p)
     return gs_v3_unit(gs_v3(p.x, p.y, 0));
 }
 
-static void test_cylinder(double tol)
+static void test_cylinder(double tol, double cap_start_offset_rad)
 {
     gs_nurbs_model md;
     gs_nurbs_face side, cap;
@@ -475,10 +519,12 @@ static void test_cylinder(double tol)
         cap.reversed = k == 0; /* bottom cap faces -z */
         cap.nloops = 1;
         cap.loops = new_loops(1);
-        circle_loop(&cap.loops[0], 0.5, 0.5, 0.5, a0);
+        circle_loop(&cap.loops[0], 0.5, 0.5, 0.5, a0 + (k ? -1 : 1) * cap_start_offset_rad);
         add_face(&md, &cap);
     }
-    check_closed("cylinder + 2 trimmed disc caps", &md, tol, cyl_dist, cyl_normal,
+    check_closed(cap_start_offset_rad == 0 ? "cylinder + 2 trimmed disc caps"
+                                           : "cylinder + caps whose circles start off the seam",
+                 &md, tol, cyl_dist, cyl_normal,
                  2 * PI * CYL_R * CYL_H + 2 * PI * CYL_R * CYL_R, 2 * (2 * PI * CYL_R) * tol * 2,
                  FLAT_MIN_ANGLE_DEG, 0);
     gs_nurbs_model_release(&md);
@@ -581,6 +627,87 @@ static void test_sphere_hole(double tol)
     gs_nurbs_model_release(&md);
 }
 
+/* A cone (the revolution of a line that ends on the axis): its tip is a singular point whose
+ * limit normal depends on the direction of approach.  Every tip vertex must carry the cone's
+ * normal along its own meridian (z component r / sqrt(r^2 + h^2)) and lie, in azimuth, within
+ * the triangles it belongs to; no NaN, no zero-area triangle. */
+static void test_cone(double tol)
+{
+    const double r = 0.6, h = 1.0, nz = r / hypot(r, h);
+    gs_nurbs_model md;
+    gs_nurbs_face f;
+    gs_nurbs_curve prof;
+    gs_mesh m;
+    gs_tess_report rep;
+    gs_err err;
+    gs_vec3 n;
+    size_t t, v, tips = 0, bad_tip = 0, bad_az = 0;
+    double amin = HUGE_VAL, worst = 0;
+    int k, i, j;
+    gs_nurbs_model_init(&md);
+    gs_nurbs_face_init(&f);
+    gs_nurbs_curve_init(&prof);
+    gs_nurbs_curve_line(&prof, gs_v3(r, 0, 0), gs_v3(0, 0, h), NULL);
+    if (gs_nurbs_surface_revolve(&f.surf, &prof, gs_v3(0, 0, 0), gs_v3(0, 0, 1), 2 * PI, &err) != GS_OK)
+        die("revolve", &err);
+    gs_nurbs_surface_normal(&f.surf, 0.3, 0.5, &n, NULL);
+    f.reversed = n.z < 0; /* outward: up and away from the axis */
+    add_face(&md, &f);
+    gs_mesh_init(&m);
+    if (!gt_check(gs_nurbs_model_tessellate(&md, tol, &m, &rep, &err) == GS_OK, "cone tol %g: tessellate", tol)) {
+        printf("  %s\n", err.msg);
+        return;
+    }
+    for (t = 0; t < m.nfaces; t++) {
+        amin = fmin(amin, 0.5 * gs_v3_norm(gt_face_winding(&m, t)));
+        for (i = 0; i <= SAMPLE_ORDER; i++)
+            for (j = 0; i + j <= SAMPLE_ORDER; j++) {
+                gs_vec3 p = bary(&m, t, (double)i / SAMPLE_ORDER, (double)j / SAMPLE_ORDER);
+                /* distance to the generator in the (rho, z) half-plane */
+                double rho = hypot(p.x, p.y), ex = -r, ez = h, s2 = ((rho - r) * ex + p.z * ez) / (ex * ex + ez * ez);
+                s2 = s2 < 0 ? 0 : (s2 > 1 ? 1 : s2);
+                worst = fmax(worst, hypot(rho - r - s2 * ex, p.z - s2 * ez));
+            }
+        for (k = 0; k < 3; k++) {
+            gs_vec3 q = m.pos[m.tri[t][k]], nn = m.nrm[m.tri[t][k]];
+            if (fabs(q.z - h) < 1e-12 && hypot(q.x, q.y) < 1e-12) {
+                gs_vec3 a = m.pos[m.tri[t][(k + 1) % 3]], b = m.pos[m.tri[t][(k + 2) % 3]];
+                double az = atan2(nn.y, nn.x), aa = atan2(a.y, a.x), ab = atan2(b.y, b.x);
+                double lo = fmin(aa, ab), hi = fmax(aa, ab), slack = 1e-6;
+                if (hi - lo > PI) { /* across the -x axis */
+                    double x = lo;
+                    lo = hi;
+                    hi = x + 2 * PI;
+                    if (az < lo)
+                        az += 2 * PI;
+                }
+                bad_az += az < lo - slack || az > hi + slack;
+            }
+        }
+    }
+    for (v = 0; v < m.nverts; v++) {
+        gs_vec3 q = m.pos[v], nn = m.nrm[v];
+        if (!(isfinite(nn.x) && isfinite(nn.y) && isfinite(nn.z))) {
+            bad_tip++;
+            continue;
+        }
+        if (fabs(q.z - h) < 1e-12 && hypot(q.x, q.y) < 1e-12) {
+            tips++;
+            bad_tip += fabs(nn.z - nz) > 1e-5;
+        }
+    }
+    gt_check(worst <= tol && rep.max_err_m <= tol && amin > 1e-12 * tol * tol,
+             "cone r=%g h=%g tol %g: %zu triangles, closed-form max distance %.3g, reported %.3g, "
+             "smallest area %.3g", r, h, tol, m.nfaces, worst, rep.max_err_m, amin);
+    gt_check(tips > 4 && bad_tip == 0 && bad_az == 0,
+             "cone tip: %zu vertices at the tip (one per direction), %zu with a normal off the "
+             "cone's (z = %.4f) or NaN, %zu outside their triangles' azimuth range", tips, bad_tip,
+             nz, bad_az);
+    gs_mesh_release(&m);
+    gs_nurbs_curve_release(&prof);
+    gs_nurbs_model_release(&md);
+}
+
 /* A bilinear patch with p00 = p10: a triangle in the plane z = 0 with a collapsed side. */
 static void test_collapsed(void)
 {
@@ -630,10 +757,12 @@ int main(void)
     test_plate_hole(1e-4);
     test_annulus(1e-3);
     test_cube();
-    test_cylinder(1e-3);
+    test_cylinder(1e-3, 0.0);
+    test_cylinder(1e-3, 1.0);
     test_sphere8(1e-2);
     test_sphere8(1e-3);
     test_sphere_hole(1e-3);
+    test_cone(1e-3);
     test_collapsed();
     return gt_finish("test_tess_trim");
 }
