@@ -26,8 +26,12 @@
 
 #include <complex.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 #define PI 3.14159265358979323846
 #define C0 299792458.0
@@ -438,6 +442,46 @@ static void geometry_tests(void)
 
 /* ---------------------------------------------------------------------- specs */
 
+#define BUILD_LIMIT_S 10 /* a spec build (chord 1 cm) that takes longer has hung */
+
+/* Build spec at chord_m in a child process (so that a build that hangs cannot stop the test):
+ * 0 built (the child prints the triangle count), 1 failed (it prints why), 2 not finished within
+ * BUILD_LIMIT_S (killed). */
+static int build_limited(const char *spec, double chord_m)
+{
+    pid_t pid;
+    int status = 0;
+    double waited = 0;
+    fflush(stdout);
+    pid = fork();
+    if (pid == 0) {
+        gs_mesh m;
+        gs_err e;
+        gs_status st;
+        gs_mesh_init(&m);
+        st = gs_target_build(spec, chord_m, &m, &e);
+        if (st == GS_OK && m.nfaces > 0 && m.chord_m == chord_m)
+            printf("     %s: %zu triangles, chord %g m\n", spec, m.nfaces, m.chord_m);
+        else
+            printf("     %s: %s\n", spec, st ? e.msg : "empty mesh or chord not recorded");
+        fflush(stdout);
+        _exit(st == GS_OK && m.nfaces > 0 && m.chord_m == chord_m ? 0 : 1);
+    }
+    if (pid < 0)
+        return 1;
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+        if (waited >= BUILD_LIMIT_S) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &status, 0);
+            return 2;
+        }
+        struct timespec ts = {0, 20000000};
+        nanosleep(&ts, NULL);
+        waited += 0.02;
+    }
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
+}
+
 static void spec_tests(void)
 {
     static const char *const good[] = {"sphere:repr=nurbs",    "plate:repr=nurbs",     "disc:r=0.2,repr=nurbs",
@@ -454,14 +498,11 @@ static void spec_tests(void)
     char out[4096];
     int rc;
     for (i = 0; i < sizeof good / sizeof *good; i++) {
-        gs_mesh m;
-        gs_err e;
-        gs_status st;
-        gs_mesh_init(&m);
-        st = gs_target_build(good[i], 0.01, &m, &e);
-        gt_check(st == GS_OK && m.nfaces > 0 && m.chord_m == 0.01, "spec %s builds (%s): %zu triangles, chord %g m",
-                 good[i], st ? e.msg : "ok", m.nfaces, m.chord_m);
-        gs_mesh_release(&m);
+        int r = build_limited(good[i], 0.01);
+        gt_check(r == 0, "spec %s builds at chord 0.01 m%s", good[i],
+                 r == 2 ? ": did not finish within 10 s (killed)"
+                 : r    ? ": failed"
+                        : "");
     }
     for (i = 0; i < sizeof bad / sizeof *bad; i++) {
         gs_mesh m;
