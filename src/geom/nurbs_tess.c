@@ -16,7 +16,8 @@
  *     the surface is found by point inversion (Newton on |S(u,v) - P|^2 from the sample's
  *     parameter point, The NURBS Book section 6.1), taking the smaller of that and the distance
  *     to S at the start point (both are distances to surface points, so both bound the true
- *     distance from above).  A triangle whose largest sample distance exceeds TESS_ACCEPT of the
+ *     distance from above; when the start point is already within TESS_NEWTON_SKIP of the
+ *     chord, that bound is taken without inversion).  A triangle whose largest sample distance exceeds TESS_ACCEPT of the
  *     chord (the margin covers the error between samples: for a quadratic error the samples miss
  *     at most about 1/36 of its peak) is refined, and the check repeats until every triangle
  *     passes.  Neighbouring vertex normals must also turn by at most TESS_MAX_TURN_RAD, so that
@@ -25,8 +26,10 @@
  *     (pole, collapsed side) the normal is the limit from inside the domain: the normal at a
  *     point moved towards the domain's centre by TESS_DEGEN_STEP of the domain (then 1e3 and 1e6
  *     times more if still degenerate).
- * Across faces: vertices on face boundaries are welded by position within TESS_WELD_REL of the
- * model's size; triangles that collapse (two equal vertices, as at a pole) are dropped.
+ * Across faces: boundary curves that coincide in space are sampled once (boundary_setup), so both
+ * sides have the same points; boundary vertices within TESS_WELD_REL of the model's size are
+ * snapped to one position and become one vertex where their normals join (weld_boundary);
+ * triangles that collapse (two vertices at one position, as at a pole) are dropped.
  */
 #include "grecosim/nurbs_model.h"
 
@@ -46,9 +49,11 @@
 #define TESS_FACET_TURN_RAD (14.0 * GS_PI / 180.0) /* facet normal against its vertex normals */
 #define TESS_CREASE_RAD (30.0 * GS_PI / 180.0)   /* as TGT_CREASE_RAD in targets.c */
 #define TESS_DEGEN_STEP 1e-7   /* offset into the domain for limit normals, fraction of it */
+#define TESS_WELD_DEGEN_RAD 1e-3 /* limit normals at a degenerate point weld within this */
 #define TESS_WELD_REL 1e-9     /* weld distance, fraction of the model size */
 #define TESS_MAX_PASSES 24     /* verification/refinement passes per face */
 #define TESS_NEWTON_ITERS 8    /* point inversion iterations at most */
+#define TESS_NEWTON_SKIP 0.45  /* no inversion when the start point is already this close (x chord) */
 #define TESS_NEWTON_TOL 1e-4   /* point inversion stops when a step moves < this x chord */
 #define TESS_HESS_SAMPLES 5    /* samples per Bezier patch side for the a priori bounds */
 #define TESS_BOUNDARY_AIM 0.5  /* boundary curve sagitta aimed at, fraction of the chord */
@@ -181,6 +186,8 @@ static double surface_distance(const face_ctx *fc, gs_vec3 P, double u, double v
         dist = gs_v3_norm(r);
         if (dist < best)
             best = dist;
+        if (it == 0 && dist <= TESS_NEWTON_SKIP * fc->chord)
+            break; /* already an upper bound well inside the tolerance */
         if (it == TESS_NEWTON_ITERS || best <= 1e-6 * fc->chord)
             break;
         f = gs_v3_dot(d[1][0], r);
@@ -397,6 +404,8 @@ typedef struct bcurve {
     int loop_first;           /* 1 for the first curve of a loop */
     int master;               /* -1: sampled on its own; else the curve whose points it takes */
     int reversed;             /* with a master: runs the other way */
+    int cyclic;               /* with a master: both closed, starting at different points */
+    int shift;                /* cyclic: index of the master's sample where this curve starts */
     double lmax;              /* longest 3D segment wanted, m */
     int n;                    /* samples, both ends included */
     double *t;                /* n parameters on cv */
@@ -649,7 +658,9 @@ static gs_status sample_slave(const face_pre *fp, bcurve *b, const bcurve *m, do
         prevp = q;
     }
     for (k = 0; k < n; k++) {
-        int mk = b->reversed ? n - 1 - k : k;
+        int mk = b->cyclic ? (b->reversed ? ((b->shift - k) % (n - 1) + (n - 1)) % (n - 1)
+                                          : (b->shift + k) % (n - 1))
+                           : (b->reversed ? n - 1 - k : k);
         ml[k] = k ? ml[k - 1] + gs_v3_norm(gs_v3_sub(m->p[mk], b->p[k - 1])) : 0.0;
         b->p[k] = m->p[mk];
     }
@@ -690,20 +701,21 @@ done:
 /* 1 if boundary curves a and b (not collapsed) are the same 3D curve within tol; *rev set when
  * they run in opposite directions. */
 static int curves_match(const face_pre *fa, const bcurve *a, const face_pre *fb, const bcurve *b,
-                        double tol, int *rev)
+                        double tol, int *rev, int *cyclic)
 {
-    int k;
+    double tk[3];
+    int k, same = 0, swapped = 0, closed;
     if (gs_v3_norm(gs_v3_sub(a->x0, b->x0)) <= tol && gs_v3_norm(gs_v3_sub(a->x1, b->x1)) <= tol)
-        *rev = 0;
-    else if (gs_v3_norm(gs_v3_sub(a->x0, b->x1)) <= tol &&
-             gs_v3_norm(gs_v3_sub(a->x1, b->x0)) <= tol)
-        *rev = 1;
-    else
+        same = 1;
+    if (gs_v3_norm(gs_v3_sub(a->x0, b->x1)) <= tol && gs_v3_norm(gs_v3_sub(a->x1, b->x0)) <= tol)
+        swapped = 1;
+    closed = gs_v3_norm(gs_v3_sub(a->x0, a->x1)) <= tol && gs_v3_norm(gs_v3_sub(b->x0, b->x1)) <= tol;
+    if (!same && !swapped && !closed)
         return 0;
     for (k = 1; k <= 3; k++) {
         gs_vec3 p = curve_on_surface(fa, a, a->t0 + 0.25 * k * (a->t1 - a->t0));
         int j, best = 0;
-        double bd = HUGE_VAL, t, lo, hi;
+        double bd = HUGE_VAL, lo, hi;
         for (j = 0; j <= 32; j++) {
             double d = gs_v3_norm(gs_v3_sub(curve_on_surface(fb, b, b->t0 + (b->t1 - b->t0) * j / 32), p));
             if (d < bd) {
@@ -713,11 +725,81 @@ static int curves_match(const face_pre *fa, const bcurve *a, const face_pre *fb,
         }
         lo = b->t0 + (b->t1 - b->t0) * (best > 0 ? best - 1 : 0) / 32;
         hi = b->t0 + (b->t1 - b->t0) * (best < 32 ? best + 1 : 32) / 32;
-        t = nearest_on_curve(fb, b, p, lo, hi);
-        if (gs_v3_norm(gs_v3_sub(curve_on_surface(fb, b, t), p)) > tol)
+        tk[k - 1] = nearest_on_curve(fb, b, p, lo, hi);
+        if (gs_v3_norm(gs_v3_sub(curve_on_surface(fb, b, tk[k - 1]), p)) > tol)
             return 0;
     }
+    *cyclic = 0;
+    /* direction from the interior points (end points alone cannot tell for closed curves) */
+    if (tk[0] < tk[1] && tk[1] < tk[2] && same)
+        *rev = 0;
+    else if (tk[0] > tk[1] && tk[1] > tk[2] && swapped)
+        *rev = 1;
+    else if (closed) {
+        /* closed curves starting at different points: the order of the three points on b,
+         * cyclically, gives the direction */
+        int up = (tk[0] < tk[1]) + (tk[1] < tk[2]) + (tk[2] < tk[0]);
+        if (up == 2)
+            *rev = 0;
+        else if (up == 1)
+            *rev = 1;
+        else
+            return 0;
+        *cyclic = 1;
+    } else
+        return 0;
     return 1;
+}
+
+/*
+ * PURPOSE: make the (closed) master m hold a sample at the start point of its cyclic slave b,
+ *          and set b->shift to its index.
+ * METHOD:  the nearest sample of m to b's start; if it is farther than tol, the point of m's
+ *          curve nearest to it (golden section between the neighbouring samples) is inserted.
+ */
+static gs_status cyclic_start(const face_pre *fm, bcurve *m, bcurve *b, double tol)
+{
+    int k, best = 0;
+    double bd = HUGE_VAL, t, lo, hi, *nt;
+    gs_vec3 p, *np;
+    for (k = 0; k < m->n - 1; k++) {
+        double d = gs_v3_norm(gs_v3_sub(m->p[k], b->x0));
+        if (d < bd) {
+            bd = d;
+            best = k;
+        }
+    }
+    if (bd <= tol) {
+        b->shift = best;
+        return GS_OK;
+    }
+    /* between best - 1 and best + 1 (cyclically: the closed curve's ends are one point) */
+    lo = best > 0 ? m->t[best - 1] : m->t[0];
+    hi = m->t[best + 1];
+    t = nearest_on_curve(fm, m, b->x0, lo, hi);
+    if (best == 0 && t <= m->t[0]) { /* before the master's start: look at its end instead */
+        t = nearest_on_curve(fm, m, b->x0, m->t[m->n - 2], m->t[m->n - 1]);
+        best = m->n - 2;
+    }
+    p = curve_on_surface(fm, m, t);
+    nt = realloc(m->t, ((size_t)m->n + 1) * sizeof *nt);
+    if (!nt)
+        return GS_ERR_NOMEM;
+    m->t = nt;
+    np = realloc(m->p, ((size_t)m->n + 1) * sizeof *np);
+    if (!np)
+        return GS_ERR_NOMEM;
+    m->p = np;
+    k = t > m->t[best] ? best + 1 : best; /* insert before index k */
+    if (k == 0)
+        k = 1;
+    memmove(m->t + k + 1, m->t + k, (size_t)(m->n - k) * sizeof *m->t);
+    memmove(m->p + k + 1, m->p + k, (size_t)(m->n - k) * sizeof *m->p);
+    m->t[k] = t;
+    m->p[k] = p;
+    m->n++;
+    b->shift = k;
+    return GS_OK;
 }
 
 /* ---- one face: constrained Delaunay triangulation in scaled parameter space ------------ */
@@ -1256,55 +1338,100 @@ static int cmp_weld_key(const void *a, const void *b)
     return p->x < q->x ? -1 : (p->x > q->x ? 1 : (p->idx < q->idx ? -1 : p->idx > q->idx));
 }
 
+/* 1 if boundary vertices a and b at one position may be one mesh vertex: their normals agree
+ * (a smooth join) within TESS_CREASE_RAD, or within TESS_WELD_DEGEN_RAD when either is a limit
+ * normal at a degenerate point (a cone's tip keeps one vertex per direction). */
+static int normals_join(const tess_vert *a, const tess_vert *b)
+{
+    double lim = (a->degen || b->degen) ? TESS_WELD_DEGEN_RAD : TESS_CREASE_RAD;
+    return angle_between(a->n, b->n) <= lim;
+}
+
 /*
- * PURPOSE: rep[i] = representative of boundary vertex i (lowest index within tol), else i.
- * OUTPUT:  rep (nvert entries), *moved: the largest distance a vertex moves to its
- *          representative.
- * METHOD:  boundary vertices sorted by x; each one is compared with the following ones whose
- *          x is within tol; union-find by the lower representative.
+ * PURPOSE: weld the faces' boundary vertices.
+ * OUTPUT:  every boundary vertex within tol of others (a position cluster) gets the position of
+ *          the cluster's lowest vertex; rep[i] = the mesh vertex i becomes: the first vertex of its
+ *          cluster whose normal joins with i's (normals_join), else i itself, so that a crease
+ *          (a cube's edge) keeps one vertex per side with its own face's normal at one position,
+ *          and a smooth join (patches of a sphere) one vertex whose normal is the normalised
+ *          sum of the joined ones.  Interior vertices: rep[i] = i.  *moved: the largest distance
+ *          a vertex moved.
+ * METHOD:  boundary vertices sorted by x; pairs whose x differ by at most tol are compared;
+ *          union-find by the lower index gives the position clusters.
  */
-static gs_status weld_boundary(const tess_buf *b, double tol, uint32_t *rep, double *moved)
+static gs_status weld_boundary(tess_buf *b, double tol, uint32_t *rep, double *moved)
 {
     weld_key *keys;
+    uint32_t *pr, *next_head = NULL, *first_head = NULL;
+    gs_vec3 *sum = NULL;
     size_t i, j, nk = 0;
-    for (i = 0; i < b->nvert; i++)
-        rep[i] = (uint32_t)i;
+    gs_status st = GS_OK;
     *moved = 0.0;
     keys = malloc((b->nvert + 1) * sizeof *keys);
-    if (!keys)
-        return GS_ERR_NOMEM;
-    for (i = 0; i < b->nvert; i++)
+    pr = malloc((b->nvert + 1) * sizeof *pr);
+    next_head = malloc((b->nvert + 1) * sizeof *next_head);
+    first_head = malloc((b->nvert + 1) * sizeof *first_head);
+    sum = malloc((b->nvert + 1) * sizeof *sum);
+    if (!keys || !pr || !next_head || !first_head || !sum) {
+        st = GS_ERR_NOMEM;
+        goto done;
+    }
+    for (i = 0; i < b->nvert; i++) {
+        rep[i] = pr[i] = (uint32_t)i;
+        first_head[i] = next_head[i] = UINT32_MAX;
         if (b->vert[i].boundary) {
             keys[nk].x = b->vert[i].p.x;
             keys[nk].idx = (uint32_t)i;
             nk++;
         }
+    }
     qsort(keys, nk, sizeof *keys, cmp_weld_key);
     for (i = 0; i < nk; i++)
         for (j = i + 1; j < nk && keys[j].x - keys[i].x <= tol; j++) {
             uint32_t a = keys[i].idx, c = keys[j].idx, ra, rc;
             if (gs_v3_norm(gs_v3_sub(b->vert[a].p, b->vert[c].p)) > tol)
                 continue;
-            ra = a;
-            while (rep[ra] != ra)
-                ra = rep[ra];
-            rc = c;
-            while (rep[rc] != rc)
-                rc = rep[rc];
+            for (ra = a; pr[ra] != ra;)
+                ra = pr[ra];
+            for (rc = c; pr[rc] != rc;)
+                rc = pr[rc];
             if (ra < rc)
-                rep[rc] = ra;
+                pr[rc] = ra;
             else if (rc < ra)
-                rep[ra] = rc;
+                pr[ra] = rc;
         }
     for (i = 0; i < b->nvert; i++) {
-        uint32_t r = rep[i];
-        while (rep[r] != r)
-            r = rep[r];
-        rep[i] = r;
+        uint32_t r = pr[i], h;
+        if (!b->vert[i].boundary)
+            continue;
+        while (pr[r] != r)
+            r = pr[r];
+        pr[i] = r;
         *moved = fmax(*moved, gs_v3_norm(gs_v3_sub(b->vert[i].p, b->vert[r].p)));
+        b->vert[i].p = b->vert[r].p;
+        for (h = first_head[r]; h != UINT32_MAX; h = next_head[h])
+            if (normals_join(&b->vert[h], &b->vert[i]))
+                break;
+        if (h == UINT32_MAX) { /* a new mesh vertex at this position */
+            next_head[i] = first_head[r];
+            first_head[r] = (uint32_t)i;
+            sum[i] = b->vert[i].n;
+            rep[i] = (uint32_t)i;
+        } else {
+            rep[i] = h;
+            sum[h] = gs_v3_add(sum[h], b->vert[i].n);
+        }
     }
+    for (i = 0; i < b->nvert; i++)
+        if (b->vert[i].boundary && rep[i] == i && gs_v3_norm(sum[i]) > 0)
+            b->vert[i].n = gs_v3_unit(sum[i]);
+done:
     free(keys);
-    return GS_OK;
+    free(pr);
+    free(next_head);
+    free(first_head);
+    free(sum);
+    return st;
 }
 
 /* ---- the model ------------------------------------------------------------------------- */
@@ -1456,13 +1583,15 @@ static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve 
         if (bc[i].collapsed || bc[i].master >= 0)
             continue;
         for (j = i + 1; j < nb; j++) {
-            int rev;
+            int rev, cyc;
             if (bc[j].collapsed || bc[j].master >= 0 || is_master[j])
                 continue;
-            if (!curves_match(&fps[bc[i].face], &bc[i], &fps[bc[j].face], &bc[j], match_tol, &rev))
+            if (!curves_match(&fps[bc[i].face], &bc[i], &fps[bc[j].face], &bc[j], match_tol, &rev,
+                              &cyc))
                 continue;
             bc[j].master = i;
             bc[j].reversed = rev;
+            bc[j].cyclic = cyc;
             is_master[i] = 1;
             bc[i].lmax = fmin(bc[i].lmax, bc[j].lmax);
         }
@@ -1471,10 +1600,14 @@ static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve 
         if (bc[i].master < 0)
             st = sample_own(&fps[bc[i].face], &bc[i]);
     for (i = 0; i < nb && st == GS_OK; i++)
+        if (bc[i].master >= 0 && bc[i].cyclic)
+            st = cyclic_start(&fps[bc[bc[i].master].face], &bc[bc[i].master], &bc[i], match_tol);
+    for (i = 0; i < nb && st == GS_OK; i++)
         if (bc[i].master >= 0) {
             st = sample_slave(&fps[bc[i].face], &bc[i], &bc[bc[i].master], match_tol);
             if (st == GS_ERR_RANGE) { /* not the same curve after all */
                 bc[i].master = -1;
+                bc[i].cyclic = 0;
                 st = sample_own(&fps[bc[i].face], &bc[i]);
             }
         }
@@ -1574,6 +1707,13 @@ gs_status gs_nurbs_model_tessellate(const gs_nurbs_model *md, double chord_m, gs
             v[k] = wrep[buf.tri[i][k]];
         if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2])
             continue; /* collapsed at a pole or a collapsed side */
+        {
+            const gs_vec3 *p0 = &buf.vert[v[0]].p, *p1 = &buf.vert[v[1]].p, *p2 = &buf.vert[v[2]].p;
+            if ((p0->x == p1->x && p0->y == p1->y && p0->z == p1->z) ||
+                (p1->x == p2->x && p1->y == p2->y && p1->z == p2->z) ||
+                (p0->x == p2->x && p0->y == p2->y && p0->z == p2->z))
+                continue; /* two vertices at one position (a tip with several normals) */
+        }
         for (k = 0; k < 3; k++) {
             if (map[v[k]] == UINT32_MAX) {
                 const tess_vert *t = &buf.vert[v[k]];
