@@ -4,7 +4,9 @@
  *
  * Spec syntax: NAME[:key=value,...], sizes in metres, e.g. "sphere:r=1", "plate:a=1,b=0.5",
  * "trihedral:a=1.5,shape=square", "almond".  Unknown names or keys, non-positive or non-finite
- * sizes are GS_ERR_ARG with a message naming the spec and the key.
+ * sizes are GS_ERR_ARG with a message naming the spec and the key.  Every target but almond also
+ * takes repr=mesh|nurbs: nurbs builds its exact NURBS model (gs_target_build_nurbs,
+ * nurbs_model.h) and tessellates it to the same chordal error (default mesh).
  */
 #ifndef GRECOSIM_TARGETS_H
 #define GRECOSIM_TARGETS_H

@@ -1,5 +1,7 @@
 /*
  * Built-in targets (REFERENCES sections 3 and 4): spec parsing and the analytic generators.
+ * The key repr=nurbs (every target but almond) builds the exact NURBS model instead
+ * (src/geom/targets_nurbs.c) and tessellates it with gs_nurbs_model_tessellate at the same chord.
  *
  * Every curved target is tessellated to a chordal error bound with exact vertex normals:
  *  - sphere, ellipsoid: a geodesic (subdivided icosahedron) unit sphere, scaled by the
