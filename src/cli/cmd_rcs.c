@@ -22,6 +22,7 @@ static cli_opt rcs_opts[] = {
     {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},
     {"silhouette", "on|off", "with --quad sinc: add the silhouette term of PO from the model (default on)", NULL, NULL},
     {"subpixel-edges", "on|off", "with --quad sinc: place the model's edges to sub-pixel accuracy (default on)", NULL, NULL},
+    {"edges", "mec|bitmap|none", "edge diffraction by equivalent edge currents: on the model's edges with visibility from the z-buffer (mec, the default where the model has boundary or crease edges), on edges found in the image (bitmap), or none (plain PO)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets, m (default wavelength/300)", NULL, NULL},
     {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
@@ -38,7 +39,8 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "(--target SPEC | --model FILE) --freq F [--theta A] [--phi A] [--pol P] [options]",
                        "monostatic RCS sweeps over aspect, frequency and polarisation (CSV, SVG)",
                        "Monostatic radar cross section by GRECO: one accelerator frame per aspect, physical\n"
-                       "optics summed over its pixels for every frequency.  CSV columns:\n"
+                       "optics summed over its pixels for every frequency, plus edge diffraction by\n"
+                       "equivalent edge currents on the model's edges (--edges).  CSV columns:\n"
                        "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im (re, im: the scattering\n"
                        "amplitude S_pq in metres, sigma = |S|^2; see docs/conventions.md).",
                        rcs_opts,
@@ -368,6 +370,22 @@ int cmd_rcs(cli_cmd *cmd)
         else {
             gs_mesh_release(&mesh);
             return cli_usage_error("--sweep-method: '%s' must be fast or direct", sm);
+        }
+    }
+    /* ---- edge diffraction (issue 8 section 2) ---- */
+    {
+        const char *es = cli_get(cmd, "edges");
+        if (!es)
+            job.edge_mode = mesh.nedges > 0 ? GS_EDGES_MEC : GS_EDGES_NONE;
+        else if (strcmp(es, "mec") == 0)
+            job.edge_mode = GS_EDGES_MEC;
+        else if (strcmp(es, "bitmap") == 0)
+            job.edge_mode = GS_EDGES_BITMAP;
+        else if (strcmp(es, "none") == 0)
+            job.edge_mode = GS_EDGES_NONE;
+        else {
+            gs_mesh_release(&mesh);
+            return cli_usage_error("--edges: '%s' must be mec, bitmap or none", es);
         }
     }
     job.mesh = &mesh;

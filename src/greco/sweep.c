@@ -2,6 +2,7 @@
  * Sweeps over aspect and frequency: one frame per aspect, every frequency summed from it.
  */
 #include "grecosim/greco.h"
+#include "grecosim/mec.h"
 #include "grecosim/po_cl.h"
 
 #include <math.h>
@@ -93,6 +94,8 @@ typedef struct rcs_worker {
     gs_po_frame pf;
     gs_rim rim;
     gs_edgefix ef;
+    gs_mec mec;            /* edge currents (job->edge_mode): this worker's pieces */
+    double complex *emec;  /* 3 nf: the edge term's S_VV, S_HH, S_HV per frequency */
     double complex *ipo;
     gs_cl *cl;         /* this worker's OpenCL context (GS_COMPUTE_OPENCL), opened on first use */
     gs_rcs_times tm;
@@ -186,6 +189,22 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
         rows[f].freq_hz = sh->freqs[f];
         gs_po_smatrix_pec(w->ipo[f], sh->freqs[f], &rows[f].S);
     }
+    /* ---- edge diffraction (issue 8 section 2): equivalent edge currents, added coherently ---- */
+    if (job->edge_mode == GS_EDGES_MEC || job->edge_mode == GS_EDGES_BITMAP) {
+        st = job->edge_mode == GS_EDGES_MEC ? gs_mec_extract(&w->mec, job->mesh, &v, &w->fb, sh->req.freq_hz, &w->err)
+                                            : gs_mec_extract_bitmap(&w->mec, &v, &w->fb, &w->err);
+        if (st)
+            return st;
+        memset(w->emec, 0, 3 * nf * sizeof *w->emec);
+        gs_mec_integral(&w->mec, sh->freqs, nf, w->emec);
+        for (f = 0; f < nf; f++) {
+            rows[f].S.s[GS_POL_VV] += w->emec[3 * f];
+            rows[f].S.s[GS_POL_HH] += w->emec[3 * f + 1];
+            rows[f].S.s[GS_POL_HV] += w->emec[3 * f + 2];
+            rows[f].S.s[GS_POL_VH] += w->emec[3 * f + 2];
+        }
+    }
+    /* ---- end edge diffraction ---- */
     t3 = now_s();
     w->tm.render_s += t1 - t0;
     w->tm.decode_s += t2 - t1;
@@ -243,6 +262,8 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
     memset(&sh, 0, sizeof sh);
     if (naspect == 0 || nf == 0 || naspect > (size_t)GS_SWEEP_MAX / nf)
         return gs_err_set(err, GS_ERR_ARG, "sweep: %zu aspects x %zu frequencies is too many", naspect, nf);
+    if (job->edge_mode != GS_EDGES_NONE && job->edge_mode != GS_EDGES_MEC && job->edge_mode != GS_EDGES_BITMAP)
+        return gs_err_set(err, GS_ERR_ARG, "sweep: unknown edge mode %d", job->edge_mode);
     if (nthr > GS_MAX_THREADS)
         nthr = GS_MAX_THREADS;
     if ((size_t)nthr > naspect)
@@ -273,9 +294,11 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         gs_po_frame_init(&w[t].pf);
         gs_rim_init(&w[t].rim);
         gs_edgefix_init(&w[t].ef);
+        gs_mec_init(&w[t].mec);
         w[t].tm.min_ppw = INFINITY;
         w[t].ipo = malloc(nf * sizeof *w[t].ipo);
-        if (!w[t].ipo) {
+        w[t].emec = malloc(3 * nf * sizeof *w[t].emec);
+        if (!w[t].ipo || !w[t].emec) {
             st = gs_err_set(err, GS_ERR_NOMEM, "sweep: out of memory");
             nthr = t + 1;
             goto done;
@@ -326,6 +349,8 @@ done:
     if (w)
         for (t = 0; t < nthr; t++) {
             free(w[t].ipo);
+            free(w[t].emec);
+            gs_mec_release(&w[t].mec);
             if (w[t].cl)
                 gs_cl_close(w[t].cl);
             gs_po_frame_release(&w[t].pf);
