@@ -104,7 +104,7 @@ gs_status gs_mec_extract(gs_mec *mec, const gs_mesh *m, const gs_view *v, const 
  * grazing (n_z below GS_MEC_BITMAP_MIN_NZ) and curved (a smooth silhouette, not an edge) are left
  * out. */
 #define GS_MEC_BITMAP_CREASE_RAD (30.0 * GS_PI / 180.0)
-#define GS_MEC_BITMAP_MIN_NZ 0.3
+#define GS_MEC_BITMAP_MIN_NZ 0.5
 gs_status gs_mec_extract_bitmap(gs_mec *mec, const gs_view *v, const gs_frame *fb, gs_err *err);
 
 /* Append a straight piece: midpoint height h_m, end-to-end height difference dh_m, per-unit-

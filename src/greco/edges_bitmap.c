@@ -9,7 +9,7 @@
  *     (an occluding boundary of the nearer surface: a half-plane), or
  *   - their decoded normals differ by more than GS_MEC_BITMAP_CREASE_RAD (a crease: a wedge whose
  *     faces have the two normals).
- * A boundary whose face is grazing (n_z < GS_MEC_BITMAP_MIN_NZ) and still turning (the normal two
+ * A boundary whose face is steep (n_z < GS_MEC_BITMAP_MIN_NZ) and still turning (the normal two
  * pixels into the face differs by more than 2 degrees) is a smooth silhouette, not an edge, and
  * is left out.  The element sits on the pixels' shared side, at the height of the
  * tangent plane(s) there.  Its direction comes from the jump's orientation: the normal of the
