@@ -77,7 +77,7 @@ static void compare(const char *name, const gs_mesh *m, const gs_machine *mach, 
     if (limit < 0) {
         printf("  %s: rms |E_bitmap - E_mec| / rms |E_mec| = %.3f co-polar, %.3f cross-polar (relative to the co-polar "
                "where the model has none; not compared)\n",
-               name, sqrt(num / den), xden > 0 ? sqrt(xnum / xden) : sqrt(xnum / den));
+               name, sqrt(num / den), xden > 1e-6 * den ? sqrt(xnum / xden) : sqrt(xnum / den));
         goto done;
     }
     /* the image places an edge only to within half a pixel across it: at a face slope tan(theta)
@@ -87,7 +87,7 @@ static void compare(const char *name, const gs_mesh *m, const gs_machine *mach, 
              "%s: bitmap edge term against the model's, co-polar, theta <= 60: magnitudes within %.2f dB (<= %.1f); "
              "rms |E_bitmap - E_mec| / rms |E_mec| = %.3f (the phase of the half-pixel placement; printed), cross-polar %.3f (relative to the "
              "co-polar where the model has none)",
-             name, mag, limit, sqrt(num / den), xden > 0 ? sqrt(xnum / xden) : sqrt(xnum / den));
+             name, mag, limit, sqrt(num / den), xden > 1e-6 * den ? sqrt(xnum / xden) : sqrt(xnum / den));
 done:
     free(po);
     free(mec);
