@@ -28,7 +28,9 @@
  *     c_h = -(1/sqrt(pi)) (sin(pi/n)/n) [1/(cos(pi/n) - 1) + 1/(cos(pi/n) - cos(2 phi/n))] - p
  *     p   = (1/(2 sqrt(pi))) [ tan(phi) (face 0 lit, phi < pi) + tan(n pi - phi) (face n lit) ]
  *
- *   The bracket is Keller's diffraction coefficient at phi = phi' times sqrt(2k) e^{j pi/4}
+ *   The bracket is Keller's diffraction coefficient (J. B. Keller, JOSA 52(2):116-130, 1962; the
+ *   non-uniform form of Kouyoumjian and Pathak, Proc. IEEE 62(11):1448-1461, 1974) at phi = phi'
+ *   times sqrt(2k) e^{j pi/4}
  *   (the factor that maps a two-dimensional coefficient onto this S); p is the exact PO end-point
  *   term of the lit faces, (1/(2 sqrt(pi))) (n.r)/(r.d) per face (d: into the face, normal to the
  *   edge), for any beta.  Both poles of the bracket (phi = pi/2 and n pi - pi/2, the specular

@@ -4,7 +4,8 @@ docs/validation.md: a plane wave from the radar direction (theta, phi) with E al
 or phi-hat (HH), a near-to-far-field box in the scattered-field region, and
 sigma_pp = 4 pi R^2 |E_p(theta, phi)|^2 / |E_0|^2 from the far field at R = 1 m, both taken at
 FREQ from a Gaussian pulse (FREQ +- FREQ/2): E_p as openEMS's nf2ff transforms it, E_0 the same
-single-sided transform of the excitation signal.  Cells lambda/20 at 1.5 FREQ, PML 8 cells.
+single-sided transform of the excitation signal.  Cells lambda/20 at 1.5 FREQ (the almond: at
+most 3 mm), PML 8 cells.
 
 Targets: a square plate (zero thickness, in z = 0, on grid lines) or the NASA almond (EMCC
 formula, REFERENCES section 4, as a polyhedron).  Not part of `make test`; needs
@@ -97,18 +98,26 @@ def run(target, size_m, freq, theta_deg, phi_deg, pol, threads):
         verts, tris = almond_mesh(size_m)
         poly = metal.AddPolyhedron(priority=10)
         for v in verts:
-            poly.AddVertex(v)
+            poly.AddVertex(*v)
         for t in tris:
             poly.AddFace(t)
         v = np.array(verts)
         ext = [float(np.max(np.abs(v[:, k]))) for k in range(3)]
         fixed = [[], [], []]
-    pad = 0.5 * C0 / freq  # half a wavelength of air around the target, then the boxes
+    if target == "plate":
+        # half a wavelength of air around the target; the total-field box a quarter wavelength out
+        pad = 0.5 * C0 / freq + 6 * cell
+        tf = [e + 0.25 * C0 / freq for e in ext]
+    else:
+        # the almond is thin (33 mm): cells of at most 3 mm, the total-field box 4 cells out, then
+        # 8 cells for the recording box and 8 of PML
+        cell = min(cell, 0.003)
+        tf = [e + 4 * cell for e in ext]
+        pad = 20 * cell
     for k, name in enumerate("xyz"):
-        lo, hi = -ext[k] - pad - 6 * cell, ext[k] + pad + 6 * cell
+        lo, hi = -ext[k] - pad, ext[k] + pad
         mesh.SetLines(name, grid_lines(lo, hi, cell, fixed[k]))
-    # total-field box: the target plus a quarter wavelength; the nf2ff box lies outside it
-    tf = [e + 0.25 * C0 / freq for e in ext]
+    # the nf2ff box (CreateNF2FFBox: inside the PML) lies outside the total-field box
     exc = csx.AddExcitation("plane_wave", exc_type=10, exc_val=list(e_dir))
     exc.SetPropagationDir(list(-r))
     exc.SetFrequency(freq)
@@ -146,11 +155,22 @@ def main(argv):
     else:
         sys.stderr.write("openems_rcs.py: unknown target '%s' (plate or almond)\n" % target)
         return 2
-    for t in [float(x) for x in thetas.split(",")]:
-        for p in [float(x) for x in phis.split(",")]:
-            s = run(target, size, freq, t, p, pol, threads)
-            print("%s,%.6g,%g,%g,%s,%.6g,%.3f" % (target, freq, t, p, pol, s, 10 * math.log10(s) if s > 0 else -999))
-            sys.stdout.flush()
+    ts, ps = [float(x) for x in thetas.split(",")], [float(x) for x in phis.split(",")]
+    if len(ts) * len(ps) > 1:
+        # one simulation per process: openEMS's Python objects do not survive a second run
+        import subprocess
+        rc = 0
+        for t in ts:
+            for p in ps:
+                args = [sys.executable, argv[0], target] + ([str(size)] if target == "plate" else [])
+                args += [str(freq), repr(t), repr(p), pol, str(threads)]
+                out = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+                rc |= out.returncode
+                sys.stdout.write("".join(l + "\n" for l in out.stdout.splitlines() if l.startswith(target + ",")))
+                sys.stdout.flush()
+        return rc
+    s = run(target, size, freq, ts[0], ps[0], pol, threads)
+    print("%s,%.6g,%g,%g,%s,%.6g,%.3f" % (target, freq, ts[0], ps[0], pol, s, 10 * math.log10(s) if s > 0 else -999))
     return 0
 
 
