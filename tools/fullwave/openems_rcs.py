@@ -12,6 +12,8 @@ formula, REFERENCES section 4, as a polyhedron).  Not part of `make test`; needs
 `apt-get install openems python3-openems` and minutes of CPU per aspect.
 
 usage: openems_rcs.py plate A_M FREQ_HZ THETA_DEG[,..] PHI_DEG POL [THREADS]
+       openems_rcs.py empty A_M FREQ_HZ THETA_DEG[,..] PHI_DEG POL [THREADS]   (the plate's box
+              without the plate: the floor the total-field/scattered-field boundary leaves)
        openems_rcs.py almond FREQ_HZ THETA_DEG PHI_DEG[,..] POL [THREADS]
 prints: target,freq_hz,theta_deg,phi_deg,pol,rcs_m2,rcs_dbsm
 """
@@ -89,10 +91,11 @@ def run(target, size_m, freq, theta_deg, phi_deg, pol, threads):
     mesh = csx.GetGrid()
     mesh.SetDeltaUnit(1.0)
     metal = csx.AddMetal("target")
-    if target == "plate":
+    if target in ("plate", "empty"):
         h = size_m / 2
         ext = [h, h, 0.0]
-        metal.AddBox([-h, -h, 0.0], [h, h, 0.0], priority=10)
+        if target == "plate":
+            metal.AddBox([-h, -h, 0.0], [h, h, 0.0], priority=10)
         fixed = [[-h, h], [-h, h], [0.0]]
     else:
         verts, tris = almond_mesh(size_m)
@@ -104,7 +107,7 @@ def run(target, size_m, freq, theta_deg, phi_deg, pol, threads):
         v = np.array(verts)
         ext = [float(np.max(np.abs(v[:, k]))) for k in range(3)]
         fixed = [[], [], []]
-    if target == "plate":
+    if target != "almond":
         # half a wavelength of air around the target; the total-field box a quarter wavelength out
         pad = 0.5 * C0 / freq + 6 * cell
         tf = [e + 0.25 * C0 / freq for e in ext]
@@ -147,13 +150,13 @@ def main(argv):
         return 2
     target = argv[1]
     threads = int(argv[7]) if len(argv) > 7 else 2
-    if target == "plate":
+    if target in ("plate", "empty"):
         size, freq, thetas, phis, pol = float(argv[2]), float(argv[3]), argv[4], argv[5], argv[6]
     elif target == "almond":
         size, freq, thetas, phis, pol = 0.252374, float(argv[2]), argv[3], argv[4], argv[5]
         threads = int(argv[6]) if len(argv) > 6 else 2
     else:
-        sys.stderr.write("openems_rcs.py: unknown target '%s' (plate or almond)\n" % target)
+        sys.stderr.write("openems_rcs.py: unknown target '%s' (plate, empty or almond)\n" % target)
         return 2
     ts, ps = [float(x) for x in thetas.split(",")], [float(x) for x in phis.split(",")]
     if len(ts) * len(ps) > 1:
@@ -162,7 +165,7 @@ def main(argv):
         rc = 0
         for t in ts:
             for p in ps:
-                args = [sys.executable, argv[0], target] + ([str(size)] if target == "plate" else [])
+                args = [sys.executable, argv[0], target] + ([str(size)] if target != "almond" else [])
                 args += [str(freq), repr(t), repr(p), pol, str(threads)]
                 out = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
                 rc |= out.returncode
