@@ -4,6 +4,8 @@
 # is optional, and what needs a missing library is left out (its tests are skipped).
 # libpng: PNG images; OSMesa: the OpenGL reference renderer; OpenEXR: float images (OpenEXRCore);
 # GLFW + GL + Xvfb: the preview window and its tests without a display.
+# Not installed here (not needed by the build or `make test`): openems python3-openems, the FDTD
+# solver of the full-wave validation runs in docs/validation.md (tools/fullwave/).
 PKGS="pkg-config libpng-dev libosmesa6-dev libopenexr-dev libglfw3-dev libgl-dev libgl1-mesa-dri xvfb xauth ocl-icd-opencl-dev opencl-headers pocl-opencl-icd"
 
 missing=""
