@@ -530,7 +530,7 @@ static void test_bar(const gs_machine *mach)
             outward += gs_v3_dot(gs_mesh_face_normal(&m, f0), c) > 0;
         }
     }
-    /* a flat-faceted body: no silhouette term (its window would also taper the steep face next to
+    /* a flat-faceted body: no silhouette term (its window once tapered the steep face next to
      * each crease, see the report in docs/validation.md) */
     if (run_job_sil(&m, mach, "12:78:3", "0", "3e9", GS_EDGES_MEC, 0, &rows, &n) ||
         run_job_sil(&m, mach, "12:78:3", "0", "3e9", GS_EDGES_NONE, 0, &po, &n2)) {

@@ -48,7 +48,8 @@ typedef struct gs_po_frame {
  * resolves the shadow-boundary term.  Since the band has no stationary point, its integral is
  * the silhouette term plus terms that fall off as powers of 1/(2 k width of the taper).  A pixel
  * counts as curved when two adjacent covered pixels within two pixels of it have different colour
- * codes; flat facets (plates) are never tapered. */
+ * codes whose normals differ by less than 30 degrees (a larger jump is a crease); flat facets
+ * (plates, the faces of a box) are never tapered. */
 #define GS_PO_WIN_NZ0 0.15
 #define GS_PO_WIN_NZ1 0.60
 

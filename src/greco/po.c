@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* Largest tangent-plane slope kept: beyond it (n_z -> 0 at the silhouette, where the decoded
  * normal is least accurate) the slope is clamped.  At 1000 the sinc factors already make the
@@ -64,28 +65,43 @@ static int same_colour(const gs_frame *fb, size_t a, size_t b)
     return x[0] == y[0] && x[1] == y[1] && x[2] == y[2];
 }
 
-/* The "curved" map: 1 where a pair of 4-adjacent covered pixels with different colour codes lies
- * within 2 pixels (Chebyshev) of the pixel.  Flat facets (one normal) are 0 inside.  One pass for
- * the pairs, then a separable 5 x 5 dilation.  curved and tmp hold width*height bytes. */
+/* Largest angle between the decoded normals of two adjacent pixels that still counts as the
+ * surface turning within the pixel pitch; a larger jump is a crease between faces (the mesh's
+ * crease angle is 30 degrees), whose flat faces must not be tapered: measured on a flat-faceted
+ * square bar 2 x 20 wavelengths at theta 18 deg, tapering the 2-pixel strips beside its creases
+ * took 0.49, 0.60 and 0.86 dB off its PO at 16, 32 and 64 px/lambda. */
+#define GS_PO_SMOOTH_COS 0.8660254037844386 /* cos 30 deg */
+
+/* 1 if the covered pixels a and b have different colour codes whose normals are within
+ * GS_PO_SMOOTH_COS of each other. */
+static int smooth_pair(const gs_frame *fb, size_t a, size_t b)
+{
+    double na[3], nb[3];
+    if (same_colour(fb, a, b))
+        return 0;
+    gs_hw_decode_normal(fb, a, na);
+    gs_hw_decode_normal(fb, b, nb);
+    return na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2] >= GS_PO_SMOOTH_COS;
+}
+
+/* The "curved" map: 1 where a pair of 4-adjacent covered pixels with different colour codes but
+ * normals within 30 degrees (smooth_pair) lies within 2 pixels (Chebyshev) of the pixel.  Flat
+ * facets (one normal) are 0 inside, and so are flat faces beside a crease.  One pass for the
+ * pairs, then a separable 5 x 5 dilation.  curved and tmp hold width*height bytes. */
 static void curved_map(const gs_frame *fb, unsigned char *curved, unsigned char *tmp)
 {
     int w = fb->width, h = fb->height, i, j, d;
     uint32_t zc = gs_frame_zclear(fb);
+    memset(curved, 0, (size_t)w * (size_t)h);
     for (j = 0; j < h; j++)
         for (i = 0; i < w; i++) {
             size_t p = (size_t)j * w + i;
-            unsigned char c = 0;
-            if (fb->z[p] != zc) {
-                if (i + 1 < w && fb->z[p + 1] != zc && !same_colour(fb, p, p + 1))
-                    c = 1;
-                if (j + 1 < h && fb->z[p + w] != zc && !same_colour(fb, p, p + w))
-                    c = 1;
-                if (i > 0 && fb->z[p - 1] != zc && !same_colour(fb, p, p - 1))
-                    c = 1;
-                if (j > 0 && fb->z[p - w] != zc && !same_colour(fb, p, p - w))
-                    c = 1;
-            }
-            curved[p] = c;
+            if (fb->z[p] == zc)
+                continue;
+            if (i + 1 < w && fb->z[p + 1] != zc && smooth_pair(fb, p, p + 1))
+                curved[p] = curved[p + 1] = 1;
+            if (j + 1 < h && fb->z[p + w] != zc && smooth_pair(fb, p, p + w))
+                curved[p] = curved[p + w] = 1;
         }
     for (j = 0; j < h; j++)
         for (i = 0; i < w; i++) {
