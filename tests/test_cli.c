@@ -1,6 +1,5 @@
 /* The command line: the CSV contract, images, help, and bad input (one line on stderr, exit 2,
  * no output file left behind). */
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,36 +8,8 @@
 
 static char out[1 << 16];
 
-static int count_files(const char *dir)
-{
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    int n = 0;
-    if (!d)
-        return -1;
-    while ((e = readdir(d)))
-        if (e->d_name[0] != '.')
-            n++;
-    closedir(d);
-    return n;
-}
 
-static void write_file(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    if (f) {
-        fputs(text, f);
-        fclose(f);
-    }
-}
 
-static int lines(const char *s)
-{
-    int n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
-}
 
 /* A bad invocation: exit 2, exactly one line starting "grecosim: ", no file in the output dir. */
 static void bad(const char *args, const char *expect)
@@ -46,12 +17,12 @@ static void bad(const char *args, const char *expect)
     char cmd[8192], dir[1024];
     int rc, before;
     snprintf(dir, sizeof dir, "%s/bad", gt_tmpdir());
-    before = count_files(dir);
+    before = gt_count_files(dir);
     snprintf(cmd, sizeof cmd, "%s rcs %s --out %s/o.csv --plot %s/o.svg", gt_build_path("grecosim"), args, dir, dir);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 2 && lines(out) == 1 && strncmp(out, "grecosim: ", 10) == 0 && (!expect || strstr(out, expect)) &&
-                 count_files(dir) == before,
-             "rcs %s -> exit %d, %d line(s), message: %.*s", args, rc, lines(out), (int)strcspn(out, "\n"), out);
+    gt_check(rc == 2 && gt_count_lines(out) == 1 && strncmp(out, "grecosim: ", 10) == 0 && (!expect || strstr(out, expect)) &&
+                 gt_count_files(dir) == before,
+             "rcs %s -> exit %d, %d line(s), message: %.*s", args, rc, gt_count_lines(out), (int)strcspn(out, "\n"), out);
 }
 
 int main(void)
@@ -70,7 +41,7 @@ int main(void)
     rc = gt_run(cmd, out, sizeof out);
     gt_check(rc == 0 && strncmp(out, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm", 45) == 0,
              "rcs to stdout: exit %d, header '%.*s'", rc, (int)strcspn(out, "\n"), out);
-    gt_check(lines(out) == 1 + 3 * 3 * 4, "rcs: 3 aspects x 3 frequencies x 4 pols = 36 rows + header (got %d lines)", lines(out));
+    gt_check(gt_count_lines(out) == 1 + 3 * 3 * 4, "rcs: 3 aspects x 3 frequencies x 4 pols = 36 rows + header (got %d lines)", gt_count_lines(out));
     gt_check(strstr(out, ",HV,0,-inf,") != NULL, "rcs: PEC cross-pol printed as 0 m^2 and -inf dBsm");
     snprintf(cmd, sizeof cmd, "%s rcs --target plate --freq 3e9 --phi 0:10:5 --out %s/p.csv --plot %s/p.svg", cli, gt_tmpdir(),
              gt_tmpdir());
@@ -127,15 +98,15 @@ int main(void)
 
     /* bad input */
     snprintf(path, sizeof path, "%s/trunc.stl", gt_tmpdir());
-    write_file(path, "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n");
+    gt_write_file(path, "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n");
     snprintf(cmd, sizeof cmd, "--model %s --freq 1e9", path);
     bad(cmd, "trunc.stl");
     snprintf(path, sizeof path, "%s/bad.obj", gt_tmpdir());
-    write_file(path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
+    gt_write_file(path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
     snprintf(cmd, sizeof cmd, "--model %s --freq 1e9", path);
     bad(cmd, "bad.obj:4");
     snprintf(path, sizeof path, "%s/bad.ini", gt_tmpdir());
-    write_file(path, "[framebuffer]\nz_bits = 24\nwobble = 3\n");
+    gt_write_file(path, "[framebuffer]\nz_bits = 24\nwobble = 3\n");
     snprintf(cmd, sizeof cmd, "--target sphere --freq 1e9 --machine %s", path);
     bad(cmd, "bad.ini:3");
     bad("--target blob --freq 1e9", "blob");
@@ -157,13 +128,13 @@ int main(void)
     bad("--target sphere --freq 1e9 --machine /nonexistent.ini", "/nonexistent.ini");
     snprintf(cmd, sizeof cmd, "%s frobnicate", cli);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 2 && lines(out) == 1, "unknown command -> exit %d: %.*s", rc, (int)strcspn(out, "\n"), out);
+    gt_check(rc == 2 && gt_count_lines(out) == 1, "unknown command -> exit %d: %.*s", rc, (int)strcspn(out, "\n"), out);
     snprintf(cmd, sizeof cmd, "%s render --target sphere --res 32 --colour %s/x.jpg", cli, dir);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 2 && lines(out) == 1 && count_files(dir) == 0, "render to .jpg -> exit %d: %.*s", rc, (int)strcspn(out, "\n"), out);
+    gt_check(rc == 2 && gt_count_lines(out) == 1 && gt_count_files(dir) == 0, "render to .jpg -> exit %d: %.*s", rc, (int)strcspn(out, "\n"), out);
     /* an output folder that does not exist: error, nothing written */
     snprintf(cmd, sizeof cmd, "%s rcs --target sphere --freq 1e9 --out /nonexistent/dir/x.csv", cli);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 2 && lines(out) == 1, "unwritable --out -> exit %d: %.*s", rc, (int)strcspn(out, "\n"), out);
+    gt_check(rc == 2 && gt_count_lines(out) == 1, "unwritable --out -> exit %d: %.*s", rc, (int)strcspn(out, "\n"), out);
     return gt_finish("test_cli");
 }

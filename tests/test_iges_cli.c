@@ -2,7 +2,6 @@
  * malformed files through info and rcs (one line "grecosim: FILE:LINE: why", exit 2, no output
  * file), convert IGES -> IGES -> STL (atomic, refusals leave nothing), and rcs of the 10 x 5 inch
  * IGES plate at normal incidence against the PO closed form 4 pi A^2 / lambda^2. */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,27 +13,7 @@
 
 static char out[1 << 16];
 
-static int count_files(const char *dir)
-{
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    int n = 0;
-    if (!d)
-        return -1;
-    while ((e = readdir(d)))
-        if (e->d_name[0] != '.')
-            n++;
-    closedir(d);
-    return n;
-}
 
-static int lines(const char *s)
-{
-    int n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
-}
 
 static int run(const char *fmt, const char *a, const char *b, const char *c)
 {
@@ -48,12 +27,12 @@ static int run(const char *fmt, const char *a, const char *b, const char *c)
 static void bad(const char *cmdfmt, const char *file, int line, const char *dir)
 {
     char prefix[1024];
-    int rc, before = count_files(dir);
+    int rc, before = gt_count_files(dir);
     rc = run(cmdfmt, file, dir, dir);
     snprintf(prefix, sizeof prefix, "grecosim: %s:%d: ", file, line);
-    gt_check(rc == 2 && lines(out) == 1 && strncmp(out, prefix, strlen(prefix)) == 0 && count_files(dir) == before,
+    gt_check(rc == 2 && gt_count_lines(out) == 1 && strncmp(out, prefix, strlen(prefix)) == 0 && gt_count_files(dir) == before,
              "'%.40s...' on %s: exit %d (2), %d line(s) (1), files in the output folder %d -> %d: %.*s", cmdfmt, file,
-             rc, lines(out), before, count_files(dir), (int)strcspn(out, "\n"), out);
+             rc, gt_count_lines(out), before, gt_count_files(dir), (int)strcspn(out, "\n"), out);
 }
 
 int main(void)
@@ -78,7 +57,7 @@ int main(void)
     rc = run("info %s%s%s", DATA "plane_inch.igs", "", "");
     gt_check(rc == 0 && strstr(out, "model unit 0.0254 m"), "info FILE.igs (bare argument): exit %d", rc);
     rc = run("info --model %s --chord 1e-3 --freq 1e9%s%s", DATA "plane_inch.igs", "", "");
-    gt_check(rc == 2 && lines(out) == 1, "info --chord with --freq: exit %d (2): %s", rc, out);
+    gt_check(rc == 2 && gt_count_lines(out) == 1, "info --chord with --freq: exit %d (2): %s", rc, out);
 
     /* malformed files: info and rcs */
     for (k = 0; k < (int)(sizeof bads / sizeof *bads); k++) {
@@ -107,22 +86,22 @@ int main(void)
              "info on the STL: 2 triangles, upper bound (0.254, 0.127, 0): %s", out);
     /* refusals: no file, nothing left in the folder */
     {
-        int before = count_files(dir);
+        int before = gt_count_files(dir);
         snprintf(c, sizeof c, "%s/x.igs", dir);
         rc = run("convert --model %s --out %s%s", b, c, "");
-        gt_check(rc == 2 && lines(out) == 1 && strstr(out, "needs a NURBS model") && count_files(dir) == before,
+        gt_check(rc == 2 && gt_count_lines(out) == 1 && strstr(out, "needs a NURBS model") && gt_count_files(dir) == before,
                  "convert STL -> IGES: exit %d (2), one line: %s", rc, out);
         rc = run("convert --model %s --out %s%s", DATA "bad_nan.igs", c, "");
-        gt_check(rc == 2 && lines(out) == 1 && count_files(dir) == before, "convert bad_nan.igs: exit %d, %d files "
-                 "(%d): %s", rc, count_files(dir), before, out);
+        gt_check(rc == 2 && gt_count_lines(out) == 1 && gt_count_files(dir) == before, "convert bad_nan.igs: exit %d, %d files "
+                 "(%d): %s", rc, gt_count_files(dir), before, out);
         snprintf(c, sizeof c, "%s/x.stl", dir);
         rc = run("convert --model %s --out %s%s", DATA "bad_count.igs", c, "");
-        gt_check(rc == 2 && lines(out) == 1 && count_files(dir) == before, "convert bad_count.igs -> STL: exit %d, "
-                 "%d files (%d): %s", rc, count_files(dir), before, out);
+        gt_check(rc == 2 && gt_count_lines(out) == 1 && gt_count_files(dir) == before, "convert bad_count.igs -> STL: exit %d, "
+                 "%d files (%d): %s", rc, gt_count_files(dir), before, out);
         rc = run("convert --model %s --out %s/x.obj%s", DATA "plane_inch.igs", dir, "");
-        gt_check(rc == 2 && lines(out) == 1 && count_files(dir) == before, "convert to .obj: exit %d: %s", rc, out);
+        gt_check(rc == 2 && gt_count_lines(out) == 1 && gt_count_files(dir) == before, "convert to .obj: exit %d: %s", rc, out);
         rc = run("convert --model %s%s%s", DATA "plane_inch.igs", "", "");
-        gt_check(rc == 2 && lines(out) == 1, "convert without --out: exit %d: %s", rc, out);
+        gt_check(rc == 2 && gt_count_lines(out) == 1, "convert without --out: exit %d: %s", rc, out);
     }
 
     /* rcs of the IGES plate at normal incidence: 4 pi A^2 / lambda^2, A = 0.254 x 0.127 m^2 */
@@ -174,7 +153,7 @@ int main(void)
                  "pi r^2 = %.6g m^2, error %.4f dB (< 0.25)", got, ref, err_db);
     }
     rc = run("convert --target almond --out %s/almond.igs%s%s", dir, "", "");
-    gt_check(rc == 2 && lines(out) == 1 && strstr(out, "no NURBS form"), "convert --target almond (no NURBS form) to "
+    gt_check(rc == 2 && gt_count_lines(out) == 1 && strstr(out, "no NURBS form"), "convert --target almond (no NURBS form) to "
              "IGES: exit %d (2): %s", rc, out);
     gt_cleanup_tmpdir();
     return gt_finish("test_iges_cli");

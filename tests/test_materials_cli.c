@@ -1,7 +1,6 @@
 /* grecosim rcs with materials: --material (repeatable) and --materials FILE on an OBJ model with
  * usemtl and on built-in targets, the full S matrix in the CSV, and bad input (one line on
  * stderr, exit 2, no output file). */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,48 +10,20 @@
 
 static char out[1 << 16];
 
-static int count_files(const char *dir)
-{
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    int n = 0;
-    if (!d)
-        return -1;
-    while ((e = readdir(d)))
-        if (e->d_name[0] != '.')
-            n++;
-    closedir(d);
-    return n;
-}
 
-static void write_file(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    if (f) {
-        fputs(text, f);
-        fclose(f);
-    }
-}
 
-static int lines(const char *s)
-{
-    int n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
-}
 
 static void bad(const char *args, const char *expect)
 {
     char cmd[8192], dir[1024];
     int rc, before;
     snprintf(dir, sizeof dir, "%s/bad", gt_tmpdir());
-    before = count_files(dir);
+    before = gt_count_files(dir);
     snprintf(cmd, sizeof cmd, "%s rcs %s --out %s/o.csv --plot %s/o.svg", gt_build_path("grecosim"), args, dir, dir);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 2 && lines(out) == 1 && strncmp(out, "grecosim: ", 10) == 0 && (!expect || strstr(out, expect)) &&
-                 count_files(dir) == before,
-             "rcs %s -> exit %d, %d line(s), message: %.*s", args, rc, lines(out), (int)strcspn(out, "\n"), out);
+    gt_check(rc == 2 && gt_count_lines(out) == 1 && strncmp(out, "grecosim: ", 10) == 0 && (!expect || strstr(out, expect)) &&
+                 gt_count_files(dir) == before,
+             "rcs %s -> exit %d, %d line(s), message: %.*s", args, rc, gt_count_lines(out), (int)strcspn(out, "\n"), out);
 }
 
 /* Read a CSV (header + rows) into a static buffer; returns its text or NULL. */
@@ -82,12 +53,12 @@ int main(void)
         return 1;
     /* a 1 m x 0.8 m plate in z = 0, x < 0 in "metal", x > 0 in "ram" */
     snprintf(obj, sizeof obj, "%s/halves.obj", tmp);
-    write_file(obj, "v -0.5 -0.4 0\nv 0 -0.4 0\nv 0 0.4 0\nv -0.5 0.4 0\nv 0.5 -0.4 0\nv 0.5 0.4 0\n"
+    gt_write_file(obj, "v -0.5 -0.4 0\nv 0 -0.4 0\nv 0 0.4 0\nv -0.5 0.4 0\nv 0.5 -0.4 0\nv 0.5 0.4 0\n"
                     "usemtl metal\nf 1 2 3\nf 1 3 4\nusemtl ram\nf 2 5 6\nf 2 6 3\n");
     snprintf(mat, sizeof mat, "%s/halves.mat", tmp);
-    write_file(mat, "# the two halves\nmetal = pec\nram = resistive:rs=0.5\nspare = impedance:eta=1\n");
+    gt_write_file(mat, "# the two halves\nmetal = pec\nram = resistive:rs=0.5\nspare = impedance:eta=1\n");
     snprintf(badmat, sizeof badmat, "%s/bad.mat", tmp);
-    write_file(badmat, "metal = pec\nram = resistive:rs=-2\n");
+    gt_write_file(badmat, "metal = pec\nram = resistive:rs=-2\n");
     snprintf(csv1, sizeof csv1, "%s/flags.csv", tmp);
     snprintf(csv2, sizeof csv2, "%s/file.csv", tmp);
 
@@ -97,9 +68,9 @@ int main(void)
              gt_build_path("grecosim"), obj, csv1);
     rc = gt_run(cmd, out, sizeof out);
     text = slurp(csv1);
-    gt_check(rc == 0 && text && lines(text) == 1 + 4 * 4 && strstr(text, ",HV,") && strstr(text, ",VH,") && out[0] == 0,
+    gt_check(rc == 0 && text && gt_count_lines(text) == 1 + 4 * 4 && strstr(text, ",HV,") && strstr(text, ",VH,") && out[0] == 0,
              "two --material flags on an OBJ with usemtl: exit %d, %d CSV lines (header + 4 aspects x 4 pols), no messages (%s)",
-             rc, text ? lines(text) : -1, out);
+             rc, text ? gt_count_lines(text) : -1, out);
     if (text)
         strcpy(first, text);
     else
@@ -130,13 +101,13 @@ int main(void)
              gt_build_path("grecosim"), obj, mat, csv2);
     rc = gt_run(cmd, out, sizeof out);
     text = slurp(csv2);
-    gt_check(rc == 0 && text && strcmp(text, first) == 0 && strstr(out, "'spare' is not in the model") && lines(out) == 1,
+    gt_check(rc == 0 && text && strcmp(text, first) == 0 && strstr(out, "'spare' is not in the model") && gt_count_lines(out) == 1,
              "--materials FILE gives the same CSV as the flags; one warning for the unused entry: %.*s", (int)strcspn(out, "\n"),
              out);
     snprintf(cmd, sizeof cmd, "%s rcs --model %s --freq 3e9 --pol all --material ram=resistive:rs=0.5 --out %s --quiet",
              gt_build_path("grecosim"), obj, csv2);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 0 && strstr(out, "'metal' of the model has no") && lines(out) == 1,
+    gt_check(rc == 0 && strstr(out, "'metal' of the model has no") && gt_count_lines(out) == 1,
              "a model material without an entry is PEC, with a warning: %.*s", (int)strcspn(out, "\n"), out);
     snprintf(cmd, sizeof cmd,
              "%s rcs --target plate:a=1,b=1 --freq 3e9 --theta 0 --material default=impedance:eta=0.5 --pol VV,HH,HV",

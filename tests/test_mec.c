@@ -491,26 +491,6 @@ done:
 
 /* ---- 6. square bar: 90-degree wedges ---- */
 
-static int box_mesh(gs_mesh *m, double w, double L)
-{
-    /* x, z in [-w/2, w/2], y in [-L/2, L/2]; faces CCW about outward normals */
-    static const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-    uint32_t id[8];
-    int i;
-    gs_mesh_init(m);
-    for (i = 0; i < 8; i++) {
-        gs_vec3 p = gs_v3(i & 4 ? w / 2 : -w / 2, i & 2 ? L / 2 : -L / 2, i & 1 ? w / 2 : -w / 2);
-        if (gs_mesh_add_vertex(m, p, gs_v3(0, 0, 1), &id[i]))
-            return -1;
-    }
-    for (i = 0; i < 6; i++) {
-        const int *q = quads[i];
-        if (gs_mesh_add_face(m, id[q[0]], id[q[1]], id[q[2]], 0) || gs_mesh_add_face(m, id[q[0]], id[q[2]], id[q[3]], 0))
-            return -1;
-    }
-    return gs_mesh_find_edges(m, 30 * PH_PI / 180) ? -1 : 0;
-}
-
 static void test_bar(const gs_machine *mach)
 {
     double f = 3e9, lambda = PH_C0 / f, k = 2 * PH_PI / lambda, w = 2 * lambda, L = 20 * lambda;
@@ -518,7 +498,7 @@ static void test_bar(const gs_machine *mach)
     gs_rcs_row *rows = NULL, *po = NULL;
     size_t n = 0, n2 = 0, i;
     double worst = 0, worst_t = 0, split = 0, split_t = 0, peak = 0, outward = 0;
-    if (box_mesh(&m, w, L)) {
+    if (gt_box_mesh(&m, w, L)) {
         gt_check(0, "bar mesh built");
         gs_mesh_release(&m);
         return;

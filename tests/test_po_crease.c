@@ -18,24 +18,6 @@
 #include "physics.h"
 #include "testutil.h"
 
-static int bar_mesh(gs_mesh *m, double w, double L)
-{
-    static const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-    uint32_t id[8];
-    int i;
-    gs_mesh_init(m);
-    for (i = 0; i < 8; i++) {
-        gs_vec3 p = gs_v3(i & 4 ? w / 2 : -w / 2, i & 2 ? L / 2 : -L / 2, i & 1 ? w / 2 : -w / 2);
-        if (gs_mesh_add_vertex(m, p, gs_v3(0, 0, 1), &id[i]))
-            return -1;
-    }
-    for (i = 0; i < 6; i++) {
-        const int *q = quads[i];
-        if (gs_mesh_add_face(m, id[q[0]], id[q[1]], id[q[2]], 0) || gs_mesh_add_face(m, id[q[0]], id[q[2]], id[q[3]], 0))
-            return -1;
-    }
-    return gs_mesh_find_edges(m, 30 * GS_PI / 180) ? -1 : 0;
-}
 
 static double bar_po(double w, double L, double lambda, double t)
 {
@@ -53,7 +35,7 @@ int main(void)
     gs_mesh m;
     int ip;
     gs_machine_default(&mach);
-    if (bar_mesh(&m, w, L)) {
+    if (gt_box_mesh(&m, w, L)) {
         gt_check(0, "bar mesh built");
         return gt_finish("test_po_crease");
     }

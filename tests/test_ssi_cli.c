@@ -4,7 +4,6 @@
  * points; a closed component ending with its first point), points on both surfaces (checked
  * here with the implicit equations), the SVG, and bad input (one line, exit 2, no file left).
  */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,40 +13,20 @@
 
 static char out[1 << 16];
 
-static int count_files(const char *dir)
-{
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    int n = 0;
-    if (!d)
-        return -1;
-    while ((e = readdir(d)))
-        if (e->d_name[0] != '.')
-            n++;
-    closedir(d);
-    return n;
-}
 
-static int lines(const char *s)
-{
-    int n = 0;
-    for (; *s; s++)
-        n += *s == '\n';
-    return n;
-}
 
 static void bad(const char *args, const char *expect)
 {
     char cmd[8192], dir[1024];
     int rc, before;
     snprintf(dir, sizeof dir, "%s", gt_tmpdir());
-    before = count_files(dir);
+    before = gt_count_files(dir);
     snprintf(cmd, sizeof cmd, "%s ssi %s --out %s/bad.csv --plot %s/bad.svg", gt_build_path("grecosim"), args, dir,
              dir);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 2 && lines(out) == 1 && strncmp(out, "grecosim: ", 10) == 0 && (!expect || strstr(out, expect)) &&
-                 count_files(dir) == before,
-             "ssi %s -> exit %d, %d line(s), message: %.*s", args, rc, lines(out), (int)strcspn(out, "\n"), out);
+    gt_check(rc == 2 && gt_count_lines(out) == 1 && strncmp(out, "grecosim: ", 10) == 0 && (!expect || strstr(out, expect)) &&
+                 gt_count_files(dir) == before,
+             "ssi %s -> exit %d, %d line(s), message: %.*s", args, rc, gt_count_lines(out), (int)strcspn(out, "\n"), out);
 }
 
 int main(void)

@@ -1,5 +1,6 @@
 #include "testutil.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -226,4 +227,54 @@ size_t gt_count_edges(const gs_mesh *m, gs_edge_kind kind)
     for (i = 0; i < m->nedges; i++)
         n += m->edges[i].kind == kind;
     return n;
+}
+
+int gt_count_files(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    if (!d)
+        return -1;
+    while ((e = readdir(d)))
+        if (e->d_name[0] != '.')
+            n++;
+    closedir(d);
+    return n;
+}
+
+void gt_write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+int gt_count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+int gt_box_mesh(gs_mesh *m, double w, double l)
+{
+    static const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+    uint32_t id[8];
+    int i;
+    gs_mesh_init(m);
+    for (i = 0; i < 8; i++) {
+        gs_vec3 p = gs_v3(i & 4 ? w / 2 : -w / 2, i & 2 ? l / 2 : -l / 2, i & 1 ? w / 2 : -w / 2);
+        if (gs_mesh_add_vertex(m, p, gs_v3(0, 0, 1), &id[i]))
+            return -1;
+    }
+    for (i = 0; i < 6; i++) {
+        const int *q = quads[i];
+        if (gs_mesh_add_face(m, id[q[0]], id[q[1]], id[q[2]], 0) || gs_mesh_add_face(m, id[q[0]], id[q[2]], id[q[3]], 0))
+            return -1;
+    }
+    return gs_mesh_find_edges(m, 30 * GS_PI / 180) ? -1 : 0;
 }

@@ -34,6 +34,12 @@ const char *gt_tmpdir(void);
 int gt_run(const char *cmd, char *buf, size_t cap);
 /* Size of a file in bytes, -1 if it cannot be opened. */
 long gt_file_size(const char *path);
+/* Entries of a directory other than those starting with '.' (-1 if it cannot be opened). */
+int gt_count_files(const char *dir);
+/* Write text to path (silently nothing if it cannot be opened). */
+void gt_write_file(const char *path, const char *text);
+/* Newlines in s. */
+int gt_count_lines(const char *s);
 /* 1 if the file exists. */
 int gt_exists(const char *path);
 double gt_db(double x);
@@ -72,5 +78,8 @@ gs_vec3 gt_face_winding(const gs_mesh *m, size_t f);
 double gt_mesh_area(const gs_mesh *m);
 /* Number of entries of m->edges of the given kind. */
 size_t gt_count_edges(const gs_mesh *m, gs_edge_kind kind);
+/* A flat-shaded square bar into an empty mesh: x, z in [-w/2, w/2], y in [-l/2, l/2], 12 faces
+ * wound about their outward normals, edges found at a 30 degree crease angle.  0 or -1. */
+int gt_box_mesh(gs_mesh *m, double w, double l);
 
 #endif
