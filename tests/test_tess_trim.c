@@ -78,76 +78,6 @@ static void add_face(gs_nurbs_model *md, gs_nurbs_face *f)
         die("add_face", &err);
 }
 
-typedef struct edge_rec {
-    uint32_t a, b;
-    int dir;
-} edge_rec;
-
-static int cmp_edge(const void *x, const void *y)
-{
-    const edge_rec *p = x, *q = y;
-    if (p->a != q->a)
-        return p->a < q->a ? -1 : 1;
-    if (p->b != q->b)
-        return p->b < q->b ? -1 : 1;
-    return p->dir - q->dir;
-}
-
-/* Position representative of every vertex: the lowest index at exactly its position (vertices
- * at one position with different normals, as along a crease, are one point of the surface). */
-static const gs_mesh *sort_mesh;
-static int cmp_vert(const void *x, const void *y)
-{
-    const gs_vec3 *a = &sort_mesh->pos[*(const uint32_t *)x], *b = &sort_mesh->pos[*(const uint32_t *)y];
-    if (a->x != b->x)
-        return a->x < b->x ? -1 : 1;
-    if (a->y != b->y)
-        return a->y < b->y ? -1 : 1;
-    if (a->z != b->z)
-        return a->z < b->z ? -1 : 1;
-    return *(const uint32_t *)x < *(const uint32_t *)y ? -1 : 1;
-}
-
-/* Edges (by position) not used exactly twice in opposite directions (0: closed and consistently
- * oriented). */
-static size_t open_edges(const gs_mesh *m)
-{
-    edge_rec *e = malloc(3 * m->nfaces * sizeof *e + 1);
-    uint32_t *order = malloc((m->nverts + 1) * sizeof *order), *rep = malloc((m->nverts + 1) * sizeof *rep);
-    size_t n = 0, i, bad = 0;
-    int k;
-    if (!e || !order || !rep)
-        return (size_t)-1;
-    for (i = 0; i < m->nverts; i++)
-        order[i] = (uint32_t)i;
-    sort_mesh = m;
-    qsort(order, m->nverts, sizeof *order, cmp_vert);
-    for (i = 0; i < m->nverts; i++) {
-        const gs_vec3 *a = &m->pos[order[i]], *b = i ? &m->pos[order[i - 1]] : NULL;
-        rep[order[i]] = (b && a->x == b->x && a->y == b->y && a->z == b->z) ? rep[order[i - 1]] : order[i];
-    }
-    for (i = 0; i < m->nfaces; i++)
-        for (k = 0; k < 3; k++) {
-            uint32_t a = rep[m->tri[i][k]], b = rep[m->tri[i][(k + 1) % 3]];
-            e[n].a = a < b ? a : b;
-            e[n].b = a < b ? b : a;
-            e[n].dir = a < b ? 1 : -1;
-            n++;
-        }
-    qsort(e, n, sizeof *e, cmp_edge);
-    for (i = 0; i < n;) {
-        size_t j = i;
-        while (j < n && e[j].a == e[i].a && e[j].b == e[i].b)
-            j++;
-        if (j - i != 2 || e[i].dir == e[i + 1].dir)
-            bad++;
-        i = j;
-    }
-    free(e);
-    free(order);
-    free(rep);
-    return bad;
-}
 
 /* Smallest interior angle over all triangles, degrees. */
 static double min_angle_deg(const gs_mesh *m)
@@ -279,7 +209,7 @@ static void test_plate_hole(double tol)
     gt_check(worst_in <= tol && worst_z <= 1e-12,
              "plate tol %g: samples reach %.3g m into the hole (<= tol) and %.2g off the plane; "
              "reported max_err %.3g", tol, worst_in, worst_z, rep.max_err_m);
-    gt_check(open_edges(&m) == gt_count_edges(&m, GS_EDGE_BOUNDARY) &&
+    gt_check(gt_open_edges(&m) == gt_count_edges(&m, GS_EDGE_BOUNDARY) &&
                  gt_count_edges(&m, GS_EDGE_BOUNDARY) > 0,
              "plate tol %g: %zu boundary edges (outer square and hole), all used once", tol,
              gt_count_edges(&m, GS_EDGE_BOUNDARY));
@@ -361,7 +291,7 @@ static void check_closed(const char *name, const gs_nurbs_model *md, double tol,
         printf("  %s\n", err.msg);
         return;
     }
-    open = open_edges(&m);
+    open = gt_open_edges(&m);
     gt_check(open == 0 && gt_count_edges(&m, GS_EDGE_BOUNDARY) == 0,
              "%s tol %g (%d faces): %zu triangles, %zu edges not shared by exactly two opposite "
              "triangles, %zu boundary edges (watertight)", name, tol, rep.faces, m.nfaces, open,
@@ -618,7 +548,7 @@ static void test_sphere_hole(double tol)
     gt_check(worst <= tol && rep.max_err_m <= tol && nworst <= 1e-5,
              "sphere with a hole tol %g: %zu triangles, closed-form max distance %.4g, reported %.4g "
              "(<= tol), normals within %.2g rad", tol, m.nfaces, worst, rep.max_err_m, nworst);
-    gt_check(gt_count_edges(&m, GS_EDGE_BOUNDARY) > 0 && open_edges(&m) == gt_count_edges(&m, GS_EDGE_BOUNDARY),
+    gt_check(gt_count_edges(&m, GS_EDGE_BOUNDARY) > 0 && gt_open_edges(&m) == gt_count_edges(&m, GS_EDGE_BOUNDARY),
              "sphere with a hole tol %g: %zu boundary edges, all on the hole (the seam is closed)",
              tol, gt_count_edges(&m, GS_EDGE_BOUNDARY));
     gt_check(ang >= CURVED_MIN_ANGLE_DEG, "sphere with a hole tol %g: smallest angle %.2f deg >= %g",

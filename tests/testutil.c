@@ -278,3 +278,74 @@ int gt_box_mesh(gs_mesh *m, double w, double l)
     }
     return gs_mesh_find_edges(m, 30 * GS_PI / 180) ? -1 : 0;
 }
+
+typedef struct gt_edge_rec {
+    uint32_t a, b; /* a < b */
+    int dir;       /* +1 if the triangle runs a -> b */
+} gt_edge_rec;
+
+static int gt_cmp_edge(const void *x, const void *y)
+{
+    const gt_edge_rec *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    if (p->b != q->b)
+        return p->b < q->b ? -1 : 1;
+    return p->dir - q->dir;
+}
+
+/* Position representative of every vertex: the lowest index at exactly its position (vertices
+ * at one position with different normals, as along a crease, are one point of the surface). */
+static const gs_mesh *gt_sort_mesh;
+static int gt_cmp_vert(const void *x, const void *y)
+{
+    const gs_vec3 *a = &gt_sort_mesh->pos[*(const uint32_t *)x], *b = &gt_sort_mesh->pos[*(const uint32_t *)y];
+    if (a->x != b->x)
+        return a->x < b->x ? -1 : 1;
+    if (a->y != b->y)
+        return a->y < b->y ? -1 : 1;
+    if (a->z != b->z)
+        return a->z < b->z ? -1 : 1;
+    return *(const uint32_t *)x < *(const uint32_t *)y ? -1 : 1;
+}
+
+/* Edges (by position) not used exactly twice in opposite directions (0: closed and consistently
+ * oriented). */
+size_t gt_open_edges(const gs_mesh *m)
+{
+    gt_edge_rec *e = malloc(3 * m->nfaces * sizeof *e + 1);
+    uint32_t *order = malloc((m->nverts + 1) * sizeof *order), *rep = malloc((m->nverts + 1) * sizeof *rep);
+    size_t n = 0, i, bad = 0;
+    int k;
+    if (!e || !order || !rep)
+        return (size_t)-1;
+    for (i = 0; i < m->nverts; i++)
+        order[i] = (uint32_t)i;
+    gt_sort_mesh = m;
+    qsort(order, m->nverts, sizeof *order, gt_cmp_vert);
+    for (i = 0; i < m->nverts; i++) {
+        const gs_vec3 *a = &m->pos[order[i]], *b = i ? &m->pos[order[i - 1]] : NULL;
+        rep[order[i]] = (b && a->x == b->x && a->y == b->y && a->z == b->z) ? rep[order[i - 1]] : order[i];
+    }
+    for (i = 0; i < m->nfaces; i++)
+        for (k = 0; k < 3; k++) {
+            uint32_t a = rep[m->tri[i][k]], b = rep[m->tri[i][(k + 1) % 3]];
+            e[n].a = a < b ? a : b;
+            e[n].b = a < b ? b : a;
+            e[n].dir = a < b ? 1 : -1;
+            n++;
+        }
+    qsort(e, n, sizeof *e, gt_cmp_edge);
+    for (i = 0; i < n;) {
+        size_t j = i;
+        while (j < n && e[j].a == e[i].a && e[j].b == e[i].b)
+            j++;
+        if (j - i != 2 || e[i].dir == e[i + 1].dir)
+            bad++;
+        i = j;
+    }
+    free(e);
+    free(order);
+    free(rep);
+    return bad;
+}

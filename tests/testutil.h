@@ -81,5 +81,8 @@ size_t gt_count_edges(const gs_mesh *m, gs_edge_kind kind);
 /* A flat-shaded square bar into an empty mesh: x, z in [-w/2, w/2], y in [-l/2, l/2], 12 faces
  * wound about their outward normals, edges found at a 30 degree crease angle.  0 or -1. */
 int gt_box_mesh(gs_mesh *m, double w, double l);
+/* Edges, by vertex position, not used exactly twice in opposite directions (0: the mesh is
+ * closed and consistently oriented; (size_t)-1 if out of memory). */
+size_t gt_open_edges(const gs_mesh *m);
 
 #endif
