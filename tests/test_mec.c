@@ -325,6 +325,7 @@ static int run_job_sil(const gs_mesh *m, const gs_machine *mach, const char *th,
     job.silhouette = silhouette;
     job.edges = 1;
     job.edge_mode = mode;
+    job.edge_first_order = 1; /* the references here are first-order; the double diffraction: test_mec2 */
     if (gs_rcs_run(&job, rows, n, NULL, &err)) {
         printf("rcs: %s\n", err.msg);
         return -1;

@@ -33,6 +33,7 @@ static int run(const gs_mesh *m, const gs_machine *mach, const char *th, const c
     job.silhouette = silhouette;
     job.edges = 1;
     job.edge_mode = mode;
+    job.edge_first_order = 1; /* bitmap against model edges: both first order (double diffraction: test_mec2) */
     if (gs_rcs_run(&job, rows, n, NULL, &err)) {
         printf("rcs: %s\n", err.msg);
         return -1;

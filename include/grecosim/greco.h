@@ -195,6 +195,8 @@ typedef struct gs_rcs_job {
                                   NULL: every face PEC */
     int bounces;               /* reflections traced: <= 1 PO only (default), 2.. multiple bounces */
     int edge_mode;             /* GS_EDGES_NONE (0), GS_EDGES_MEC, GS_EDGES_BITMAP */
+    int edge_first_order;      /* 1: GS_EDGES_MEC without the double diffraction across flat faces
+                                  (src/greco/mec2.c); 0 (default): first + second order */
     int go_check;              /* 1: also estimate GO (pi R1 R2) at the specular pixels */
     /* Called after each aspect with the number of aspects done and in all (from the worker
      * threads, one at a time); may be NULL. */

@@ -117,4 +117,75 @@ gs_status gs_mec_push(gs_mec *mec, double h_m, double dh_m, const double w[3], d
 /* Add the edge term at each of nfreq frequencies: acc[3 f + 0..2] += S_VV, S_HH, S_HV (m). */
 void gs_mec_integral(const gs_mec *mec, const double *freq_hz, size_t nfreq, double complex *acc);
 
+
+/* ======== second-order (double) edge diffraction across flat faces: src/greco/mec2.c ========
+ *
+ * Two straight boundary edges (half-planes) of one planar face that are parallel (within
+ * GS_MEC2_PARALLEL_RAD) and face each other across it at distance w exchange a wave that
+ * grazes along the face: edge 1 diffracts the incident wave along the face, edge 2 diffracts it
+ * again back to the radar, and the reverse (equal by reciprocity in backscatter).  In the plane
+ * across the edges (two-dimensional GTD, time e^{+j w t}; Keller's half-plane coefficient in the
+ * Kouyoumjian-Pathak form, hard: D_h(phi, phi') = -e^{-j pi/4} / (2 sqrt(2 pi k))
+ * [sec((phi - phi')/2) + sec((phi + phi')/2)], with the factor 1/2 once for the grazing
+ * incidence on edge 2 of the field that edge 1 launches along the face; R. A. Ross, IEEE Trans.
+ * AP-14(3):329-335, 1966; Knott, Shaeffer and Tuley, "Radar Cross Section", the strip by GTD):
+ *
+ *   D_2 = 2 (1/2) D_h(0, phi_1) D_h(phi_2, 0) e^{-j k w} / sqrt(w),   phi_1 + phi_2 = pi,
+ *       = -j e^{-j k w} / (pi k sqrt(w) sin phi_1)
+ *
+ * phi_1 the radar's angle from the face at edge 1 (sec(phi_1/2) sec(phi_2/2) = 2 / sin phi_1).
+ * The soft coefficient vanishes at grazing (sec - sec = 0): only the hard part couples.  In the
+ * normalisation of the first-order terms above (S per unit length = -sqrt(2k) e^{j pi/4} D for
+ * the hard, H-scalar case, as c_h), per unit length of the common length:
+ *
+ *   c_2 = (sqrt(2)/pi) e^{j (3 pi/4 - k_t w)} / (sqrt(k_t w) sin phi_1),   k_t = k sin beta,
+ *
+ *   dS_VV/dl = (t.H)^2 c_2 / sin^2 beta,  dS_HH/dl = (t.V)^2 c_2 / sin^2 beta,
+ *   dS_HV/dl = dS_VH/dl = -(t.V)(t.H) c_2 / sin^2 beta     (c_s = 0, c_h = c_2 in the rule above)
+ *
+ * with the two-way phase e^{j k (r.x_1 + r.x_2)}, x_1, x_2 the points of the two edges straight
+ * across from each other: linear along the edges, integrated over the visible common length as
+ * the first-order pieces (a sinc).  On the Keller cone beta = 90 deg (the principal plane of a
+ * plate across the edges) this is the two-dimensional GTD result exactly; off it the transverse
+ * problem with k sin beta and the first-order 1/sin^2 beta are used, an extension, not derived.
+ * Limits: no term within GS_MEC2_MIN_SINPHI of grazing (sin phi_1 below it: there non-uniform GTD
+ * diverges and UTD transition functions would be needed); the path across the face is assumed to
+ * lie on the face (convex faces: no hole or notch between the edges is checked); no third and
+ * higher orders; no double diffraction between edges of different faces; pairs are searched over
+ * all boundary edges at every aspect (O(B^2), B the boundary edges: nothing on closed bodies). */
+#define GS_MEC2_PARALLEL_RAD (1.0 * GS_PI / 180.0)
+#define GS_MEC2_MIN_SINPHI 0.1
+
+typedef struct gs_mec2 {
+    size_t n;       /* pieces of common length, both edges visible */
+    double *h_m;    /* n mean heights (r.x_1 + r.x_2)/2 of the piece midpoints, m */
+    double *dh_m;   /* n height differences end to end, m */
+    double *wt_m;   /* n transverse path lengths w sin beta, m */
+    double *w;      /* 3 n: length times the frequency-free part of dS_VV/dl, dS_HH/dl, dS_HV/dl, m */
+    size_t cap;
+    size_t pairs;   /* edge pairs with a term at this aspect */
+} gs_mec2;
+
+void gs_mec2_init(gs_mec2 *mec2);
+void gs_mec2_release(gs_mec2 *mec2);
+
+/* The per-unit-length coefficients of one pair, without the frequency factor
+ * e^{j (3 pi/4 - k wt)} / sqrt(k wt): w[0..2] = (sqrt(2)/pi) / sin phi_1 / sin^2 beta times
+ * (t.H)^2, (t.V)^2, -(t.V)(t.H); *wt_m = w_perp sin beta.  t the edges' common direction, n the
+ * face normal, w_perp the distance across.  Returns 0 (w zeroed) where there is no term. */
+int gs_mec2_pair_coeffs(gs_vec3 t, gs_vec3 n, double w_perp_m, double theta_rad, double phi_rad, double w[3],
+                        double *wt_m);
+
+/* The pairs of the model's boundary edges at the aspect of v, sampled along the common length as
+ * gs_mec_extract does, a sample kept when both points across are visible.  GS_ERR_NOMEM. */
+gs_status gs_mec2_extract(gs_mec2 *mec2, const gs_mesh *m, const gs_view *v, const gs_frame *fb, double freq_max_hz,
+                          gs_err *err);
+
+/* acc[3 f + 0..2] += S_VV, S_HH, S_HV (m) of the double diffraction at each frequency. */
+void gs_mec2_integral(const gs_mec2 *mec2, const double *freq_hz, size_t nfreq, double complex *acc);
+
+/* One point's visibility by the first-order rule (src/greco/mec.c), face the adjacent face. */
+int gs_mec_point_visible(const gs_mesh *m, int32_t face, const gs_view *v, const gs_frame *fb, gs_vec3 x);
+/* ======== end second-order edge diffraction ======== */
+
 #endif

@@ -276,3 +276,10 @@ void gs_mec_integral(const gs_mec *mec, const double *freq_hz, size_t nfreq, dou
         acc[3 * f + 2] += xr + I * xi;
     }
 }
+
+/* ---- shared with src/greco/mec2.c (double diffraction): one point's visibility ---- */
+int gs_mec_point_visible(const gs_mesh *m, int32_t face, const gs_view *v, const gs_frame *fb, gs_vec3 x)
+{
+    double tolz = MEC_TOL_STEPS * (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb) + MEC_TOL_PIXEL * v->pixel_m;
+    return sample_visible(v, fb, x, face_slope(m, face, v), tolz);
+}

@@ -97,6 +97,7 @@ typedef struct rcs_worker {
     gs_rim rim;
     gs_edgefix ef;
     gs_mec mec;            /* edge currents (job->edge_mode): this worker's pieces */
+    gs_mec2 mec2;          /* double diffraction across flat faces (GS_EDGES_MEC) */
     double complex *emec;  /* 3 nf: the edge term's S_VV, S_HH, S_HV per frequency */
     double complex *ipo;
     gs_cl *cl;         /* this worker's OpenCL context (GS_COMPUTE_OPENCL), opened on first use */
@@ -248,6 +249,11 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
             return st;
         memset(w->emec, 0, 3 * nf * sizeof *w->emec);
         gs_mec_integral(&w->mec, sh->freqs, nf, w->emec);
+        if (job->edge_mode == GS_EDGES_MEC && !job->edge_first_order) {
+            if ((st = gs_mec2_extract(&w->mec2, job->mesh, &v, &w->fb, sh->req.freq_hz, &w->err)))
+                return st;
+            gs_mec2_integral(&w->mec2, sh->freqs, nf, w->emec);
+        }
         for (f = 0; f < nf; f++) {
             rows[f].S.s[GS_POL_VV] += w->emec[3 * f];
             rows[f].S.s[GS_POL_HH] += w->emec[3 * f + 1];
@@ -362,6 +368,7 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         gs_edgefix_init(&w[t].ef);
         gs_sbr_init(&w[t].sbr);
         gs_mec_init(&w[t].mec);
+        gs_mec2_init(&w[t].mec2);
         w[t].tm.min_ppw = INFINITY;
         w[t].ipo = malloc(nf * sizeof *w[t].ipo);
         w[t].emec = malloc(3 * nf * sizeof *w[t].emec);
@@ -419,6 +426,7 @@ done:
             free(w[t].ipo);
             free(w[t].emec);
             gs_mec_release(&w[t].mec);
+            gs_mec2_release(&w[t].mec2);
             if (w[t].cl)
                 gs_cl_close(w[t].cl);
             gs_po_mat_close(w[t].mat);
