@@ -124,7 +124,7 @@ int main(void)
         for (k = 0; k < 2; k++) {
             double lambda = 299792458.0 / 10e9, ref = 4 * M_PI * areas[k] * areas[k] / (lambda * lambda), got = 0;
             const char *l;
-            rc = run("rcs --model %s --freq 10e9 --theta 0 --phi 0%s%s", files[k], "", "");
+            rc = run("rcs --model %s --freq 10e9 --theta 0 --phi 0%s%s", files[k], " --edges none", ""); /* the reference is PO */
             l = strstr(out, "\n0,0,1e+10,VV,");
             if (l)
                 got = atof(l + strlen("\n0,0,1e+10,VV,"));

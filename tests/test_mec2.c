@@ -13,7 +13,8 @@
  *   3. a square plate 3 lambda at 3 GHz against openEMS FDTD (tools/fullwave/plate_fdtd_3GHz.csv,
  *      numbers copied below): the second order splits VV and HH at wide angles in the direction
  *      the FDTD shows, and the mean dB error against the FDTD over theta = 10..80 does not grow;
- *   4. reciprocity S_HV = S_VH with the second order on, at oblique aspects.
+ *   4. reciprocity S_HV = S_VH with the second order on, at oblique aspects;
+ *   5. no second-order term on a face that is not PEC (the coefficients are the PEC half-plane's).
  */
 #include "grecosim/mec.h"
 #include "physics.h"
@@ -57,6 +58,8 @@ static void strip_ref(double a, double k, double th, int hard, double complex *f
     *second = to_s((d12 + d21) * cexp(-I * k * a) / sqrt(a), k, hard);
 }
 
+static const gs_material *g_mats; /* the jobs' materials (NULL: PEC) */
+
 static int run(const gs_mesh *m, const char *th, const char *ph, const char *fr, int first_only, gs_rcs_row **rows,
                size_t *n)
 {
@@ -81,6 +84,7 @@ static int run(const gs_mesh *m, const char *th, const char *ph, const char *fr,
     job.edges = 1;
     job.edge_mode = GS_EDGES_MEC;
     job.edge_first_order = first_only;
+    job.mats = g_mats;
     if (gs_rcs_run(&job, rows, n, NULL, &err)) {
         printf("rcs: %s\n", err.msg);
         return -1;
@@ -275,6 +279,31 @@ done:
     gs_mesh_release(&m);
 }
 
+/* ---- 5. the double diffraction is the PEC half-plane's: none on an impedance face ---- */
+
+static void test_not_pec(void)
+{
+    gs_material imp = {GS_MAT_IMPEDANCE, 0.5, 0};
+    gs_mesh m;
+    gs_rcs_row *full = NULL, *fo = NULL;
+    size_t n = 0, n2 = 0, i;
+    double d = 0;
+    if (ph_target("plate:a=0.3,b=0.3", 3e9, &m))
+        return;
+    g_mats = &imp;
+    if (run(&m, "0:60:30", "0", "3e9", 0, &full, &n) || run(&m, "0:60:30", "0", "3e9", 1, &fo, &n2) || n != n2) {
+        gt_check(0, "impedance plate sweeps ran");
+    } else {
+        for (i = 0; i < n; i++)
+            d = fmax(d, sqrt(cabs2(full[i].S.s[GS_POL_VV] - fo[i].S.s[GS_POL_VV])));
+        gt_check(d == 0, "impedance plate (eta 0.5): no second-order term, max |dS_VV| = %.1e m (0)", d);
+    }
+    g_mats = NULL;
+    free(full);
+    free(fo);
+    gs_mesh_release(&m);
+}
+
 int main(void)
 {
     test_coeffs();
@@ -282,5 +311,6 @@ int main(void)
     test_strip(4);
     test_plate_fdtd();
     test_reciprocity();
+    test_not_pec();
     return gt_finish("test_mec2");
 }

@@ -47,7 +47,7 @@
  * backscatter direction lies on a double-reflection boundary of the wedge, which single-bounce
  * PO does not contain.  Off the Keller cone Michaeli's general currents have an electric term
  * driven by H along the edge that is not included here.  No corner (vertex) diffraction, no
- * multiple diffraction.
+ * multiple diffraction except the double diffraction across flat faces (the block at the end).
  */
 #ifndef GRECOSIM_MEC_H
 #define GRECOSIM_MEC_H
@@ -55,6 +55,7 @@
 #include <complex.h>
 
 #include "grecosim/common.h"
+#include "grecosim/material.h"
 #include "grecosim/render.h"
 
 /* The fringe coefficients c_s, c_h (dimensionless) of a wedge of exterior angle n pi (1 <= n
@@ -177,9 +178,11 @@ int gs_mec2_pair_coeffs(gs_vec3 t, gs_vec3 n, double w_perp_m, double theta_rad,
                         double *wt_m);
 
 /* The pairs of the model's boundary edges at the aspect of v, sampled along the common length as
- * gs_mec_extract does, a sample kept when both points across are visible.  GS_ERR_NOMEM. */
-gs_status gs_mec2_extract(gs_mec2 *mec2, const gs_mesh *m, const gs_view *v, const gs_frame *fb, double freq_max_hz,
-                          gs_err *err);
+ * gs_mec_extract does, a sample kept when both points across are visible.  mats (indexed by the
+ * mesh's material ids, or NULL: all PEC): pairs with a face that is not PEC are left out (the
+ * coefficients are the PEC half-plane's).  GS_ERR_NOMEM. */
+gs_status gs_mec2_extract(gs_mec2 *mec2, const gs_mesh *m, const gs_material *mats, const gs_view *v, const gs_frame *fb,
+                          double freq_max_hz, gs_err *err);
 
 /* acc[3 f + 0..2] += S_VV, S_HH, S_HV (m) of the double diffraction at each frequency. */
 void gs_mec2_integral(const gs_mec2 *mec2, const double *freq_hz, size_t nfreq, double complex *acc);

@@ -24,7 +24,7 @@ static cli_opt rcs_opts[] = {
     {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},
     {"silhouette", "on|off", "with --quad sinc: add the silhouette term of PO from the model (default on)", NULL, NULL},
     {"subpixel-edges", "on|off", "with --quad sinc: place the model's edges to sub-pixel accuracy (default on)", NULL, NULL},
-    {"edges", "mec|bitmap|none", "edge diffraction by equivalent edge currents: on the model's edges with visibility from the z-buffer (mec, the default where the model has boundary or crease edges), on edges found in the image (bitmap), or none (plain PO)", NULL, NULL},
+    {"edges", "mec|bitmap|none", "edge diffraction by equivalent edge currents: on the model's edges with visibility from the z-buffer, plus the double diffraction across flat faces between opposite parallel boundary edges (mec, the default where the model has boundary or crease edges), on edges found in the image (bitmap), or none (plain PO)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300)", NULL, NULL},
     {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},

@@ -99,8 +99,14 @@ static int into_face(const gs_mesh *m, int32_t f, gs_vec3 a, gs_vec3 t, gs_vec3 
     return 1;
 }
 
-gs_status gs_mec2_extract(gs_mec2 *mec2, const gs_mesh *m, const gs_view *v, const gs_frame *fb, double freq_max_hz,
-                          gs_err *err)
+/* 1 if face f is PEC (mats NULL: every face). */
+static int face_pec(const gs_mesh *m, const gs_material *mats, int32_t f)
+{
+    return !mats || mats[m->mat ? m->mat[f] : 0].kind == GS_MAT_PEC;
+}
+
+gs_status gs_mec2_extract(gs_mec2 *mec2, const gs_mesh *m, const gs_material *mats, const gs_view *v, const gs_frame *fb,
+                          double freq_max_hz, gs_err *err)
 {
     double step, cpar = cos(GS_MEC2_PARALLEL_RAD);
     size_t e1, e2;
@@ -117,7 +123,7 @@ gs_status gs_mec2_extract(gs_mec2 *mec2, const gs_mesh *m, const gs_view *v, con
         const gs_edge *a = &m->edges[e1];
         gs_vec3 a0 = m->pos[a->v[0]], a1 = m->pos[a->v[1]], t, na, da;
         double La = gs_v3_norm(gs_v3_sub(a1, a0));
-        if (a->face[0] < 0 || a->face[1] >= 0 || !(La > 0))
+        if (a->face[0] < 0 || a->face[1] >= 0 || !(La > 0) || !face_pec(m, mats, a->face[0]))
             continue;
         t = gs_v3_scale(gs_v3_sub(a1, a0), 1.0 / La);
         na = gs_mesh_face_normal(m, (size_t)a->face[0]);
@@ -128,7 +134,7 @@ gs_status gs_mec2_extract(gs_mec2 *mec2, const gs_mesh *m, const gs_view *v, con
             gs_vec3 b0 = m->pos[b->v[0]], b1 = m->pos[b->v[1]], tb, nb, db, q, qp;
             double Lb = gs_v3_norm(gs_v3_sub(b1, b0)), u0, u1, wp, w[3], wt;
             long ns, i, run = -1;
-            if (b->face[0] < 0 || b->face[1] >= 0 || !(Lb > 0))
+            if (b->face[0] < 0 || b->face[1] >= 0 || !(Lb > 0) || !face_pec(m, mats, b->face[0]))
                 continue;
             tb = gs_v3_scale(gs_v3_sub(b1, b0), 1.0 / Lb);
             if (fabs(gs_v3_dot(t, tb)) < cpar)

@@ -250,7 +250,7 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
         memset(w->emec, 0, 3 * nf * sizeof *w->emec);
         gs_mec_integral(&w->mec, sh->freqs, nf, w->emec);
         if (job->edge_mode == GS_EDGES_MEC && !job->edge_first_order) {
-            if ((st = gs_mec2_extract(&w->mec2, job->mesh, &v, &w->fb, sh->req.freq_hz, &w->err)))
+            if ((st = gs_mec2_extract(&w->mec2, job->mesh, job->mats, &v, &w->fb, sh->req.freq_hz, &w->err)))
                 return st;
             gs_mec2_integral(&w->mec2, sh->freqs, nf, w->emec);
         }
