@@ -3,6 +3,7 @@
  * grid's version of it.  See greco.h.
  */
 #include "grecosim/greco.h"
+#include "edgefix_int.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -38,25 +39,29 @@ void gs_edgefix_release(gs_edgefix *ef)
     gs_edgefix_init(ef);
 }
 
-static ef_plane face_plane(const gs_mesh *m, size_t f, const gs_view *v)
+int gs_edgefix_face_plane(const gs_mesh *m, size_t f, const gs_view *v, double *h0, double *gx, double *gy)
 {
-    ef_plane pl = {0, 0, 0, 0, (int32_t)f};
     gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
     gs_vec3 n = gs_v3_unit(gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(c, a)));
     double nx = gs_v3_dot(n, v->ex), ny = gs_v3_dot(n, v->ey), nz = gs_v3_dot(n, v->ez);
     if (fabs(nz) < EF_MIN_NZ)
-        return pl;
-    pl.h0 = gs_v3_dot(n, a) / nz;
-    pl.gx = -nx / nz;
-    pl.gy = -ny / nz;
-    pl.ok = 1;
-    return pl;
+        return 0;
+    *h0 = gs_v3_dot(n, a) / nz;
+    *gx = -nx / nz;
+    *gy = -ny / nz;
+    return 1;
 }
 
 static double plane_at(const ef_plane *p, double x, double y) { return p->h0 + p->gx * x + p->gy * y; }
 
-/* Clip polygon (n vertices, xy pairs) by a*x + b*y + c >= 0; returns the new count. */
-static int clip_half(double *poly, int n, double a, double b, double c)
+static ef_plane face_plane(const gs_mesh *m, size_t f, const gs_view *v)
+{
+    ef_plane pl = {0, 0, 0, 0, (int32_t)f};
+    pl.ok = gs_edgefix_face_plane(m, f, v, &pl.h0, &pl.gx, &pl.gy);
+    return pl;
+}
+
+int gs_edgefix_clip_half(double *poly, int n, double a, double b, double c)
 {
     double out[2 * (GS_EDGEFIX_MAXV + 4)];
     int i, k = 0;
@@ -81,8 +86,8 @@ static int clip_half(double *poly, int n, double a, double b, double c)
     return k;
 }
 
-static gs_status push(gs_edgefix *ef, size_t *cap, const double *poly, int nv, const ef_plane *pl, double sign,
-                      gs_err *err)
+gs_status gs_edgefix_push(gs_edgefix *ef, size_t *cap, const double *poly, int nv, double h0, double gx, double gy,
+                          double sign, int32_t face, gs_err *err)
 {
     double cx = 0, cy = 0, area = 0;
     size_t i;
@@ -132,17 +137,22 @@ static gs_status push(gs_edgefix *ef, size_t *cap, const double *poly, int nv, c
     ef->nv[i] = (unsigned char)nv;
     ef->cx[i] = cx;
     ef->cy[i] = cy;
-    ef->h0[i] = plane_at(pl, cx, cy);
-    ef->gx[i] = pl->gx;
-    ef->gy[i] = pl->gy;
+    ef->h0[i] = h0 + gx * cx + gy * cy;
+    ef->gx[i] = gx;
+    ef->gy[i] = gy;
     ef->area[i] = fabs(area);
     ef->sign[i] = sign;
-    ef->face[i] = pl->face;
+    ef->face[i] = face;
     return GS_OK;
 }
 
-/* Side of point (x,y) relative to the directed line a->b: > 0 left. */
-static double side(const double a[2], const double b[2], double x, double y)
+static gs_status push(gs_edgefix *ef, size_t *cap, const double *poly, int nv, const ef_plane *pl, double sign,
+                      gs_err *err)
+{
+    return gs_edgefix_push(ef, cap, poly, nv, pl->h0, pl->gx, pl->gy, sign, pl->face, err);
+}
+
+double gs_edgefix_side(const double a[2], const double b[2], double x, double y)
 {
     return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
 }
@@ -174,7 +184,7 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
             /* the face lies on the side of its vertex farthest from the edge line */
             for (c = 0; c < 3; c++) {
                 gs_vec3 p = m->pos[m->tri[f][c]];
-                double sd = side(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
+                double sd = gs_edgefix_side(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
                 if (fabs(sd) > fabs(best))
                     best = sd;
             }
@@ -215,9 +225,9 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
         for (j = j0; j <= j1; j++)
             for (i = i0; i <= i1; i++) {
                 double x0 = v->x0_m + i * D, y0 = v->y0_m + j * D, xc = x0 + 0.5 * D, yc = y0 + 0.5 * D;
-                double s1 = side(A, B, x0, y0), s2 = side(A, B, x0 + D, y0), s3 = side(A, B, x0 + D, y0 + D),
-                       s4 = side(A, B, x0, y0 + D);
-                double tx = (B[0] - A[0]) / len, ty = (B[1] - A[1]) / len, sc = side(A, B, xc, yc);
+                double s1 = gs_edgefix_side(A, B, x0, y0), s2 = gs_edgefix_side(A, B, x0 + D, y0);
+                double s3 = gs_edgefix_side(A, B, x0 + D, y0 + D), s4 = gs_edgefix_side(A, B, x0, y0 + D);
+                double tx = (B[0] - A[0]) / len, ty = (B[1] - A[1]) / len, sc = gs_edgefix_side(A, B, xc, yc);
                 size_t p = (size_t)j * fb->width + (size_t)i;
                 int owner = -1, covered = gs_frame_covered(fb, p);
                 double hp = covered ? gs_view_height(v, fb, fb->z[p]) : 0;
@@ -242,8 +252,8 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
                 /* the pixel square, clipped to the edge's slab */
                 poly[0] = x0, poly[1] = y0, poly[2] = x0 + D, poly[3] = y0;
                 poly[4] = x0 + D, poly[5] = y0 + D, poly[6] = x0, poly[7] = y0 + D;
-                n = clip_half(poly, 4, tx, ty, -(tx * A[0] + ty * A[1]));
-                n = clip_half(poly, n, -tx, -ty, tx * B[0] + ty * B[1]);
+                n = gs_edgefix_clip_half(poly, 4, tx, ty, -(tx * A[0] + ty * A[1]));
+                n = gs_edgefix_clip_half(poly, n, -tx, -ty, tx * B[0] + ty * B[1]);
                 if (n < 3)
                     continue;
                 if (owner < 0) {
@@ -254,7 +264,7 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
                     want_side = fside[0];
                     {
                         double nxl = -(B[1] - A[1]) * want_side, nyl = (B[0] - A[0]) * want_side;
-                        n = clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
+                        n = gs_edgefix_clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
                     }
                     if (n >= 3 && (st = push(ef, &cap, poly, n, &pl[0], +1.0, err)))
                         return st;
@@ -264,7 +274,7 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
                 want_side = -fside[owner];
                 {
                     double nxl = -(B[1] - A[1]) * want_side, nyl = (B[0] - A[0]) * want_side;
-                    n = clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
+                    n = gs_edgefix_clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
                 }
                 if (n < 3)
                     continue;

@@ -30,6 +30,7 @@
  */
 #include "grecosim/greco.h"
 #include "grecosim/idpass.h"
+#include "edgefix_int.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -229,18 +230,12 @@ static gs_status find_seams(gs_po_mat *pm, gs_err *err)
     return GS_OK;
 }
 
-/* Screen plane of face f: h = h0 + gx x + gy y; 0 if edge-on. */
+/* Screen plane of face f (gs_edgefix_face_plane) and its unit normal toward the radar. */
 static int face_plane(const gs_mesh *m, size_t f, const gs_view *v, double *h0, double *gx, double *gy, double n[3])
 {
-    gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
-    gs_vec3 nn = gs_v3_unit(gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(c, a)));
-    double nx = gs_v3_dot(nn, v->ex), ny = gs_v3_dot(nn, v->ey), nz = gs_v3_dot(nn, v->ez), len;
-    if (fabs(nz) < 1e-3)
+    double len;
+    if (!gs_edgefix_face_plane(m, f, v, h0, gx, gy))
         return 0;
-    *h0 = gs_v3_dot(nn, a) / nz;
-    *gx = -nx / nz;
-    *gy = -ny / nz;
-    /* the normal toward the radar */
     len = sqrt(1 + *gx * *gx + *gy * *gy);
     n[0] = -*gx / len;
     n[1] = -*gy / len;
@@ -248,99 +243,17 @@ static int face_plane(const gs_mesh *m, size_t f, const gs_view *v, double *h0, 
     return 1;
 }
 
-static double side_of(const double a[2], const double b[2], double x, double y)
-{
-    return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
-}
-
-/* Clip polygon (n vertices) by a x + b y + c >= 0; returns the new count (at most 8). */
-static int clip_half(double *poly, int n, double a, double b, double c)
-{
-    double out[2 * (GS_EDGEFIX_MAXV + 4)];
-    int i, k = 0;
-    for (i = 0; i < n; i++) {
-        const double *p = poly + 2 * i, *q = poly + 2 * ((i + 1) % n);
-        double dp = a * p[0] + b * p[1] + c, dq = a * q[0] + b * q[1] + c;
-        if (dp >= 0 && k < GS_EDGEFIX_MAXV + 3) {
-            out[2 * k] = p[0];
-            out[2 * k + 1] = p[1];
-            k++;
-        }
-        if ((dp >= 0) != (dq >= 0) && k < GS_EDGEFIX_MAXV + 3) {
-            double t = dp / (dp - dq);
-            out[2 * k] = p[0] + t * (q[0] - p[0]);
-            out[2 * k + 1] = p[1] + t * (q[1] - p[1]);
-            k++;
-        }
-    }
-    if (k > GS_EDGEFIX_MAXV)
-        k = 0;
-    memcpy(poly, out, sizeof(double) * 2 * (size_t)k);
-    return k;
-}
-
-/* Append polygon poly (nv vertices, absolute screen metres) on plane (h0, gx, gy) with weights W
- * to pm->sp / pm->sw. */
+/* A material-boundary polygon with its weight difference W (three polarisations). */
 static gs_status seam_push(gs_po_mat *pm, const double *poly, int nv, double h0, double gx, double gy,
                            const double complex W[3], gs_err *err)
 {
-    gs_edgefix *e = &pm->sp;
-    double cx = 0, cy = 0, area = 0;
-    size_t i;
+    size_t i = pm->sp.n;
     int k;
-    for (k = 0; k < nv; k++) {
-        const double *p = poly + 2 * k, *q = poly + 2 * ((k + 1) % nv);
-        double cr = p[0] * q[1] - q[0] * p[1];
-        area += cr;
-        cx += (p[0] + q[0]) * cr;
-        cy += (p[1] + q[1]) * cr;
-    }
-    if (fabs(area) < 1e-300)
-        return GS_OK;
-    cx /= 3 * area;
-    cy /= 3 * area;
-    area *= 0.5;
-    if (e->n == pm->spcap) {
-        size_t nc = pm->spcap ? 2 * pm->spcap : 256;
-        int ok = 1;
-#define SEAM_GROW(field, per)                                                                      \
-    do {                                                                                           \
-        void *q_ = ok ? realloc(e->field, nc * (per) * sizeof *e->field) : NULL;                   \
-        if (q_)                                                                                    \
-            e->field = q_;                                                                         \
-        else                                                                                       \
-            ok = 0;                                                                                \
-    } while (0)
-        SEAM_GROW(xy, 2 * GS_EDGEFIX_MAXV);
-        SEAM_GROW(nv, 1);
-        SEAM_GROW(cx, 1);
-        SEAM_GROW(cy, 1);
-        SEAM_GROW(h0, 1);
-        SEAM_GROW(gx, 1);
-        SEAM_GROW(gy, 1);
-        SEAM_GROW(area, 1);
-        SEAM_GROW(sign, 1);
-        SEAM_GROW(face, 1);
-#undef SEAM_GROW
-        if (!ok || grow(&pm->sw, &pm->swcap, nc, err))
-            return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory for boundary polygons");
-        pm->spcap = nc;
-    }
-    i = e->n++;
-    for (k = 0; k < nv; k++) {
-        int src = area > 0 ? k : nv - 1 - k;
-        e->xy[i * 2 * GS_EDGEFIX_MAXV + 2 * (size_t)k] = poly[2 * src] - cx;
-        e->xy[i * 2 * GS_EDGEFIX_MAXV + 2 * (size_t)k + 1] = poly[2 * src + 1] - cy;
-    }
-    e->nv[i] = (unsigned char)nv;
-    e->cx[i] = cx;
-    e->cy[i] = cy;
-    e->h0[i] = h0 + gx * cx + gy * cy;
-    e->gx[i] = gx;
-    e->gy[i] = gy;
-    e->area[i] = fabs(area);
-    e->sign[i] = 1.0;
-    e->face[i] = -1;
+    gs_status st = gs_edgefix_push(&pm->sp, &pm->spcap, poly, nv, h0, gx, gy, 1.0, -1, err);
+    if (st || pm->sp.n == i)
+        return st;
+    if ((st = grow(&pm->sw, &pm->swcap, pm->spcap, err)))
+        return st;
     for (k = 0; k < 3; k++)
         pm->sw[3 * i + (size_t)k] = W[k];
     return GS_OK;
@@ -375,7 +288,7 @@ static gs_status seam_extract(gs_po_mat *pm, const gs_view *v, const gs_frame *f
             ok[k] = face_plane(m, f, v, &pl[k][0], &pl[k][1], &pl[k][2], nrm[k]);
             for (c = 0; c < 3; c++) {
                 gs_vec3 p = m->pos[m->tri[f][c]];
-                double sd = side_of(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
+                double sd = gs_edgefix_side(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
                 if (fabs(sd) > fabs(best))
                     best = sd;
             }
@@ -399,8 +312,8 @@ static gs_status seam_extract(gs_po_mat *pm, const gs_view *v, const gs_frame *f
         for (j = j0; j <= j1; j++)
             for (i = i0; i <= i1; i++) {
                 double x0 = v->x0_m + (double)i * D, y0 = v->y0_m + (double)j * D, xc = x0 + 0.5 * D, yc = y0 + 0.5 * D;
-                double s1 = side_of(A, B, x0, y0), s2 = side_of(A, B, x0 + D, y0), s3 = side_of(A, B, x0 + D, y0 + D),
-                       s4 = side_of(A, B, x0, y0 + D);
+                double s1 = gs_edgefix_side(A, B, x0, y0), s2 = gs_edgefix_side(A, B, x0 + D, y0);
+                double s3 = gs_edgefix_side(A, B, x0 + D, y0 + D), s4 = gs_edgefix_side(A, B, x0, y0 + D);
                 size_t p = (size_t)j * (size_t)fb->width + (size_t)i;
                 double poly[2 * (GS_EDGEFIX_MAXV + 4)], hp, tol, nxl, nyl;
                 double complex Wo[3], Wp[3], dW[3];
@@ -425,14 +338,14 @@ static gs_status seam_extract(gs_po_mat *pm, const gs_view *v, const gs_frame *f
                     continue;
                 poly[0] = x0, poly[1] = y0, poly[2] = x0 + D, poly[3] = y0;
                 poly[4] = x0 + D, poly[5] = y0 + D, poly[6] = x0, poly[7] = y0 + D;
-                n = clip_half(poly, 4, tx, ty, -(tx * A[0] + ty * A[1]));
-                n = clip_half(poly, n, -tx, -ty, tx * B[0] + ty * B[1]);
+                n = gs_edgefix_clip_half(poly, 4, tx, ty, -(tx * A[0] + ty * A[1]));
+                n = gs_edgefix_clip_half(poly, n, -tx, -ty, tx * B[0] + ty * B[1]);
                 if (n < 3)
                     continue;
                 /* the part on the other face's side */
                 nxl = -(B[1] - A[1]) * fside[other];
                 nyl = (B[0] - A[0]) * fside[other];
-                n = clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
+                n = gs_edgefix_clip_half(poly, n, nxl, nyl, -(nxl * A[0] + nyl * A[1]));
                 if (n < 3)
                     continue;
                 gs_material_po_weight(&pm->cls[cls[other]], nrm[other], Wo);
