@@ -59,12 +59,6 @@ static double window_weight(double nz)
     return t * t * t * (t * (6 * t - 15) + 10);
 }
 
-static int same_colour(const gs_frame *fb, size_t a, size_t b)
-{
-    const uint16_t *x = fb->rgb + 3 * a, *y = fb->rgb + 3 * b;
-    return x[0] == y[0] && x[1] == y[1] && x[2] == y[2];
-}
-
 /* Largest angle between the decoded normals of two adjacent pixels that still counts as the
  * surface turning within the pixel pitch; a larger jump is a crease between faces (the mesh's
  * crease angle is 30 degrees), whose flat faces must not be tapered: measured on a flat-faceted
@@ -72,16 +66,16 @@ static int same_colour(const gs_frame *fb, size_t a, size_t b)
  * took 0.49, 0.60 and 0.86 dB off its PO at 16, 32 and 64 px/lambda. */
 #define GS_PO_SMOOTH_COS 0.8660254037844386 /* cos 30 deg */
 
-/* 1 if the covered pixels a and b have different colour codes whose normals are within
- * GS_PO_SMOOTH_COS of each other. */
-static int smooth_pair(const gs_frame *fb, size_t a, size_t b)
+/* 1 if the covered pixels a and b have different colour codes whose normals are within 30 degrees
+ * of each other.  For unit normals |n_a - n_b|^2 = 2 - 2 cos(angle), and n = 2 c / (2^b - 1) - 1
+ * per channel, so the test is on the code difference alone: |c_a - c_b|^2 <= lim2 with
+ * lim2 = (2 - 2 GS_PO_SMOOTH_COS) ((2^b - 1) / 2)^2 (to within the one-code rounding, far below
+ * the 30 degrees that separate curvature from a crease). */
+static int smooth_pair(const gs_frame *fb, size_t a, size_t b, double lim2)
 {
-    double na[3], nb[3];
-    if (same_colour(fb, a, b))
-        return 0;
-    gs_hw_decode_normal(fb, a, na);
-    gs_hw_decode_normal(fb, b, nb);
-    return na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2] >= GS_PO_SMOOTH_COS;
+    const uint16_t *x = fb->rgb + 3 * a, *y = fb->rgb + 3 * b;
+    double d0 = (double)x[0] - y[0], d1 = (double)x[1] - y[1], d2 = (double)x[2] - y[2], d = d0 * d0 + d1 * d1 + d2 * d2;
+    return d > 0 && d <= lim2;
 }
 
 /* The "curved" map: 1 where a pair of 4-adjacent covered pixels with different colour codes but
@@ -92,15 +86,16 @@ static void curved_map(const gs_frame *fb, unsigned char *curved, unsigned char 
 {
     int w = fb->width, h = fb->height, i, j, d;
     uint32_t zc = gs_frame_zclear(fb);
+    double half = 0.5 * (double)((1u << fb->colour_bits) - 1), lim2 = (2 - 2 * GS_PO_SMOOTH_COS) * half * half;
     memset(curved, 0, (size_t)w * (size_t)h);
     for (j = 0; j < h; j++)
         for (i = 0; i < w; i++) {
             size_t p = (size_t)j * w + i;
             if (fb->z[p] == zc)
                 continue;
-            if (i + 1 < w && fb->z[p + 1] != zc && smooth_pair(fb, p, p + 1))
+            if (i + 1 < w && fb->z[p + 1] != zc && smooth_pair(fb, p, p + 1, lim2))
                 curved[p] = curved[p + 1] = 1;
-            if (j + 1 < h && fb->z[p + w] != zc && smooth_pair(fb, p, p + w))
+            if (j + 1 < h && fb->z[p + w] != zc && smooth_pair(fb, p, p + w, lim2))
                 curved[p] = curved[p + w] = 1;
         }
     for (j = 0; j < h; j++)
