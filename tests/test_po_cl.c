@@ -17,6 +17,7 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,6 +55,65 @@ static double sigma_of(double complex I_po, double f)
 {
     double lambda = GS_C0 / f;
     return 4 * GS_PI / (lambda * lambda) * (creal(I_po) * creal(I_po) + cimag(I_po) * cimag(I_po));
+}
+
+/* The kernels' own sin/cos (gs_sincos8, through the gs_trig_check kernel) against libm on 2^20
+ * arguments: uniform in +-1e5 rad, within 1e-9 of multiples of pi/2 (where the reduced argument is
+ * tiny), tiny and zero values, and beyond the fast path's 1e6 rad (the built-in sincos).  The
+ * bound, 4e-16 absolute (and 4e-16 relative below pi/4), is the reduction's rounding (x - n P1
+ * exact, one rounding in - n P2), the series' (< 3e-19 truncation, ~1 ulp of Horner rounding)
+ * and libm's own (< 1 ulp). */
+static void check_trig(gs_cl *cl)
+{
+    enum { NT = 1 << 20 };
+    double *x = malloc(3 * NT * sizeof *x), *s = x + NT, *c = x + 2 * NT, worst = 0, worst_rel = 0, at = 0, at_rel = 0;
+    uint64_t rs = 777;
+    gs_err err = {{0}};
+    size_t i, nzero = 0, zero_bad = 0;
+    if (!x) {
+        gt_check(0, "trig check: out of memory");
+        return;
+    }
+    for (i = 0; i < NT; i++) {
+        switch (i % 8) {
+        case 0: case 1: case 2: case 3: x[i] = gt_urange(&rs, -1e5, 1e5); break;
+        case 4: x[i] = (double)gt_rand_range(&rs, -60000, 60000) * (GS_PI / 2) + gt_urange(&rs, -1e-9, 1e-9); break;
+        case 5: x[i] = gt_urange(&rs, -1, 1) * pow(10.0, -(double)(i % 300)); break;
+        case 6: x[i] = gt_urange(&rs, -GS_PI / 4, GS_PI / 4); break;
+        default: x[i] = i % 64 == 7 ? 0.0 : gt_urange(&rs, -3e6, 3e6); break;
+        }
+    }
+    x[NT - 1] = 1e6;
+    x[NT - 2] = -1e6;
+    x[NT - 3] = 1.0000001e6;
+    if (gs_cl_trig_check(cl, x, NT, s, c, &err) != GS_OK) {
+        gt_check(0, "trig check: %s", err.msg);
+        free(x);
+        return;
+    }
+    for (i = 0; i < NT; i++) {
+        double es = fabs(s[i] - sin(x[i])), ec = fabs(c[i] - cos(x[i])), e = es > ec ? es : ec;
+        if (!(e <= worst)) {
+            worst = e;
+            at = x[i];
+        }
+        if (fabs(x[i]) <= GS_PI / 4 && x[i] != 0) {
+            double r = es / fabs(sin(x[i]));
+            if (!(r <= worst_rel)) {
+                worst_rel = r;
+                at_rel = x[i];
+            }
+        } else if (x[i] == 0) {
+            nzero++;
+            zero_bad += !(s[i] == 0 && c[i] == 1);
+        }
+    }
+    gt_check(nzero > 0 && zero_bad == 0, "kernel sin/cos of 0: exactly (0, 1) for %zu of %zu zeros", nzero - zero_bad, nzero);
+    gt_check(worst <= 4e-16, "kernel sin/cos vs libm on %d arguments to 3e6 rad: worst absolute error %.2e (<= 4e-16) at x = %.17g",
+             NT, worst, at);
+    gt_check(worst_rel <= 4e-16, "kernel sin vs libm for |x| <= pi/4: worst relative error %.2e (<= 4e-16) at x = %.17g",
+             worst_rel, at_rel);
+    free(x);
 }
 
 static int frame_of(const gs_mesh *m, double th, double ph, int res, gs_po_frame *pf)
@@ -108,6 +168,8 @@ int main(void)
     TOL = gs_cl_fp64(cl) ? TOL_FP64 : TOL_FP32;
     if (!gs_cl_fp64(cl))
         printf("warning: float device: tolerance %g instead of %g\n", TOL_FP32, TOL_FP64);
+    if (gs_cl_fp64(cl))
+        check_trig(cl);
     for (i = 0; i < NF; i++)
         freq[i] = 2e9 + 2.5e9 * (double)i;
     gs_po_frame_init(&pf);

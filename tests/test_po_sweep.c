@@ -154,6 +154,29 @@ int main(void)
                 gt_check(ok, "descending 18-1 GHz x 300: worst |dB diff| %.3e", wdb);
             }
         }
+        /* wide steps: t = dk D s from 0 through pi/2, pi (where the sinc recurrence's 2 cos t is
+         * near -2) to 5 pi, 1-1100 GHz x 1100 (a second seed block) */
+        {
+            enum { NW = 24 };
+            double hw[NW], sxw[NW], syw[NW], ww[NW];
+            size_t pixw[NW];
+            gs_po_frame pw = pf;
+            double dkd = 2 * GS_PI * 1e9 / GS_C0 * pf.pixel_m; /* t per unit slope */
+            for (i = 0; i < NW; i++) {
+                static const double turns[] = {0, 0.01, 0.25, 0.4999, 0.5, 0.5001, 0.75, 0.999, 1.0, 1.0001, 1.37, 5.0};
+                hw[i] = gt_urange(&rs, -2, 2);
+                sxw[i] = (i % 2 ? -1 : 1) * turns[i % 12] * GS_PI / dkd;
+                syw[i] = turns[(i * 5) % 12] * GS_PI / dkd;
+                ww[i] = gt_urange(&rs, 0.2, 1);
+                pixw[i] = i;
+            }
+            pw.n = NW, pw.h_m = hw, pw.sx = sxw, pw.sy = syw, pw.w = ww, pw.pix = pixw, pw.cap = NW;
+            {
+                int ok = compare(&pw, GS_QUAD_SINC, 1e9, 1e9, 1100, &wdb, &wfl);
+                gt_check(ok, "t = dk D s up to 5 pi (near pi/2 and pi too), 1-1100 GHz x 1100: worst |dB diff| %.3e, "
+                             "below floor %.3e", wdb, wfl);
+            }
+        }
         /* arguments */
         {
             double complex out[4];

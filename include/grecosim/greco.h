@@ -231,7 +231,7 @@ int gs_default_threads(void);
 gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs_rcs_times *times,
                      gs_err *err);
 
-/* ---- the pixel sum over a uniform frequency sweep (docs/performance-sweep.md) ----
+/* ---- the pixel sum over a uniform frequency sweep (docs/performance.md) ----
  *
  * I_out[i] = gs_po_integral at f0_hz + i df_hz (i < nfreq), summed with exact per-pixel
  * recurrences of the phase and of the two sinc factors in the frequency index instead of a sincos

@@ -2,11 +2,11 @@
  * The GRECO PO integral (gs_po_integral, greco.h) on an OpenCL device.
  *
  * One kernel over (pixel lanes) x (frequencies): each work-item sums a fixed, strided share of
- * the covered pixels in double where the device has cl_khr_fp64 (float with compensated sums
+ * the covered pixels (8 consecutive pixels at a time in a double8, with the kernel's own
+ * vectorised sin/cos) in double where the device has cl_khr_fp64 (float with compensated sums
  * otherwise, or with GS_CL_FP32=1), the host adds the partials in a fixed order, so repeated
  * calls give bit-identical results.  The results agree with gs_po_integral to rounding (a
- * different summation order and the device's sin/cos), not bit for bit; see
- * docs/performance-opencl.md.
+ * different summation order and sin/cos), not bit for bit; see docs/performance.md.
  *
  * Device choice: GS_CL_PLATFORM and GS_CL_DEVICE (0-based indices; the device index counts all
  * devices of the platform), else the first GPU of any platform, else the first device of the
@@ -50,5 +50,9 @@ gs_status gs_po_integral_cl(gs_cl *ctx, const gs_po_frame *pf, gs_quad quad, con
  * (a float recurrence would drift).  GS_ERR_ARG as gs_po_integral_sweep. */
 gs_status gs_po_integral_sweep_cl(gs_cl *ctx, const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz,
                                   size_t nfreq, double complex *I_out, gs_err *err);
+
+/* The kernels' sin and cos (gs_sincos8 in po.cl) on the device, for validation: s[i], c[i] for
+ * x[i], i < n.  GS_ERR_ARG on a float device. */
+gs_status gs_cl_trig_check(gs_cl *ctx, const double *x, size_t n, double *s, double *c, gs_err *err);
 
 #endif

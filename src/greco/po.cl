@@ -1,6 +1,6 @@
 /*
  * grecosim: the GRECO physical-optics pixel sum on an OpenCL device (see src/greco/po_cl.c and
- * docs/performance-opencl.md).  Compiled at run time with -DGS_FP64=1 (cl_khr_fp64: everything in
+ * docs/performance.md).  Compiled at run time with -DGS_FP64=1 (cl_khr_fp64: everything in
  * double, like src/greco/po.c) or -DGS_FP64=0 (float, compensated sums, heights relative to a
  * reference height that the host multiplies back in double).
  *
@@ -20,6 +20,149 @@ typedef float real;
 #define R(x) x##f
 #endif
 
+#if GS_FP64
+typedef double8 vd;
+
+/*
+ * sin and cos of 8 doubles at once, in plain arithmetic that vectorises (PoCL's double sincos,
+ * rint and convert_long8 are scalar library calls: with them the direct kernel was slower than
+ * glibc on a CPU device).  Cody-Waite reduction x = n pi/2 + r, |r| <= pi/4 (pi/2 split in
+ * 33 + 33 + 53 bits, so n P1 and n P2 are exact and x - n P1 is exact for |n| < 2^20; n is
+ * rounded by adding and subtracting 1.5 2^52, whose low mantissa bits are then n mod 4), then the
+ * Taylor series of sin r to r^17 and of cos r to r^18 (truncation below 3e-19 at |r| = pi/4) and
+ * the quadrant.  Absolute error a few 1e-17 for |x| <= GS_TRIG_MAX (measured against libm by
+ * tests/test_po_cl.c through the gs_trig_check kernel); beyond that the built-in sincos.
+ */
+#define GS_TRIG_MAX 1.0e6
+#define GS_PIO2_1 1.5707963267341256     /* the first 33 bits of pi/2 */
+#define GS_PIO2_2 6.077100506303966e-11  /* the next 33 */
+#define GS_PIO2_3 2.0222662487959506e-21 /* the rest, rounded */
+#define GS_2_PI 0.6366197723675814
+#define GS_ROUND_MAGIC 0x1.8p52
+
+/* sin r / r - 1 = r^2 (-1/3! + r^2/5! - ... + r^14/17!) for |r| <= pi/4 */
+static vd gs_sin_poly(vd r2)
+{
+    vd ps = fma(r2, (vd)(1.0 / 355687428096000.0), (vd)(-1.0 / 1307674368000.0));
+    ps = fma(r2, ps, (vd)(1.0 / 6227020800.0));
+    ps = fma(r2, ps, (vd)(-1.0 / 39916800.0));
+    ps = fma(r2, ps, (vd)(1.0 / 362880.0));
+    ps = fma(r2, ps, (vd)(-1.0 / 5040.0));
+    ps = fma(r2, ps, (vd)(1.0 / 120.0));
+    ps = fma(r2, ps, (vd)(-1.0 / 6.0));
+    return r2 * ps;
+}
+
+static vd gs_sincos8(vd x, vd *cosval)
+{
+    vd t, n, r, r2, pc, s, c, s1, c1;
+    long8 q;
+    if (any(!(fabs(x) <= GS_TRIG_MAX)))
+        return sincos(x, cosval);
+    t = x * GS_2_PI + GS_ROUND_MAGIC;
+    q = as_long8(t);
+    n = t - GS_ROUND_MAGIC;
+    r = ((x - n * GS_PIO2_1) - n * GS_PIO2_2) - n * GS_PIO2_3;
+    r2 = r * r;
+    s = fma(r, gs_sin_poly(r2), r);
+    /* cos r = 1 + r^2 (-1/2! + r^2/4! - ... + r^16/18!) */
+    pc = fma(r2, (vd)(-1.0 / 6402373705728000.0), (vd)(1.0 / 20922789888000.0));
+    pc = fma(r2, pc, (vd)(-1.0 / 87178291200.0));
+    pc = fma(r2, pc, (vd)(1.0 / 479001600.0));
+    pc = fma(r2, pc, (vd)(-1.0 / 3628800.0));
+    pc = fma(r2, pc, (vd)(1.0 / 40320.0));
+    pc = fma(r2, pc, (vd)(-1.0 / 720.0));
+    pc = fma(r2, pc, (vd)(1.0 / 24.0));
+    pc = fma(r2, pc, (vd)(-0.5));
+    c = fma(r2, pc, (vd)(1.0));
+    /* x = n pi/2 + r: the quadrant q = n mod 4 turns (s, c) by q quarter turns */
+    s1 = select(s, c, (q & 1) != 0);
+    c1 = select(c, s, (q & 1) != 0);
+    *cosval = select(c1, -c1, ((q + 1) & 2) != 0);
+    return select(s1, -s1, (q & 2) != 0);
+}
+
+/* sin(u) / u: the series where every |u| <= pi/4 (no reduction, no division), else sin(u) / u
+ * with 1 - u^2/6 for |u| < 1e-4 (as src/greco/po.c) */
+static vd gs_sinc8(vd u)
+{
+    vd c, s;
+    if (all(fabs(u) <= 0.78539816339744828))
+        return 1.0 + gs_sin_poly(u * u);
+    s = gs_sincos8(u, &c);
+    return select(s / u, 1.0 - u * u / 6.0, fabs(u) < 1e-4);
+}
+
+/* Test hook: s[i], c[i] = gs_sincos8 of x[i], 8 per work-item (n a multiple of 8). */
+__kernel void gs_trig_check(__global const double *x, __global double *s, __global double *c)
+{
+    size_t g = get_global_id(0);
+    vd cv, sv = gs_sincos8(vload8(g, x), &cv);
+    vstore8(sv, g, s);
+    vstore8(cv, g, c);
+}
+
+/*
+ * The direct sum, 8 pixels at a time.  Work-item (lane, fc) takes the groups of 8 consecutive
+ * pixels g = lane, lane + nlanes, lane + 2 nlanes, ... (the last group padded with weight 0) at
+ * frequency fc of the chunk, adds the terms into vector accumulators, and at the end adds the 8
+ * slots in a fixed order (halves, quarters, the last pair) into part[2 (fc nlanes + lane)].
+ */
+__kernel void gs_po_partial(__global const double *h, __global const double *sx, __global const double *sy,
+                            __global const double *w, __global const double *k2, __global const double *kd,
+                            const uint n, const uint nlanes, const int sinc_quad, const int has_w,
+                            __global double *part)
+{
+    uint lane = (uint)get_global_id(0), fc = (uint)get_global_id(1), j;
+    uint ngroups = (n + 7u) / 8u, g;
+    double two_k, k_d;
+    vd re = (vd)(0.0), im = (vd)(0.0);
+    if (lane >= nlanes)
+        return;
+    two_k = k2[fc];
+    k_d = kd[fc];
+    for (g = lane; g < ngroups; g += nlanes) {
+        vd hh, q, c, s;
+        ulong p = (ulong)g * 8u;
+        if (p + 8u <= n) {
+            hh = vload8(g, h);
+            if (sinc_quad)
+                q = gs_sinc8(k_d * vload8(g, sx)) * gs_sinc8(k_d * vload8(g, sy));
+            else
+                q = (vd)(1.0);
+            if (has_w)
+                q *= vload8(g, w);
+        } else {
+            /* the last, partial group: lanes past n get weight 0 */
+            double th[8], tq[8];
+            for (j = 0; j < 8u; j++) {
+                ulong pp = p + j < n ? p + j : (ulong)n - 1u;
+                double qq = 1.0;
+                th[j] = h[pp];
+                if (sinc_quad) {
+                    double ux = k_d * sx[pp], uy = k_d * sy[pp];
+                    qq = (fabs(ux) < 1e-4 ? 1.0 - ux * ux / 6.0 : sin(ux) / ux) *
+                         (fabs(uy) < 1e-4 ? 1.0 - uy * uy / 6.0 : sin(uy) / uy);
+                }
+                if (has_w)
+                    qq *= w[pp];
+                tq[j] = p + j < n ? qq : 0.0;
+            }
+            hh = vload8(0, th);
+            q = vload8(0, tq);
+        }
+        s = gs_sincos8(two_k * hh, &c);
+        re = fma(q, c, re);
+        im = fma(q, s, im);
+    }
+    {
+        double4 a4 = re.lo + re.hi, b4 = im.lo + im.hi;
+        double2 a2 = a4.lo + a4.hi, b2 = b4.lo + b4.hi;
+        part[2 * ((size_t)fc * nlanes + lane)] = a2.x + a2.y;
+        part[2 * ((size_t)fc * nlanes + lane) + 1] = b2.x + b2.y;
+    }
+}
+#else
 static real gs_sinc(real u)
 {
     if (fabs(u) < R(1e-4))
@@ -27,7 +170,7 @@ static real gs_sinc(real u)
     return sin(u) / u;
 }
 
-/* k2[fc] = 2 k, kd[fc] = k D for the frequencies of this chunk. */
+/* Float devices: k2[fc] = 2 k, kd[fc] = k D for the frequencies of this chunk. */
 __kernel void gs_po_partial(__global const real *h, __global const real *sx, __global const real *sy,
                             __global const real *w, __global const real *k2, __global const real *kd,
                             const uint n, const uint nlanes, const int sinc_quad, const int has_w,
@@ -67,6 +210,8 @@ __kernel void gs_po_partial(__global const real *h, __global const real *sx, __g
     part[2 * ((size_t)fc * nlanes + lane) + 1] = im;
 }
 
+#endif
+
 #if GS_FP64
 /*
  * The uniform-sweep sum (gs_po_integral_sweep_cl): the recurrences of src/greco/po_sweep.c.
@@ -79,15 +224,24 @@ __kernel void gs_po_partial(__global const real *h, __global const real *sx, __g
  * frequencies, so the states are re-seeded as often as in the C sweep.
  */
 #define GS_SWEEP_VW 8
-typedef double8 vd;
 
-/* (cos(k a), sin(k a) / a), the second k (1 - (ka)^2 / 6) for |k a| < 1e-4 (as po_sweep.c) */
-static void gs_cos_sina(vd k, vd a, vd *c, vd *s)
+/* sin(u) / u, 1 - u^2/6 for |u| < 1e-4 (as po_sweep.c's seed) */
+static vd gs_sinc1(vd u)
 {
-    vd u = k * a, cu, su;
-    su = sincos(u, &cu);
-    *c = cu;
-    *s = select(su / a, k * (1.0 - u * u / 6.0), fabs(u) < 1e-4);
+    vd c, s = gs_sincos8(u, &c);
+    return select(s / u, 1.0 - u * u / 6.0, fabs(u) < 1e-4);
+}
+
+/* The Reinsch form of s_m = w sin(k_m a) / a at k_m = k0 + m dk (as po_sweep.c's seed_axis):
+ * d_{m+1} = d_m + l s_m, s_{m+1} = s_m + d_{m+1}, d_0 = w dk cos((k0 - dk/2) a) sinc(t/2),
+ * l = -(t sinc(t/2))^2, t = dk a. */
+static void gs_seed_axis(vd a, vd w, double k0, double dk, vd *s, vd *d, vd *l)
+{
+    vd t = dk * a, sh = gs_sinc1(0.5 * t), c;
+    *s = w * k0 * gs_sinc1(k0 * a);
+    gs_sincos8((k0 - 0.5 * dk) * a, &c);
+    *d = w * dk * c * sh;
+    *l = -(t * sh) * (t * sh);
 }
 
 __kernel void gs_po_sweep(__global const double *h, __global const double *sx, __global const double *sy,
@@ -108,7 +262,7 @@ __kernel void gs_po_sweep(__global const double *h, __global const double *sx, _
     p1 = p0 + ppl < n ? p0 + ppl : n;
     for (p = p0; p < p1; p += GS_SWEEP_VW) {
         double th[GS_SWEEP_VW], tw[GS_SWEEP_VW], tx[GS_SWEEP_VW], ty[GS_SWEEP_VW], tv[GS_SWEEP_VW];
-        vd hh, ww, valid, zr, zi, rr, ri, wz, vk0 = (vd)(k0), vdk = (vd)(dk);
+        vd hh, ww, valid, zr, zi, rr, ri, wz;
         for (j = 0; j < GS_SWEEP_VW; j++) {
             ulong q = p + j < p1 ? p + j : p1 - 1;
             th[j] = h[q];
@@ -121,33 +275,25 @@ __kernel void gs_po_sweep(__global const double *h, __global const double *sx, _
         ww = vload8(0, tw);
         valid = vload8(0, tv);
         wz = sinc_quad ? valid : valid * ww;
-        zi = sincos(2.0 * k0 * hh, &zr);
+        zi = gs_sincos8(2.0 * k0 * hh, &zr);
         zr *= wz;
         zi *= wz;
-        ri = sincos(2.0 * dk * hh, &rr);
+        ri = gs_sincos8(2.0 * dk * hh, &rr);
         if (sinc_quad) {
-            vd ax = vload8(0, tx), ay = vload8(0, ty), cx, sxs, Cx, S1x, S2x, cy, sys, Cy, S1y, S2y;
-            gs_cos_sina(vk0, ax, &cx, &sxs);
-            cx *= ww;
-            sxs *= ww;
-            gs_cos_sina(vdk, ax, &Cx, &S2x);
-            S1x = ax * ax * S2x;
-            gs_cos_sina(vk0, ay, &cy, &sys);
-            gs_cos_sina(vdk, ay, &Cy, &S2y);
-            S1y = ay * ay * S2y;
+            vd sxs, dxs, lx, sys, dys, ly;
+            gs_seed_axis(vload8(0, tx), ww, k0, dk, &sxs, &dxs, &lx);
+            gs_seed_axis(vload8(0, ty), (vd)(1.0), k0, dk, &sys, &dys, &ly);
             for (m = 0; m < nb; m++) {
-                vd t = sxs * sys, nzr, ncx, ncy;
+                vd t = sxs * sys, nzr;
                 acc[2 * m] = fma(t, zr, acc[2 * m]);
                 acc[2 * m + 1] = fma(t, zi, acc[2 * m + 1]);
                 nzr = fma(zr, rr, -(zi * ri));
                 zi = fma(zr, ri, zi * rr);
                 zr = nzr;
-                ncx = fma(Cx, cx, -(S1x * sxs));
-                sxs = fma(S2x, cx, Cx * sxs);
-                cx = ncx;
-                ncy = fma(Cy, cy, -(S1y * sys));
-                sys = fma(S2y, cy, Cy * sys);
-                cy = ncy;
+                dxs = fma(lx, sxs, dxs);
+                sxs += dxs;
+                dys = fma(ly, sys, dys);
+                sys += dys;
             }
         } else {
             for (m = 0; m < nb; m++) {

@@ -1,6 +1,6 @@
 /*
  * The GRECO PO integral on an OpenCL device (include/grecosim/po_cl.h, src/greco/po.cl,
- * docs/performance-opencl.md).
+ * docs/performance.md).
  */
 #include "grecosim/po_cl.h"
 
@@ -47,6 +47,12 @@ gs_status gs_po_integral_sweep_cl(gs_cl *ctx, const gs_po_frame *pf, gs_quad qua
     return gs_err_set(err, GS_ERR_ARG, GS_CL_NONE);
 }
 
+gs_status gs_cl_trig_check(gs_cl *ctx, const double *x, size_t n, double *s, double *c, gs_err *err)
+{
+    (void)ctx, (void)x, (void)n, (void)s, (void)c;
+    return gs_err_set(err, GS_ERR_ARG, GS_CL_NONE);
+}
+
 #else /* GS_HAVE_OPENCL */
 
 #define CL_TARGET_OPENCL_VERSION 120
@@ -71,10 +77,16 @@ gs_status gs_po_integral_sweep_cl(gs_cl *ctx, const gs_po_frame *pf, gs_quad qua
 #define GS_CL_FCHUNK 64
 #define GS_CL_LANE_ROUND 64
 /* The sweep kernel (gs_po_sweep): pixels per vector (GS_SWEEP_VW in po.cl), the fewest pixels per
- * work-item, the most work-items.  They fix the summation order too. */
+ * work-item, the most work-items on a CPU device and on any other.  They fix the summation order
+ * too.  On a CPU device each work-item's accumulators (2 nfreq vectors, 32 KiB at 256
+ * frequencies) stay in its core's L1 while it runs; with 1024 work-items their 18-33 MB went
+ * through main memory on every call, and the two PoCL threads together were only 1.3 x one
+ * (measured, almond at 256 frequencies).  64 work-items of one item per work-group keep two
+ * to a few dozen cores busy with a footprint of 2 MiB. */
 #define GS_CL_SWEEP_VW 8
 #define GS_CL_SWEEP_MIN_PPL 256
 #define GS_CL_SWEEP_MAX_LANES 1024
+#define GS_CL_SWEEP_MAX_LANES_CPU 64
 
 enum { B_H, B_SX, B_SY, B_W, B_K2, B_KD, B_PART, B_SPART, B_COUNT };
 
@@ -86,7 +98,9 @@ struct gs_cl {
     cl_program program;
     cl_kernel kernel;
     cl_kernel ksweep;        /* gs_po_sweep (double devices only) */
+    cl_kernel ktrig;         /* gs_trig_check (double devices only) */
     int fp64;
+    int cpu;                 /* CL_DEVICE_TYPE_CPU: the sweep kernel's CPU partition */
     size_t real_size;        /* sizeof(double) or sizeof(float) on the device */
     cl_mem buf[B_COUNT];
     size_t buf_cap[B_COUNT]; /* bytes */
@@ -286,6 +300,8 @@ built:
     c->kernel = clCreateKernel(c->program, "gs_po_partial", &rc);
     if (rc == CL_SUCCESS && c->fp64)
         c->ksweep = clCreateKernel(c->program, "gs_po_sweep", &rc);
+    if (rc == CL_SUCCESS && c->fp64)
+        c->ktrig = clCreateKernel(c->program, "gs_trig_check", &rc);
     st = rc == CL_SUCCESS ? GS_OK : cl_fail(err, "clCreateKernel", rc);
 out:
     free(bin);
@@ -357,6 +373,11 @@ gs_status gs_cl_open(gs_cl **out, gs_err *err)
     dev_info_str(c->device, CL_DEVICE_EXTENSIONS, ext, sizeof ext);
     c->fp64 = strstr(ext, "cl_khr_fp64") != NULL && !(f32 && *f32 && strcmp(f32, "0") != 0);
     c->real_size = c->fp64 ? sizeof(double) : sizeof(float);
+    {
+        cl_device_type ty = 0;
+        c->cpu = clGetDeviceInfo(c->device, CL_DEVICE_TYPE, sizeof ty, &ty, NULL) == CL_SUCCESS &&
+                 (ty & CL_DEVICE_TYPE_CPU) != 0;
+    }
 
     c->context = clCreateContext(NULL, 1, &c->device, NULL, NULL, &rc);
     if (rc != CL_SUCCESS) {
@@ -387,6 +408,8 @@ void gs_cl_close(gs_cl *c)
             clReleaseMemObject(c->buf[b]);
     if (c->kernel)
         clReleaseKernel(c->kernel);
+    if (c->ktrig)
+        clReleaseKernel(c->ktrig);
     if (c->ksweep)
         clReleaseKernel(c->ksweep);
     if (c->program)
@@ -623,8 +646,12 @@ gs_status gs_po_integral_sweep_cl(gs_cl *c, const gs_po_frame *pf, gs_quad quad,
     }
     if (n > 0xffffffffu - 2 * GS_CL_SWEEP_MIN_PPL)
         return gs_err_set(err, GS_ERR_RANGE, "OpenCL: PO sweep: %zu pixels (at most 2^32 - 513)", n);
-    /* the partition: a multiple of the vector width per lane, depending only on n */
-    ppl = (n + GS_CL_SWEEP_MAX_LANES - 1) / GS_CL_SWEEP_MAX_LANES;
+    /* the partition: a multiple of the vector width per lane, depending only on n and on whether
+     * the device is a CPU */
+    {
+        size_t maxl = c->cpu ? GS_CL_SWEEP_MAX_LANES_CPU : GS_CL_SWEEP_MAX_LANES;
+        ppl = (n + maxl - 1) / maxl;
+    }
     if (ppl < GS_CL_SWEEP_MIN_PPL)
         ppl = GS_CL_SWEEP_MIN_PPL;
     ppl = (ppl + vw - 1) / vw * vw;
@@ -666,7 +693,9 @@ gs_status gs_po_integral_sweep_cl(gs_cl *c, const gs_po_frame *pf, gs_quad quad,
     rc |= clSetKernelArg(c->ksweep, 14, sizeof(cl_mem), &c->buf[B_PART]);
     if (rc != CL_SUCCESS)
         return cl_fail(err, "clSetKernelArg", rc);
-    gsz = (nlanes + GS_CL_LANE_ROUND - 1) / GS_CL_LANE_ROUND * GS_CL_LANE_ROUND;
+    /* a CPU device: one work-item per work-group, so that the runtime spreads them over its
+     * threads (PoCL made 64 one group, on one thread); else the runtime's choice */
+    gsz = c->cpu ? nlanes : (nlanes + GS_CL_LANE_ROUND - 1) / GS_CL_LANE_ROUND * GS_CL_LANE_ROUND;
     for (b = 0; b < nfreq; b += nb_max) {
         size_t nb = nfreq - b < nb_max ? nfreq - b : nb_max;
         double k0 = 2.0 * GS_PI * (f0_hz + (double)b * df_hz) / GS_C0;
@@ -675,7 +704,9 @@ gs_status gs_po_integral_sweep_cl(gs_cl *c, const gs_po_frame *pf, gs_quad quad,
         rc |= clSetKernelArg(c->ksweep, 10, sizeof nb_u, &nb_u);
         if (rc != CL_SUCCESS)
             return cl_fail(err, "clSetKernelArg", rc);
-        if ((rc = clEnqueueNDRangeKernel(c->queue, c->ksweep, 1, NULL, &gsz, NULL, 0, NULL, NULL)) != CL_SUCCESS) {
+        const size_t one = 1;
+        if ((rc = clEnqueueNDRangeKernel(c->queue, c->ksweep, 1, NULL, &gsz, c->cpu ? &one : NULL, 0, NULL, NULL)) !=
+            CL_SUCCESS) {
             clFinish(c->queue);
             return cl_fail(err, "clEnqueueNDRangeKernel", rc);
         }
@@ -699,6 +730,57 @@ gs_status gs_po_integral_sweep_cl(gs_cl *c, const gs_po_frame *pf, gs_quad quad,
         }
     }
     return GS_OK;
+}
+
+gs_status gs_cl_trig_check(gs_cl *c, const double *x, size_t n, double *s, double *co, gs_err *err)
+{
+    cl_mem bx = NULL, bs = NULL, bc = NULL;
+    size_t n8 = (n + 7) / 8 * 8, gsz = n8 / 8, i;
+    double *tmp = NULL;
+    cl_int rc = CL_SUCCESS;
+    gs_status st = GS_OK;
+    if (!c || (n && (!x || !s || !co)))
+        return gs_err_set(err, GS_ERR_ARG, "OpenCL: trig check: missing context or argument");
+    if (!c->ktrig)
+        return gs_err_set(err, GS_ERR_ARG, "OpenCL: trig check: needs a double device (cl_khr_fp64)");
+    if (n == 0)
+        return GS_OK;
+    if (!(tmp = calloc(3 * n8, sizeof *tmp)))
+        return gs_err_set(err, GS_ERR_NOMEM, "OpenCL: out of memory for %zu values", n);
+    memcpy(tmp, x, n * sizeof *x);
+    bx = clCreateBuffer(c->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n8 * sizeof *tmp, tmp, &rc);
+    if (rc == CL_SUCCESS)
+        bs = clCreateBuffer(c->context, CL_MEM_WRITE_ONLY, n8 * sizeof *tmp, NULL, &rc);
+    if (rc == CL_SUCCESS)
+        bc = clCreateBuffer(c->context, CL_MEM_WRITE_ONLY, n8 * sizeof *tmp, NULL, &rc);
+    if (rc == CL_SUCCESS) {
+        rc = clSetKernelArg(c->ktrig, 0, sizeof(cl_mem), &bx);
+        rc |= clSetKernelArg(c->ktrig, 1, sizeof(cl_mem), &bs);
+        rc |= clSetKernelArg(c->ktrig, 2, sizeof(cl_mem), &bc);
+    }
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueNDRangeKernel(c->queue, c->ktrig, 1, NULL, &gsz, NULL, 0, NULL, NULL);
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueReadBuffer(c->queue, bs, CL_TRUE, 0, n8 * sizeof *tmp, tmp + n8, 0, NULL, NULL);
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueReadBuffer(c->queue, bc, CL_TRUE, 0, n8 * sizeof *tmp, tmp + 2 * n8, 0, NULL, NULL);
+    if (rc != CL_SUCCESS) {
+        clFinish(c->queue);
+        st = cl_fail(err, "trig check", rc);
+    } else {
+        for (i = 0; i < n; i++) {
+            s[i] = tmp[n8 + i];
+            co[i] = tmp[2 * n8 + i];
+        }
+    }
+    if (bx)
+        clReleaseMemObject(bx);
+    if (bs)
+        clReleaseMemObject(bs);
+    if (bc)
+        clReleaseMemObject(bc);
+    free(tmp);
+    return st;
 }
 
 #endif /* GS_HAVE_OPENCL */

@@ -1,5 +1,5 @@
 /*
- * The PO pixel sum over a uniform frequency sweep (docs/performance-sweep.md).
+ * The PO pixel sum over a uniform frequency sweep (docs/performance.md).
  *
  * At k_m = k_0 + m dk every factor of a pixel's term is a linear recurrence in m:
  *   e^{j 2 k_m h}               the rotation z_{m+1} = z_m e^{j 2 dk h};
@@ -25,27 +25,25 @@
 
 /* The states and constants of CH pixels; w is folded into the x state (or into z). */
 typedef struct lane_state {
-    double zr[CH], zi[CH], rr[CH], ri[CH];               /* e^{j 2 k h}, e^{j 2 dk h} */
-    double cx[CH], sx[CH], Cx[CH], S1x[CH], S2x[CH];      /* x sinc recurrence */
-    double cy[CH], sy[CH], Cy[CH], S1y[CH], S2y[CH];      /* y sinc recurrence */
+    double zr[CH], zi[CH], rr[CH], ri[CH]; /* e^{j 2 k h}, e^{j 2 dk h} */
+    double sx[CH], dx[CH], lx[CH];         /* x sinc recurrence (Reinsch) */
+    double sy[CH], dy[CH], ly[CH];         /* y sinc recurrence */
 } lane_state;
 
-/* (cos(k a), sin(k a) / a), the second k (1 - (ka)^2 / 6) for |k a| < 1e-4 (as the direct sum's
- * sinc). */
-static void cos_sina(double k, double a, double *c, double *s)
-{
-    double u = k * a, sn = sin(u);
-    *c = cos(u);
-    *s = fabs(u) < 1e-4 ? k * (1.0 - u * u / 6.0) : sn / a;
-}
+/* sin(u) / u, 1 - u^2/6 for |u| < 1e-4 (as the direct sum's sinc) */
+static double sinc1(double u) { return fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : sin(u) / u; }
 
-static void seed_axis(double a, double w, double k0, double dk, double *c, double *s, double *C, double *S1, double *S2)
+/* The Reinsch form of s_m = w sin(k_m a) / a (= w k_m sinc(k_m a)) at k_m = k0 + m dk:
+ *   d_{m+1} = d_m + l s_m,  s_{m+1} = s_m + d_{m+1},
+ * with d_m = s_m - s_{m-1} = w dk cos(k_m a - t/2) sinc(t/2) and l = -4 sin^2(t/2) = -t^2 sinc^2(t/2),
+ * t = dk a: s_{m+1} = (2 + l) s_m - s_{m-1} = 2 cos(t) s_m - s_{m-1}, the three-term recurrence of a
+ * sine, written so that nothing is lost as t -> 0 (a = 0: s = k, d = dk, l = 0). */
+static void seed_axis(double a, double w, double k0, double dk, double *s, double *d, double *l)
 {
-    cos_sina(k0, a, c, s);
-    *c *= w;
-    *s *= w;
-    cos_sina(dk, a, C, S2);
-    *S1 = a * a * *S2;
+    double t = dk * a, sh = sinc1(0.5 * t);
+    *s = w * k0 * sinc1(k0 * a);
+    *d = w * dk * cos((k0 - 0.5 * dk) * a) * sh;
+    *l = -(t * sh) * (t * sh);
 }
 
 /* Seed lanes [0, cnt) from pixels p0.. at k0; the lanes beyond get weight 0. */
@@ -61,13 +59,16 @@ static void seed(const gs_po_frame *pf, gs_quad quad, size_t p0, int cnt, double
         st->rr[l] = cos(2.0 * dk * h);
         st->ri[l] = sin(2.0 * dk * h);
         if (quad == GS_QUAD_SINC) {
-            seed_axis(pf->pixel_m * pf->sx[p], w, k0, dk, &st->cx[l], &st->sx[l], &st->Cx[l], &st->S1x[l], &st->S2x[l]);
-            seed_axis(pf->pixel_m * pf->sy[p], 1.0, k0, dk, &st->cy[l], &st->sy[l], &st->Cy[l], &st->S1y[l], &st->S2y[l]);
+            seed_axis(pf->pixel_m * pf->sx[p], w, k0, dk, &st->sx[l], &st->dx[l], &st->lx[l]);
+            seed_axis(pf->pixel_m * pf->sy[p], 1.0, k0, dk, &st->sy[l], &st->dy[l], &st->ly[l]);
         }
     }
 }
 
-/* acc_r/acc_i[m * CH + l] += z_m s^x_m s^y_m (sinc) or z_m (plain), m < nb, l < CH; VT holds
+/* acc_r/acc_i[m * W + l] += the terms z_m s^x_m s^y_m (sinc) or z_m (plain) of lanes l, l + W,
+ * l + 2 W, ... of the chunk, m < nb, l < W: the CH / W vectors of the chunk run one after another
+ * through the nb frequencies and add into the same W accumulators per frequency, which keeps the
+ * accumulators small (2 nb W doubles: 32 KiB for 256 frequencies with AVX-512) and in L1.  VT holds
  * W doubles, ATTR picks the instruction set. */
 #define LOADV(v, src) memcpy(&(v), (src), sizeof(v))
 #define SWEEP_KERNELS(SUFFIX, ATTR, VT, W)                                                                    \
@@ -75,30 +76,26 @@ static void seed(const gs_po_frame *pf, gs_quad quad, size_t p0, int cnt, double
     {                                                                                                        \
         int j;                                                                                               \
         for (j = 0; j < CH; j += (W)) {                                                                      \
-            VT zr, zi, rr, ri, cx, sx, Cx, S1x, S2x, cy, sy, Cy, S1y, S2y;                                   \
+            VT zr, zi, rr, ri, sx, dx, lx, sy, dy, ly;                                                       \
             size_t m;                                                                                        \
             LOADV(zr, st->zr + j); LOADV(zi, st->zi + j); LOADV(rr, st->rr + j); LOADV(ri, st->ri + j);      \
-            LOADV(cx, st->cx + j); LOADV(sx, st->sx + j); LOADV(Cx, st->Cx + j);                             \
-            LOADV(S1x, st->S1x + j); LOADV(S2x, st->S2x + j);                                                \
-            LOADV(cy, st->cy + j); LOADV(sy, st->sy + j); LOADV(Cy, st->Cy + j);                             \
-            LOADV(S1y, st->S1y + j); LOADV(S2y, st->S2y + j);                                                \
+            LOADV(sx, st->sx + j); LOADV(dx, st->dx + j); LOADV(lx, st->lx + j);                             \
+            LOADV(sy, st->sy + j); LOADV(dy, st->dy + j); LOADV(ly, st->ly + j);                             \
             for (m = 0; m < nb; m++) {                                                                       \
-                VT t = sx * sy, ar, ai, nzr, ncx, ncy;                                                       \
-                LOADV(ar, acc_r + m * CH + j);                                                               \
-                LOADV(ai, acc_i + m * CH + j);                                                               \
+                VT t = sx * sy, ar, ai, nzr;                                                                 \
+                LOADV(ar, acc_r + m * (W));                                                               \
+                LOADV(ai, acc_i + m * (W));                                                               \
                 ar += t * zr;                                                                                \
                 ai += t * zi;                                                                                \
-                memcpy(acc_r + m * CH + j, &ar, sizeof ar);                                                  \
-                memcpy(acc_i + m * CH + j, &ai, sizeof ai);                                                  \
+                memcpy(acc_r + m * (W), &ar, sizeof ar);                                                  \
+                memcpy(acc_i + m * (W), &ai, sizeof ai);                                                  \
                 nzr = zr * rr - zi * ri;                                                                     \
                 zi = zr * ri + zi * rr;                                                                      \
                 zr = nzr;                                                                                    \
-                ncx = Cx * cx - S1x * sx;                                                                    \
-                sx = S2x * cx + Cx * sx;                                                                     \
-                cx = ncx;                                                                                    \
-                ncy = Cy * cy - S1y * sy;                                                                    \
-                sy = S2y * cy + Cy * sy;                                                                     \
-                cy = ncy;                                                                                    \
+                dx += lx * sx;                                                                               \
+                sx += dx;                                                                                    \
+                dy += ly * sy;                                                                               \
+                sy += dy;                                                                                    \
             }                                                                                                \
         }                                                                                                    \
     }                                                                                                        \
@@ -111,12 +108,12 @@ static void seed(const gs_po_frame *pf, gs_quad quad, size_t p0, int cnt, double
             LOADV(zr, st->zr + j); LOADV(zi, st->zi + j); LOADV(rr, st->rr + j); LOADV(ri, st->ri + j);      \
             for (m = 0; m < nb; m++) {                                                                       \
                 VT ar, ai, nzr;                                                                              \
-                LOADV(ar, acc_r + m * CH + j);                                                               \
-                LOADV(ai, acc_i + m * CH + j);                                                               \
+                LOADV(ar, acc_r + m * (W));                                                               \
+                LOADV(ai, acc_i + m * (W));                                                               \
                 ar += zr;                                                                                    \
                 ai += zi;                                                                                    \
-                memcpy(acc_r + m * CH + j, &ar, sizeof ar);                                                  \
-                memcpy(acc_i + m * CH + j, &ai, sizeof ai);                                                  \
+                memcpy(acc_r + m * (W), &ar, sizeof ar);                                                  \
+                memcpy(acc_i + m * (W), &ai, sizeof ai);                                                  \
                 nzr = zr * rr - zi * ri;                                                                     \
                 zi = zr * ri + zi * rr;                                                                      \
                 zr = nzr;                                                                                    \
@@ -126,36 +123,49 @@ static void seed(const gs_po_frame *pf, gs_quad quad, size_t p0, int cnt, double
 
 typedef void (*run_fn)(const lane_state *st, size_t nb, double *acc_r, double *acc_i);
 
+/* the kernels, their vector width (the accumulators per frequency) */
+typedef struct kernels {
+    run_fn sinc, plain;
+    int w;
+} kernels;
+
 #if defined(__GNUC__)
-/* 16 doubles: two zmm registers per state with AVX-512 (two independent chains, 30 registers),
- * 4 doubles (one ymm) with AVX2, 2 (xmm) with SSE2 or the portable build */
-typedef double v16d __attribute__((vector_size(16 * sizeof(double))));
+/* 8 doubles (one zmm register) with AVX-512, 4 (one ymm) with AVX2, 2 (xmm) with SSE2 or the
+ * portable build: vector types of the register's width, so that gcc keeps the states in registers
+ * (with a 16-double type it kept them on the stack, a load and a store per state and step) */
+typedef double v8d __attribute__((vector_size(8 * sizeof(double))));
 typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
 typedef double v2d __attribute__((vector_size(2 * sizeof(double))));
 SWEEP_KERNELS(generic, , v2d, 2)
 #if !defined(__clang__) && defined(__x86_64__)
 #define GS_SWEEP_X86 1
 SWEEP_KERNELS(avx2, __attribute__((target("avx2,fma"), optimize("fp-contract=fast"))), v4d, 4)
-SWEEP_KERNELS(avx512, __attribute__((target("avx512f,fma"), optimize("fp-contract=fast"))), v16d, 16)
+SWEEP_KERNELS(avx512, __attribute__((target("avx512f,fma"), optimize("fp-contract=fast"))), v8d, 8)
 #endif
 #else
 SWEEP_KERNELS(generic, , double, 1)
 #endif
 
-static void pick_kernels(run_fn *sinc, run_fn *plain)
+static kernels pick_kernels(void)
 {
-    *sinc = run_sinc_generic;
-    *plain = run_plain_generic;
+#if defined(__GNUC__)
+    kernels k = {run_sinc_generic, run_plain_generic, 2};
+#else
+    kernels k = {run_sinc_generic, run_plain_generic, 1};
+#endif
 #if defined(GS_SWEEP_X86)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx512f") && !getenv("GS_SWEEP_NO_AVX512")) {
-        *sinc = run_sinc_avx512;
-        *plain = run_plain_avx512;
+        k.sinc = run_sinc_avx512;
+        k.plain = run_plain_avx512;
+        k.w = 8;
     } else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-        *sinc = run_sinc_avx2;
-        *plain = run_plain_avx2;
+        k.sinc = run_sinc_avx2;
+        k.plain = run_plain_avx2;
+        k.w = 4;
     }
 #endif
+    return k;
 }
 
 gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
@@ -164,7 +174,7 @@ gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz
     size_t nb_max = nfreq < GS_PO_SWEEP_RESEED ? nfreq : GS_PO_SWEEP_RESEED, b, m, p;
     double d2, dk;
     double *acc;
-    run_fn run_s, run_p;
+    kernels kr;
     if (!pf || (nfreq > 0 && !I_out))
         return gs_err_set(err, GS_ERR_ARG, "PO sweep: no frame or no output");
     if (quad != GS_QUAD_SINC && quad != GS_QUAD_PLAIN)
@@ -180,26 +190,26 @@ gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz
     acc = malloc(2 * nb_max * CH * sizeof *acc);
     if (!acc)
         return gs_err_set(err, GS_ERR_NOMEM, "PO sweep: out of memory for %zu frequencies", nb_max);
-    pick_kernels(&run_s, &run_p);
+    kr = pick_kernels();
     d2 = pf->pixel_m * pf->pixel_m;
     dk = 2.0 * GS_PI * df_hz / GS_C0;
     for (b = 0; b < nfreq; b += nb_max) {
         size_t nb = nfreq - b < nb_max ? nfreq - b : nb_max;
         double k0 = 2.0 * GS_PI * (f0_hz + (double)b * df_hz) / GS_C0;
-        memset(acc, 0, 2 * nb * CH * sizeof *acc);
+        memset(acc, 0, 2 * nb * (size_t)kr.w * sizeof *acc);
         for (p = 0; p < pf->n; p += CH) {
             lane_state st;
             int cnt = pf->n - p < CH ? (int)(pf->n - p) : CH;
             seed(pf, quad, p, cnt, k0, dk, &st);
-            (quad == GS_QUAD_SINC ? run_s : run_p)(&st, nb, acc, acc + nb * CH);
+            (quad == GS_QUAD_SINC ? kr.sinc : kr.plain)(&st, nb, acc, acc + nb * (size_t)kr.w);
         }
         for (m = 0; m < nb; m++) {
             double re = 0, im = 0, k = 2.0 * GS_PI * (f0_hz + (double)(b + m) * df_hz) / GS_C0;
             double sc = quad == GS_QUAD_SINC ? d2 / (k * k) : d2;
             int l;
-            for (l = 0; l < CH; l++) {
-                re += acc[m * CH + l];
-                im += acc[(nb + m) * CH + l];
+            for (l = 0; l < kr.w; l++) {
+                re += acc[m * (size_t)kr.w + l];
+                im += acc[(nb + m) * (size_t)kr.w + l];
             }
             I_out[b + m] = sc * (re + I * im);
         }
