@@ -11,18 +11,20 @@
  * model_ms: the silhouette and edge terms at the 256 frequencies (not in the ratios).
  *
  * Then the sweep throughput, aspects x frequencies per second (render + decode + sums), per case:
- *   bench_sweep_tp case=NAME nfreq=256 c_direct1=.. c_sweep1=.. c_sweep_all=.. threads=..
- *     cl_direct=.. cl_sweep=.. cl_sweep_run=.. ratio_cl_direct=.. ratio_cl_sweep=.. cl_max_rel=..
- * c_direct1, c_sweep1, cl_direct, cl_sweep: one aspect, one thread on the host (the OpenCL
- * device, PoCL here, uses its own threads), medians as above (OpenCL direct: one run);
- * c_sweep_all: gs_rcs_run over 4 aspects with threads = gs_default_threads() (C recurrence, the
- * aspects in parallel); cl_sweep_run: the same 4 aspects through gs_rcs_run with compute OpenCL
- * and 1 thread (the sweep kernel); ratio_cl_* = cl_* / c_direct1; cl_max_rel: the largest
- * |sigma_cl_sweep - sigma_c_direct| / sigma_c_direct over the frequencies; the *_sum_ms fields
- * are the pixel sums alone (C direct 1 thread, OpenCL direct, OpenCL sweep) and
- * sum_ratio_cl_sweep = direct1_sum_ms / cl_sweep_sum_ms.  cl_sweep_run includes gs_cl_open
- * (program from the binary cache, PoCL's lazy compile on the first launch).
- *   bench_sweep_frac case=NAME path=cl_sweep render=.. readback=0 sums=..
+ *   bench_sweep_tp case=NAME nfreq=256 threads=T c1_direct=.. c1_sweep=.. call_direct=.. call_sweep=..
+ *     cl_direct=.. cl_sweep=.. clrun1_direct=.. clrun1_sweep=.. clrun_all_sweep=.. tp_ratio_direct=..
+ *     tp_ratio_sweep=..
+ * c1_*: one aspect, one thread, C sums (direct per-frequency sum, uniform-sweep recurrence);
+ * call_*: gs_rcs_run over 4 aspects on T = gs_default_threads() threads (C sums, the aspects in
+ * parallel); cl_*: one aspect, the host's render and decode and the OpenCL sums (PoCL here uses
+ * its own threads); clrun1_*, clrun_all_*: gs_rcs_run over the 4 aspects with compute OpenCL on 1
+ * and on T threads (each thread its own context; includes gs_cl_open, the binary cache, PoCL's
+ * lazy compile); tp_ratio_* = cl_* / c1_* (same method).
+ *   bench_sweep_sums case=NAME c1_direct_ms=.. cl_direct_ms=.. sum_ratio_direct=.. c1_sweep_ms=..
+ *     cl_sweep_ms=.. sum_ratio_sweep=.. c1_direct_over_cl_sweep=.. cl_max_rel_direct=.. cl_max_rel_sweep=..
+ * the pixel sums alone at 256 frequencies (medians), their ratios for the same method, and the
+ * largest |sigma_cl - sigma_c_direct| / sigma_c_direct over the frequencies.
+ *   bench_sweep_frac case=NAME path=c_sweep|cl_sweep|cl_direct render=.. readback=0 sums=..
  * the fractions of an aspect's time in render + decode, frame readback (0: gs_render_fast draws
  * into host memory, there is no device frame to read back) and the pixel sums.
  * Without OpenCL (or without a device) the cl_ fields are 0.
@@ -38,7 +40,7 @@
 
 #include "benchutil.h"
 
-#define REPS 5
+#define REPS 7
 #define REPS_DIRECT 3
 #define NF 256
 #define NASP_RUN 4
@@ -62,7 +64,7 @@ static double sigma_of(double complex i, double f)
 }
 
 /* Wall seconds of gs_rcs_run over NASP_RUN aspects around (theta, phi), 256 frequencies 6..10 GHz. */
-static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int threads, int compute)
+static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int threads, int compute, int direct)
 {
     gs_machine mach;
     gs_rcs_job job;
@@ -84,6 +86,7 @@ static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int
     job.edges = 1;
     job.threads = threads;
     job.compute = compute;
+    job.sweep_direct = direct;
     t0 = now_s();
     if (gs_rcs_run(&job, &rows, &nrows, &tm, &err))
         fail(&err);
@@ -92,6 +95,25 @@ static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int
     return t0;
 }
 
+/* the largest |sigma(a) - sigma(b)| / sigma(b) over the frequencies */
+static double max_rel(const double complex *a, const double complex *b, const double *freqs)
+{
+    double w = 0;
+    size_t f;
+    for (f = 0; f < NF; f++) {
+        double sb = sigma_of(b[f], freqs[f]), r = fabs(sigma_of(a[f], freqs[f]) - sb) / sb;
+        w = r > w ? r : w;
+    }
+    return w;
+}
+
+/*
+ * Each path is timed in its own block of repetitions (C, then the model terms, then OpenCL), not
+ * interleaved: timed alternately, on this 2-core machine, the C sweep of the almond at 8
+ * frequencies took 14 ms against 7.5 ms alone and the OpenCL sweep at 256 15-18 ms against 8 ms
+ * alone (probably PoCL's worker threads, which go on spinning a while after a launch, and the
+ * caches each path leaves to the other).
+ */
 static void run_case(const char *name, const gs_mesh *m, int res, double theta, double phi, gs_cl *cl)
 {
     gs_machine mach;
@@ -104,9 +126,9 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
     gs_err err;
     double tr[REPS], td[REPS], t1[REPS], ts1[REPS], ts[REPS], td256[REPS_DIRECT], tm[REPS];
     double freqs[NF], f0 = 6e9, df = 4e9 / (NF - 1), f1 = 10e9, maxdb = 0;
-    double complex idir[NF], isw[NF], i1, is1, imod[NF], icl[NF];
-    double tcl[REPS], tcld = 0, clrel = 0;
-    int capped, r;
+    double complex idir[NF], isw[NF], i1, is1, imod[NF], icl[NF], icld[NF];
+    double tcl[REPS], tcld[REPS_DIRECT];
+    int capped, r, th = gs_default_threads();
     size_t f;
     gs_machine_default(&mach);
     gs_po_frame_init(&pf);
@@ -137,36 +159,37 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
         t1[r] = d - c;
         ts1[r] = e - d;
         ts[r] = g - e;
-        if (cl) {
+    }
+    for (r = 0; r < REPS_DIRECT; r++) {
+        double h = now_s();
+        gs_po_integral(&pf, GS_QUAD_SINC, freqs, NF, idir);
+        td256[r] = now_s() - h;
+    }
+    for (r = 0; r < REPS; r++) {
+        double h = now_s();
+        if (gs_rim_extract(&rim, m, &v, &fb, &err) || gs_edgefix_extract(&ef, m, &v, &fb, &err))
+            fail(&err);
+        memset(imod, 0, sizeof imod);
+        gs_rim_integral(&rim, freqs, NF, imod);
+        gs_edgefix_integral(&ef, freqs, NF, imod);
+        tm[r] = now_s() - h;
+    }
+    if (cl) {
+        /* warm-up: PoCL compiles each kernel for a launch size on its first launch */
+        if (gs_po_integral_sweep_cl(cl, &pf, GS_QUAD_SINC, f0, df, NF, icl, &err) ||
+            gs_po_integral_cl(cl, &pf, GS_QUAD_SINC, freqs, NF, icld, &err))
+            fail(&err);
+        for (r = 0; r < REPS; r++) {
             double h = now_s();
             if (gs_po_integral_sweep_cl(cl, &pf, GS_QUAD_SINC, f0, df, NF, icl, &err))
                 fail(&err);
             tcl[r] = now_s() - h;
-            if (r == 0) {
-                /* the direct kernel once (it is slow on a CPU device), after a 64-frequency warm-up
-                 * (PoCL compiles the kernel for the launch size on its first launch) */
-                double complex tmp[NF];
-                if (gs_po_integral_cl(cl, &pf, GS_QUAD_SINC, freqs, 64, tmp, &err))
-                    fail(&err);
-                h = now_s();
-                if (gs_po_integral_cl(cl, &pf, GS_QUAD_SINC, freqs, NF, tmp, &err))
-                    fail(&err);
-                tcld = now_s() - h;
-            }
         }
-        if (r < REPS_DIRECT) {
+        for (r = 0; r < REPS_DIRECT; r++) {
             double h = now_s();
-            gs_po_integral(&pf, GS_QUAD_SINC, freqs, NF, idir);
-            td256[r] = now_s() - h;
-        }
-        {
-            double h = now_s();
-            if (gs_rim_extract(&rim, m, &v, &fb, &err) || gs_edgefix_extract(&ef, m, &v, &fb, &err))
+            if (gs_po_integral_cl(cl, &pf, GS_QUAD_SINC, freqs, NF, icld, &err))
                 fail(&err);
-            memset(imod, 0, sizeof imod);
-            gs_rim_integral(&rim, freqs, NF, imod);
-            gs_edgefix_integral(&ef, freqs, NF, imod);
-            tm[r] = now_s() - h;
+            tcld[r] = now_s() - h;
         }
     }
     for (f = 0; f < NF; f++) {
@@ -177,35 +200,42 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
     {
         double mr = median(tr, REPS), md = median(td, REPS), m1 = median(t1, REPS), ms1 = median(ts1, REPS);
         double ms = median(ts, REPS), mdir = median(td256, REPS_DIRECT), mm = median(tm, REPS);
-        double base = mr + md + m1;
+        double base = mr + md + m1, per = mr + md;
+        double mcl = cl ? median(tcl, REPS) : 0, mcld = cl ? median(tcld, REPS_DIRECT) : 0;
+        double tp_d1 = NF / (per + mdir), tp_s1 = NF / (per + ms), tp_dall, tp_sall;
+        double tp_cld = 0, tp_cls = 0, tp_clrun_s1 = 0, tp_clrun_sall = 0, tp_clrun_d1 = 0;
         printf("bench_sweep case=%s res=%d width=%d height=%d tris=%zu covered=%zu nfreq=%d render_ms=%.3f decode_ms=%.3f "
                "direct1_ms=%.3f direct_ms=%.3f sweep1_ms=%.3f sweep_ms=%.3f model_ms=%.3f ratio_direct=%.2f "
                "ratio_sweep=%.2f max_db_diff=%.2e\n",
                name, res, v.width, v.height, m->nfaces, pf.n, NF, mr * 1e3, md * 1e3, m1 * 1e3, mdir * 1e3, ms1 * 1e3,
                ms * 1e3, mm * 1e3, (mr + md + mdir) / base, (mr + md + ms) / base, maxdb);
         (void)is1;
-        {
-            double per = mr + md, tp_d1 = NF / (per + mdir), tp_s1 = NF / (per + ms), tp_all, tp_cld = 0, tp_cls = 0;
-            double tp_clrun = 0, mcl = cl ? median(tcl, REPS) : 0;
-            int th = gs_default_threads();
-            tp_all = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C);
-            if (cl) {
-                for (f = 0; f < NF; f++) {
-                    double sc = sigma_of(idir[f], freqs[f]), rr = fabs(sigma_of(icl[f], freqs[f]) - sc) / sc;
-                    clrel = rr > clrel ? rr : clrel;
-                }
-                tp_cld = NF / (per + tcld);
-                tp_cls = NF / (per + mcl);
-                tp_clrun = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_OPENCL);
-            }
-            printf("bench_sweep_tp case=%s nfreq=%d c_direct1=%.0f c_sweep1=%.0f c_sweep_all=%.0f threads=%d "
-                   "cl_direct=%.0f cl_sweep=%.0f cl_sweep_run=%.0f ratio_cl_direct=%.2f ratio_cl_sweep=%.2f "
-                   "cl_max_rel=%.2e direct1_sum_ms=%.1f cl_direct_sum_ms=%.1f cl_sweep_sum_ms=%.1f sum_ratio_cl_sweep=%.2f\n",
-                   name, NF, tp_d1, tp_s1, tp_all, th, tp_cld, tp_cls, tp_clrun, tp_cld / tp_d1, tp_cls / tp_d1, clrel,
-                   mdir * 1e3, tcld * 1e3, mcl * 1e3, cl ? mdir / mcl : 0);
-            if (cl)
-                printf("bench_sweep_frac case=%s path=cl_sweep render=%.3f readback=0 sums=%.3f\n", name,
-                       per / (per + mcl), mcl / (per + mcl));
+        tp_sall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C, 0);
+        tp_dall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C, 1);
+        if (cl) {
+            tp_cld = NF / (per + mcld);
+            tp_cls = NF / (per + mcl);
+            tp_clrun_s1 = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_OPENCL, 0);
+            tp_clrun_sall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_OPENCL, 0);
+            tp_clrun_d1 = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_OPENCL, 1);
+        }
+        printf("bench_sweep_tp case=%s nfreq=%d threads=%d c1_direct=%.0f c1_sweep=%.0f call_direct=%.0f call_sweep=%.0f "
+               "cl_direct=%.0f cl_sweep=%.0f clrun1_direct=%.0f clrun1_sweep=%.0f clrun_all_sweep=%.0f "
+               "tp_ratio_direct=%.2f tp_ratio_sweep=%.2f\n",
+               name, NF, th, tp_d1, tp_s1, tp_dall, tp_sall, tp_cld, tp_cls, tp_clrun_d1, tp_clrun_s1, tp_clrun_sall,
+               cl ? tp_cld / tp_d1 : 0, cl ? tp_cls / tp_s1 : 0);
+        printf("bench_sweep_sums case=%s c1_direct_ms=%.1f cl_direct_ms=%.1f sum_ratio_direct=%.2f c1_sweep_ms=%.2f "
+               "cl_sweep_ms=%.2f sum_ratio_sweep=%.2f c1_direct_over_cl_sweep=%.1f cl_max_rel_direct=%.2e "
+               "cl_max_rel_sweep=%.2e\n",
+               name, mdir * 1e3, mcld * 1e3, cl ? mdir / mcld : 0, ms * 1e3, mcl * 1e3, cl ? ms / mcl : 0,
+               cl ? mdir / mcl : 0, cl ? max_rel(icld, idir, freqs) : 0, cl ? max_rel(icl, idir, freqs) : 0);
+        printf("bench_sweep_frac case=%s path=c_sweep render=%.3f readback=0 sums=%.3f\n", name, per / (per + ms),
+               ms / (per + ms));
+        if (cl) {
+            printf("bench_sweep_frac case=%s path=cl_sweep render=%.3f readback=0 sums=%.3f\n", name, per / (per + mcl),
+                   mcl / (per + mcl));
+            printf("bench_sweep_frac case=%s path=cl_direct render=%.3f readback=0 sums=%.3f\n", name,
+                   per / (per + mcld), mcld / (per + mcld));
         }
     }
     gs_po_frame_release(&pf);
@@ -225,6 +255,7 @@ int main(void)
     printf("# median of %d repetitions (%d for the direct 256-frequency sum); one aspect, 256 frequencies 6..10 GHz "
            "vs one at 10 GHz; sinc quadrature; render + decode + pixel sums\n",
            REPS, REPS_DIRECT);
+    printf("# C sweep kernels: %s\n", gs_po_sweep_isa());
     if (gs_cl_open(&cl, &err) == GS_OK)
         printf("# OpenCL device: %s (%s)\n", gs_cl_device_name(cl), gs_cl_fp64(cl) ? "double" : "float");
     else

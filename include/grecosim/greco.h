@@ -234,15 +234,19 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs
 /* ---- the pixel sum over a uniform frequency sweep (docs/performance.md) ----
  *
  * I_out[i] = gs_po_integral at f0_hz + i df_hz (i < nfreq), summed with exact per-pixel
- * recurrences of the phase and of the two sinc factors in the frequency index instead of a sincos
- * and two sines per pixel and frequency; the recurrences are seeded from libm every
- * GS_PO_SWEEP_RESEED frequencies.  Relative rounding error per pixel term about
- * 1e-16 * GS_PO_SWEEP_RESEED, so |I - I_direct| <~ 1e-12 sum |terms|.  Worth it from about 4
- * frequencies (6 sincos per pixel to seed).  GS_ERR_ARG for non-finite or non-positive
- * frequencies, an unknown quad or missing arrays; GS_ERR_NOMEM.  nfreq = 0 does nothing. */
+ * recurrences of the phase (a rotation) and of the two sinc factors (the three-term sine
+ * recurrence in Reinsch's form) in the frequency index instead of a sincos and two sines per
+ * pixel and frequency; the recurrences are seeded from libm every GS_PO_SWEEP_RESEED frequencies.
+ * Relative rounding error per pixel term about 1e-16 * GS_PO_SWEEP_RESEED, so
+ * |I - I_direct| <~ 1e-12 sum |terms|.  Worth it from about 4 frequencies (8 sines and cosines per
+ * pixel to seed).  GS_ERR_ARG for non-finite or non-positive frequencies, an unknown quad or
+ * missing arrays; GS_ERR_NOMEM.  nfreq = 0 does nothing. */
 #define GS_PO_SWEEP_RESEED 1024
 gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
                                double complex *I_out, gs_err *err);
+/* The instruction set gs_po_integral_sweep's kernels use on this CPU: "avx512f+fma", "avx2+fma" or
+ * "generic" (GS_SWEEP_NO_AVX512 in the environment rules out the first). */
+const char *gs_po_sweep_isa(void);
 
 /* ---- materials: the polarimetric PO sum (issue 8 section 1; src/greco/po_mat.c) ----
  *

@@ -225,22 +225,16 @@ __kernel void gs_po_partial(__global const real *h, __global const real *sx, __g
  */
 #define GS_SWEEP_VW 8
 
-/* sin(u) / u, 1 - u^2/6 for |u| < 1e-4 (as po_sweep.c's seed) */
-static vd gs_sinc1(vd u)
-{
-    vd c, s = gs_sincos8(u, &c);
-    return select(s / u, 1.0 - u * u / 6.0, fabs(u) < 1e-4);
-}
-
 /* The Reinsch form of s_m = w sin(k_m a) / a at k_m = k0 + m dk (as po_sweep.c's seed_axis):
- * d_{m+1} = d_m + l s_m, s_{m+1} = s_m + d_{m+1}, d_0 = w dk cos((k0 - dk/2) a) sinc(t/2),
+ * d_{m+1} = d_m + l s_m, s_{m+1} = s_m + d_{m+1}, d_0 = w dk cos(k0 a - t/2) sinc(t/2),
  * l = -(t sinc(t/2))^2, t = dk a. */
 static void gs_seed_axis(vd a, vd w, double k0, double dk, vd *s, vd *d, vd *l)
 {
-    vd t = dk * a, sh = gs_sinc1(0.5 * t), c;
-    *s = w * k0 * gs_sinc1(k0 * a);
-    gs_sincos8((k0 - 0.5 * dk) * a, &c);
-    *d = w * dk * c * sh;
+    vd u = k0 * a, t = dk * a, cu, ch2, su = gs_sincos8(u, &cu), sh2 = gs_sincos8(0.5 * t, &ch2);
+    vd sh = select(sh2 / (0.5 * t), 1.0 - t * t / 24.0, fabs(0.5 * t) < 1e-4);
+    /* cos(k0 a - t/2) by the angle sum: two sincos per axis */
+    *s = w * k0 * select(su / u, 1.0 - u * u / 6.0, fabs(u) < 1e-4);
+    *d = w * dk * (cu * ch2 + su * sh2) * sh;
     *l = -(t * sh) * (t * sh);
 }
 

@@ -30,17 +30,19 @@ typedef struct lane_state {
     double sy[CH], dy[CH], ly[CH];         /* y sinc recurrence */
 } lane_state;
 
-/* sin(u) / u, 1 - u^2/6 for |u| < 1e-4 (as the direct sum's sinc) */
-static double sinc1(double u) { return fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : sin(u) / u; }
-
 /* The Reinsch form of s_m = w sin(k_m a) / a (= w k_m sinc(k_m a)) at k_m = k0 + m dk:
  *   d_{m+1} = d_m + l s_m,  s_{m+1} = s_m + d_{m+1},
  * with d_m = s_m - s_{m-1} = w dk cos(k_m a - t/2) sinc(t/2) and l = -4 sin^2(t/2) = -t^2 sinc^2(t/2),
  * t = dk a: s_{m+1} = (2 + l) s_m - s_{m-1} = 2 cos(t) s_m - s_{m-1}, the three-term recurrence of a
  * sine, written so that nothing is lost as t -> 0 (a = 0: s = k, d = dk, l = 0). */
+/* sin(u) / u, 1 - u^2/6 for |u| < 1e-4 (as the direct sum's sinc) */
+static double sinc1(double u) { return fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : sin(u) / u; }
+
 static void seed_axis(double a, double w, double k0, double dk, double *s, double *d, double *l)
 {
     double t = dk * a, sh = sinc1(0.5 * t);
+    /* three libm calls (sin, sin, cos); the kernel in po.cl, whose sincos gives both at once,
+     * takes cos(k0 a - t/2) from the angle sum instead (two sincos): with libm that was slower */
     *s = w * k0 * sinc1(k0 * a);
     *d = w * dk * cos((k0 - 0.5 * dk) * a) * sh;
     *l = -(t * sh) * (t * sh);
@@ -166,6 +168,12 @@ static kernels pick_kernels(void)
     }
 #endif
     return k;
+}
+
+const char *gs_po_sweep_isa(void)
+{
+    kernels k = pick_kernels();
+    return k.w == 8 ? "avx512f+fma" : k.w == 4 ? "avx2+fma" : "generic";
 }
 
 gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
