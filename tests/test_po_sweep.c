@@ -116,6 +116,37 @@ int main(void)
         gs_mesh_release(&m);
     }
     printf("worst over all rendered cases: |dB diff| %.3e, |dI|/peak below the floor %.3e\n", all_db, all_floor);
+    /* a frame of several pixel blocks (GS_PO_SWEEP_BLOCK): against the direct sum, and the same bits
+     * on 1, 2, 3 and 7 threads (gs_po_integral_sweep_mt), as gs_po_integral_mt is to gs_po_integral */
+    {
+        gs_mesh m;
+        gs_po_frame pf;
+        enum { NFM = 40 };
+        double complex r1[NFM], rt[NFM], d1[NFM], dt[NFM];
+        double frm[NFM], wdb, wfl;
+        static const int thr[] = {2, 3, 7};
+        size_t ti, f;
+        gs_po_frame_init(&pf);
+        if (ph_target("sphere:r=1", 10e9, &m) || frame_of(&m, 30, 40, 10e9, 1, &pf)) {
+            gt_check(0, "large frame");
+        } else {
+            int ok = compare(&pf, GS_QUAD_SINC, 6e9, 4e9 / (NFM - 1), NFM, &wdb, &wfl);
+            gt_check(ok && pf.n > 3 * GS_PO_SWEEP_BLOCK, "sphere r=1 m (%zu px, %zu blocks of %d), 6-10 GHz x %d: worst |dB diff| %.3e",
+                     pf.n, (pf.n + GS_PO_SWEEP_BLOCK - 1) / GS_PO_SWEEP_BLOCK, GS_PO_SWEEP_BLOCK, NFM, wdb);
+            for (f = 0; f < NFM; f++)
+                frm[f] = 6e9 + 4e9 / (NFM - 1) * (double)f;
+            gs_po_integral_sweep_mt(&pf, GS_QUAD_SINC, 6e9, 4e9 / (NFM - 1), NFM, r1, 1, &err);
+            gs_po_integral(&pf, GS_QUAD_SINC, frm, NFM, d1);
+            for (ti = 0; ti < sizeof thr / sizeof *thr; ti++) {
+                gs_status st = gs_po_integral_sweep_mt(&pf, GS_QUAD_SINC, 6e9, 4e9 / (NFM - 1), NFM, rt, thr[ti], &err);
+                gs_po_integral_mt(&pf, GS_QUAD_SINC, frm, NFM, dt, thr[ti]);
+                gt_check(st == GS_OK && memcmp(r1, rt, sizeof r1) == 0, "sweep on %d threads: the bits of one thread", thr[ti]);
+                gt_check(memcmp(d1, dt, sizeof d1) == 0, "direct sum on %d threads: the bits of gs_po_integral", thr[ti]);
+            }
+        }
+        gs_po_frame_release(&pf);
+        gs_mesh_release(&m);
+    }
     /* synthetic frame: zero, tiny, ordinary and clamped slopes, heights to 5 m, weights, and more
      * frequencies than one reseed block (several seeds, a short last block) */
     {

@@ -1,5 +1,7 @@
 /* Aspects in parallel: gs_rcs_run with 2, 3 and 7 threads gives the rows of one thread, bit for
- * bit and in the same order, on the fast path and on the cycle-level model. */
+ * bit and in the same order, on the fast path and on the cycle-level model; and one aspect on
+ * several threads (its pixel sum split over them: the sweep recurrence by pixel blocks, the direct
+ * sum by frequencies) gives the rows of one thread too. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -56,6 +58,39 @@ int main(void)
             ref = NULL;
         }
         gs_mesh_release(&m);
+    }
+    /* one aspect of a 1 m sphere at 400 px (about 125,000 covered pixels, 4 blocks of
+     * GS_PO_SWEEP_BLOCK): 9 frequencies (the recurrence) and 3 (the direct sum) */
+    {
+        static const char *fr[] = {"6e9:10e9:0.5e9", "6e9:10e9:2e9"};
+        gs_mesh m;
+        size_t k;
+        if (ph_target("sphere:r=1", 10e9, &m)) {
+            gt_check(0, "build sphere");
+        } else {
+            for (k = 0; k < 2; k++) {
+                gs_rcs_row *ref = NULL, *rows = NULL;
+                size_t nref = 0, n = 0, c2, i, diff;
+                if (ph_rcs_sweep(&m, &mach, gs_render_fast, 1, "50", "20", fr[k], 400, &ref, &nref, NULL)) {
+                    gt_check(0, "one aspect, one thread runs");
+                    continue;
+                }
+                for (c2 = 0; c2 < sizeof counts / sizeof *counts; c2++) {
+                    if (ph_rcs_sweep(&m, &mach, gs_render_fast, counts[c2], "50", "20", fr[k], 400, &rows, &n, NULL)) {
+                        gt_check(0, "one aspect, %d threads run", counts[c2]);
+                        continue;
+                    }
+                    for (i = 0, diff = 0; i < n && i < nref; i++)
+                        diff += memcmp(&rows[i], &ref[i], sizeof rows[i]) != 0;
+                    gt_check(n == nref && diff == 0, "sphere, one aspect, --freq %s (%s): %d threads give the %zu rows of one thread (%zu differ)",
+                             fr[k], k ? "direct sum" : "recurrence", counts[c2], nref, diff);
+                    free(rows);
+                    rows = NULL;
+                }
+                free(ref);
+            }
+            gs_mesh_release(&m);
+        }
     }
     return gt_finish("test_threads");
 }

@@ -13,13 +13,15 @@
  * Then the sweep throughput, aspects x frequencies per second (render + decode + sums), per case:
  *   bench_sweep_tp case=NAME nfreq=256 threads=T c1_direct=.. c1_sweep=.. call_direct=.. call_sweep=..
  *     cl_direct=.. cl_sweep=.. clrun1_direct=.. clrun1_sweep=.. clrun_all_sweep=.. tp_ratio_direct=..
- *     tp_ratio_sweep=..
+ *     tp_ratio_sweep=.. one_aspect_run1=.. one_aspect_run_all=..
  * c1_*: one aspect, one thread, C sums (direct per-frequency sum, uniform-sweep recurrence);
  * call_*: gs_rcs_run over 4 aspects on T = gs_default_threads() threads (C sums, the aspects in
  * parallel); cl_*: one aspect, the host's render and decode and the OpenCL sums (PoCL here uses
  * its own threads); clrun1_*, clrun_all_*: gs_rcs_run over the 4 aspects with compute OpenCL on 1
  * and on T threads (each thread its own context; includes gs_cl_open, the binary cache, PoCL's
- * lazy compile); tp_ratio_* = cl_* / c1_* (same method).
+ * lazy compile); tp_ratio_* = cl_* / c1_* (same method); one_aspect_run1, one_aspect_run_all:
+ * gs_rcs_run of one aspect (recurrence, all its model terms) on 1 and on T threads (the aspect's
+ * pixel sum split over the threads by pixel blocks), medians of 3.
  *   bench_sweep_sums case=NAME c1_direct_ms=.. cl_direct_ms=.. sum_ratio_direct=.. c1_sweep_ms=..
  *     cl_sweep_ms=.. sum_ratio_sweep=.. c1_direct_over_cl_sweep=.. cl_max_rel_direct=.. cl_max_rel_sweep=..
  * the pixel sums alone at 256 frequencies (medians), their ratios for the same method, and the
@@ -63,8 +65,10 @@ static double sigma_of(double complex i, double f)
     return 4 * GS_PI / (lam * lam) * (creal(i) * creal(i) + cimag(i) * cimag(i));
 }
 
-/* Wall seconds of gs_rcs_run over NASP_RUN aspects around (theta, phi), 256 frequencies 6..10 GHz. */
-static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int threads, int compute, int direct)
+/* Wall seconds of gs_rcs_run over naspect (1 or even) aspects around (theta, phi), 256 frequencies
+ * 6..10 GHz. */
+static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int threads, int compute, int direct,
+                        int naspect)
 {
     gs_machine mach;
     gs_rcs_job job;
@@ -77,8 +81,8 @@ static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int
     memset(&job, 0, sizeof job);
     job.mesh = m;
     job.machine = &mach;
-    job.theta_deg = (gs_sweep){theta, theta + 1, 1, 2};
-    job.phi_deg = (gs_sweep){phi, phi + 1, 1, NASP_RUN / 2};
+    job.theta_deg = (gs_sweep){theta, theta + 1, 1, naspect > 1 ? 2 : 1};
+    job.phi_deg = (gs_sweep){phi, phi + 1, 1, naspect > 1 ? naspect / 2 : 1};
     job.freq_hz = (gs_sweep){6e9, 10e9, 4e9 / (NF - 1), NF};
     job.req = (gs_view_req){10e9, 16, res, GS_HW_MAX_VIEWPORT, 2};
     job.quad = GS_QUAD_SINC;
@@ -203,27 +207,37 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
         double base = mr + md + m1, per = mr + md;
         double mcl = cl ? median(tcl, REPS) : 0, mcld = cl ? median(tcld, REPS_DIRECT) : 0;
         double tp_d1 = NF / (per + mdir), tp_s1 = NF / (per + ms), tp_dall, tp_sall;
-        double tp_cld = 0, tp_cls = 0, tp_clrun_s1 = 0, tp_clrun_sall = 0, tp_clrun_d1 = 0;
+        double tp_cld = 0, tp_cls = 0, tp_clrun_s1 = 0, tp_clrun_sall = 0, tp_clrun_d1 = 0, tp_one1, tp_oneall;
         printf("bench_sweep case=%s res=%d width=%d height=%d tris=%zu covered=%zu nfreq=%d render_ms=%.3f decode_ms=%.3f "
                "direct1_ms=%.3f direct_ms=%.3f sweep1_ms=%.3f sweep_ms=%.3f model_ms=%.3f ratio_direct=%.2f "
                "ratio_sweep=%.2f max_db_diff=%.2e\n",
                name, res, v.width, v.height, m->nfaces, pf.n, NF, mr * 1e3, md * 1e3, m1 * 1e3, mdir * 1e3, ms1 * 1e3,
                ms * 1e3, mm * 1e3, (mr + md + mdir) / base, (mr + md + ms) / base, maxdb);
         (void)is1;
-        tp_sall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C, 0);
-        tp_dall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C, 1);
+        tp_sall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C, 0, NASP_RUN);
+        tp_dall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C, 1, NASP_RUN);
+        {
+            /* one aspect through gs_rcs_run: its pixel sum on 1 and on all threads */
+            double o1[3], oa[3];
+            for (r = 0; r < 3; r++) {
+                o1[r] = rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_C, 0, 1);
+                oa[r] = rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_C, 0, 1);
+            }
+            tp_one1 = NF / median(o1, 3);
+            tp_oneall = NF / median(oa, 3);
+        }
         if (cl) {
             tp_cld = NF / (per + mcld);
             tp_cls = NF / (per + mcl);
-            tp_clrun_s1 = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_OPENCL, 0);
-            tp_clrun_sall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_OPENCL, 0);
-            tp_clrun_d1 = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_OPENCL, 1);
+            tp_clrun_s1 = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_OPENCL, 0, NASP_RUN);
+            tp_clrun_sall = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, th, GS_COMPUTE_OPENCL, 0, NASP_RUN);
+            tp_clrun_d1 = NASP_RUN * NF / rcs_run_s(m, res, theta, phi, 1, GS_COMPUTE_OPENCL, 1, NASP_RUN);
         }
         printf("bench_sweep_tp case=%s nfreq=%d threads=%d c1_direct=%.0f c1_sweep=%.0f call_direct=%.0f call_sweep=%.0f "
                "cl_direct=%.0f cl_sweep=%.0f clrun1_direct=%.0f clrun1_sweep=%.0f clrun_all_sweep=%.0f "
-               "tp_ratio_direct=%.2f tp_ratio_sweep=%.2f\n",
+               "tp_ratio_direct=%.2f tp_ratio_sweep=%.2f one_aspect_run1=%.0f one_aspect_run_all=%.0f\n",
                name, NF, th, tp_d1, tp_s1, tp_dall, tp_sall, tp_cld, tp_cls, tp_clrun_d1, tp_clrun_s1, tp_clrun_sall,
-               cl ? tp_cld / tp_d1 : 0, cl ? tp_cls / tp_s1 : 0);
+               cl ? tp_cld / tp_d1 : 0, cl ? tp_cls / tp_s1 : 0, tp_one1, tp_oneall);
         printf("bench_sweep_sums case=%s c1_direct_ms=%.1f cl_direct_ms=%.1f sum_ratio_direct=%.2f c1_sweep_ms=%.2f "
                "cl_sweep_ms=%.2f sum_ratio_sweep=%.2f c1_direct_over_cl_sweep=%.1f cl_max_rel_direct=%.2e "
                "cl_max_rel_sweep=%.2e\n",

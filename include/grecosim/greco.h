@@ -62,6 +62,10 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
 /* The PO integral I (m^2) at each of nfreq frequencies. */
 void gs_po_integral(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,
                     double complex *I_out);
+/* gs_po_integral with the frequencies split over up to `threads` threads (<= 1: this one); each
+ * frequency is summed as by gs_po_integral, so the result is the same, bit for bit. */
+void gs_po_integral_mt(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,
+                       double complex *I_out, int threads);
 
 /* ---- silhouette (shadow-boundary) term ----
  *
@@ -244,6 +248,12 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs
 #define GS_PO_SWEEP_RESEED 1024
 gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
                                double complex *I_out, gs_err *err);
+/* gs_po_integral_sweep on up to `threads` threads (<= 1: this one): the pixels go in fixed blocks of
+ * GS_PO_SWEEP_BLOCK, each summed on its own and the blocks added in order, so the result is the
+ * same, bit for bit, for any thread count (gs_po_integral_sweep is threads = 1). */
+#define GS_PO_SWEEP_BLOCK 32768
+gs_status gs_po_integral_sweep_mt(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
+                                  double complex *I_out, int threads, gs_err *err);
 /* The instruction set gs_po_integral_sweep's kernels use on this CPU: "avx512f+fma", "avx2+fma" or
  * "generic" (GS_SWEEP_NO_AVX512 in the environment rules out the first). */
 const char *gs_po_sweep_isa(void);

@@ -4,6 +4,7 @@
 #include "grecosim/greco.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -223,6 +224,46 @@ void gs_po_integral(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, 
             im += w * sin(ph);
         }
         I_out[f] = d2 * (re + I * im);
+    }
+}
+
+typedef struct direct_part {
+    const gs_po_frame *pf;
+    gs_quad quad;
+    const double *freq_hz;
+    size_t nfreq;
+    double complex *I_out;
+} direct_part;
+
+static void *direct_work(void *arg)
+{
+    direct_part *d = arg;
+    gs_po_integral(d->pf, d->quad, d->freq_hz, d->nfreq, d->I_out);
+    return NULL;
+}
+
+void gs_po_integral_mt(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,
+                       double complex *I_out, int threads)
+{
+    direct_part part[GS_MAX_THREADS];
+    pthread_t tid[GS_MAX_THREADS];
+    int nthr = threads < 1 ? 1 : threads > GS_MAX_THREADS ? GS_MAX_THREADS : threads, t, started[GS_MAX_THREADS];
+    size_t f0 = 0;
+    if ((size_t)nthr > nfreq)
+        nthr = nfreq > 0 ? (int)nfreq : 1;
+    /* contiguous shares of the frequencies; a share whose thread cannot start is summed here */
+    for (t = 0; t < nthr; t++) {
+        size_t nf = nfreq / (size_t)nthr + ((size_t)t < nfreq % (size_t)nthr);
+        part[t] = (direct_part){pf, quad, freq_hz + f0, nf, I_out + f0};
+        f0 += nf;
+        started[t] = t > 0 && pthread_create(&tid[t], NULL, direct_work, &part[t]) == 0;
+    }
+    direct_work(&part[0]);
+    for (t = 1; t < nthr; t++) {
+        if (started[t])
+            pthread_join(tid[t], NULL);
+        else
+            direct_work(&part[t]);
     }
 }
 

@@ -17,6 +17,7 @@
 #include "grecosim/greco.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -176,13 +177,79 @@ const char *gs_po_sweep_isa(void)
     return k.w == 8 ? "avx512f+fma" : k.w == 4 ? "avx2+fma" : "generic";
 }
 
-gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
-                               double complex *I_out, gs_err *err)
-{
-    size_t nb_max = nfreq < GS_PO_SWEEP_RESEED ? nfreq : GS_PO_SWEEP_RESEED, b, m, p;
-    double d2, dk;
-    double *acc;
+/* One call's work, shared by its threads: pixel blocks of GS_PO_SWEEP_BLOCK, each summed into its own
+ * per-frequency partials part[blk][2 m + {0, 1}], m < nb, for the launch block of frequencies
+ * [b0, b0 + nb) at k0; threads take the pixel blocks in turn from next. */
+typedef struct sweep_job {
+    const gs_po_frame *pf;
+    gs_quad quad;
     kernels kr;
+    double k0, dk;
+    size_t nb, nb_max, nblk;
+    double *part;
+    size_t next;
+    pthread_mutex_t lock;
+    int threaded;
+} sweep_job;
+
+typedef struct sweep_worker {
+    sweep_job *job;
+    double *acc; /* 2 nb_max w */
+} sweep_worker;
+
+static void sum_block(const sweep_job *j, size_t blk, double *acc)
+{
+    const gs_po_frame *pf = j->pf;
+    size_t p0 = blk * GS_PO_SWEEP_BLOCK, p1 = p0 + GS_PO_SWEEP_BLOCK < pf->n ? p0 + GS_PO_SWEEP_BLOCK : pf->n, p, m;
+    size_t w = (size_t)j->kr.w, nb = j->nb;
+    double *out = j->part + blk * 2 * j->nb_max;
+    memset(acc, 0, 2 * nb * w * sizeof *acc);
+    for (p = p0; p < p1; p += CH) {
+        lane_state st;
+        int cnt = p1 - p < CH ? (int)(p1 - p) : CH;
+        seed(pf, j->quad, p, cnt, j->k0, j->dk, &st);
+        (j->quad == GS_QUAD_SINC ? j->kr.sinc : j->kr.plain)(&st, nb, acc, acc + nb * w);
+    }
+    for (m = 0; m < nb; m++) {
+        double re = 0, im = 0;
+        size_t l;
+        for (l = 0; l < w; l++) {
+            re += acc[m * w + l];
+            im += acc[(nb + m) * w + l];
+        }
+        out[2 * m] = re;
+        out[2 * m + 1] = im;
+    }
+}
+
+static void *sweep_work(void *arg)
+{
+    sweep_worker *wk = arg;
+    sweep_job *j = wk->job;
+    for (;;) {
+        size_t blk;
+        if (j->threaded)
+            pthread_mutex_lock(&j->lock);
+        blk = j->next++;
+        if (j->threaded)
+            pthread_mutex_unlock(&j->lock);
+        if (blk >= j->nblk)
+            break;
+        sum_block(j, blk, wk->acc);
+    }
+    return NULL;
+}
+
+gs_status gs_po_integral_sweep_mt(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
+                                  double complex *I_out, int threads, gs_err *err)
+{
+    size_t nb_max = nfreq < GS_PO_SWEEP_RESEED ? nfreq : GS_PO_SWEEP_RESEED, b, m, k;
+    double d2;
+    sweep_job j;
+    sweep_worker wk[GS_MAX_THREADS];
+    pthread_t tid[GS_MAX_THREADS];
+    int nthr, t, started = 0;
+    gs_status st = GS_OK;
     if (!pf || (nfreq > 0 && !I_out))
         return gs_err_set(err, GS_ERR_ARG, "PO sweep: no frame or no output");
     if (quad != GS_QUAD_SINC && quad != GS_QUAD_PLAIN)
@@ -195,33 +262,65 @@ gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz
                           f0_hz, df_hz, nfreq);
     if (pf->n > 0 && (!pf->h_m || (quad == GS_QUAD_SINC && (!pf->sx || !pf->sy)) || (pf->has_w && !pf->w)))
         return gs_err_set(err, GS_ERR_ARG, "PO sweep: frame arrays missing");
-    acc = malloc(2 * nb_max * CH * sizeof *acc);
-    if (!acc)
-        return gs_err_set(err, GS_ERR_NOMEM, "PO sweep: out of memory for %zu frequencies", nb_max);
-    kr = pick_kernels();
+    memset(&j, 0, sizeof j);
+    j.pf = pf;
+    j.quad = quad;
+    j.kr = pick_kernels();
+    j.dk = 2.0 * GS_PI * df_hz / GS_C0;
+    j.nb_max = nb_max;
+    j.nblk = (pf->n + GS_PO_SWEEP_BLOCK - 1) / GS_PO_SWEEP_BLOCK;
+    nthr = threads < 1 ? 1 : threads > GS_MAX_THREADS ? GS_MAX_THREADS : threads;
+    if ((size_t)nthr > j.nblk)
+        nthr = j.nblk > 0 ? (int)j.nblk : 1;
+    j.part = malloc((j.nblk > 0 ? j.nblk : 1) * 2 * nb_max * sizeof *j.part);
+    for (t = 0; t < nthr; t++)
+        wk[t].job = &j, wk[t].acc = NULL;
+    for (t = 0; t < nthr && j.part; t++)
+        if (!(wk[t].acc = malloc(2 * nb_max * (size_t)j.kr.w * sizeof *wk[t].acc)))
+            break;
+    if (!j.part || t < nthr) {
+        st = gs_err_set(err, GS_ERR_NOMEM, "PO sweep: out of memory for %zu frequencies", nb_max);
+        goto done;
+    }
+    if (nthr > 1 && pthread_mutex_init(&j.lock, NULL) != 0)
+        nthr = 1;
+    j.threaded = nthr > 1;
     d2 = pf->pixel_m * pf->pixel_m;
-    dk = 2.0 * GS_PI * df_hz / GS_C0;
     for (b = 0; b < nfreq; b += nb_max) {
-        size_t nb = nfreq - b < nb_max ? nfreq - b : nb_max;
-        double k0 = 2.0 * GS_PI * (f0_hz + (double)b * df_hz) / GS_C0;
-        memset(acc, 0, 2 * nb * (size_t)kr.w * sizeof *acc);
-        for (p = 0; p < pf->n; p += CH) {
-            lane_state st;
-            int cnt = pf->n - p < CH ? (int)(pf->n - p) : CH;
-            seed(pf, quad, p, cnt, k0, dk, &st);
-            (quad == GS_QUAD_SINC ? kr.sinc : kr.plain)(&st, nb, acc, acc + nb * (size_t)kr.w);
+        j.nb = nfreq - b < nb_max ? nfreq - b : nb_max;
+        j.k0 = 2.0 * GS_PI * (f0_hz + (double)b * df_hz) / GS_C0;
+        j.next = 0;
+        /* this thread is one of the workers; the others run beside it */
+        for (t = 1, started = 0; t < nthr; t++) {
+            if (pthread_create(&tid[t], NULL, sweep_work, &wk[t]) != 0)
+                break;
+            started = t;
         }
-        for (m = 0; m < nb; m++) {
-            double re = 0, im = 0, k = 2.0 * GS_PI * (f0_hz + (double)(b + m) * df_hz) / GS_C0;
-            double sc = quad == GS_QUAD_SINC ? d2 / (k * k) : d2;
-            int l;
-            for (l = 0; l < kr.w; l++) {
-                re += acc[m * (size_t)kr.w + l];
-                im += acc[(nb + m) * (size_t)kr.w + l];
+        sweep_work(&wk[0]);
+        for (t = 1; t <= started; t++)
+            pthread_join(tid[t], NULL);
+        /* the blocks in order: the same sum for any number of threads */
+        for (m = 0; m < j.nb; m++) {
+            double re = 0, im = 0, kk = 2.0 * GS_PI * (f0_hz + (double)(b + m) * df_hz) / GS_C0;
+            double sc = quad == GS_QUAD_SINC ? d2 / (kk * kk) : d2;
+            for (k = 0; k < j.nblk; k++) {
+                re += j.part[k * 2 * nb_max + 2 * m];
+                im += j.part[k * 2 * nb_max + 2 * m + 1];
             }
             I_out[b + m] = sc * (re + I * im);
         }
     }
-    free(acc);
-    return GS_OK;
+    if (j.threaded)
+        pthread_mutex_destroy(&j.lock);
+done:
+    for (t = 0; t < nthr; t++)
+        free(wk[t].acc);
+    free(j.part);
+    return st;
+}
+
+gs_status gs_po_integral_sweep(const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz, size_t nfreq,
+                               double complex *I_out, gs_err *err)
+{
+    return gs_po_integral_sweep_mt(pf, quad, f0_hz, df_hz, nfreq, I_out, 1, err);
 }

@@ -114,6 +114,7 @@ typedef struct rcs_shared {
     const double *freqs;
     size_t nf, naspect;
     gs_view_req req;
+    int sum_threads;       /* threads for each aspect's C pixel sum: threads / workers (fewer aspects than threads) */
     gs_rcs_row *rows;
     gs_tracer *tracer;     /* multiple reflections (bounces >= 2): shared, read-only */
     pthread_mutex_t lock;  /* guards next, done, stop and the progress callback */
@@ -185,10 +186,11 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
         }
     } else if (!job->sweep_direct && nf >= 4) {
         /* a uniform sweep: the phase and sinc recurrences (within 1e-10 dB of the direct sum) */
-        if ((st = gs_po_integral_sweep(&w->pf, job->quad, job->freq_hz.start, job->freq_hz.step, nf, w->ipo, &w->err)))
+        if ((st = gs_po_integral_sweep_mt(&w->pf, job->quad, job->freq_hz.start, job->freq_hz.step, nf, w->ipo,
+                                          sh->sum_threads, &w->err)))
             return st;
     } else {
-        gs_po_integral(&w->pf, job->quad, sh->freqs, nf, w->ipo);
+        gs_po_integral_mt(&w->pf, job->quad, sh->freqs, nf, w->ipo, sh->sum_threads);
     }
     /* ---- GO check: pi |R1 R2| at the frame's specular points (curvature.c) ---- */
     go.go_m2 = NAN;
@@ -323,8 +325,13 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         return gs_err_set(err, GS_ERR_ARG, "sweep: unknown edge mode %d", job->edge_mode);
     if (nthr > GS_MAX_THREADS)
         nthr = GS_MAX_THREADS;
-    if ((size_t)nthr > naspect)
+    /* fewer aspects than threads: one worker per aspect, the rest of the threads in each aspect's
+     * C pixel sum (bit-identical for any split) */
+    sh.sum_threads = 1;
+    if ((size_t)nthr > naspect) {
+        sh.sum_threads = nthr / (int)naspect;
         nthr = (int)naspect;
+    }
     sh.job = job;
     sh.render = job->render ? job->render : gs_render_fast;
     sh.nf = nf;
