@@ -30,7 +30,7 @@ static cli_opt rcs_opts[] = {
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"compute", "c|opencl", "where the pixel sums run: c (default) or opencl (the first GPU, else the first device; GS_CL_PLATFORM, GS_CL_DEVICE pick one)", NULL, NULL},
     {"sweep-method", "fast|direct", "frequency sweeps: fast (phase recurrences over the uniform steps, within 1e-10 dB, default) or direct (every frequency summed anew)", NULL, NULL},
-    {"threads", "N", "aspects rendered and summed in parallel (default: the number of cores; the rows are the same for any N)", NULL, NULL},
+    {"threads", "N", "aspects rendered and summed in parallel, and with fewer aspects than N the spare threads in each aspect's pixel sum (default: the number of cores; the rows are the same for any N)", NULL, NULL},
     /* ---- multiple reflections ---- */
     {"bounces", "N", "reflections traced: 1 = physical optics only (default), 2..16 adds rays bounced from the lit pixels (SBR, PO at every bounce from the second)", NULL, NULL},
     {"tracer", "T", "ray tracer for --bounces >= 2: auto (Embree where the build has it, default), bvh (the own BVH) or embree", NULL, NULL},
