@@ -242,7 +242,7 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs
  * recurrence in Reinsch's form) in the frequency index instead of a sincos and two sines per
  * pixel and frequency; the recurrences are seeded from libm every GS_PO_SWEEP_RESEED frequencies.
  * Relative rounding error per pixel term about 1e-16 * GS_PO_SWEEP_RESEED, so
- * |I - I_direct| <~ 1e-12 sum |terms|.  Worth it from about 4 frequencies (8 sines and cosines per
+ * |I - I_direct| <~ 1e-12 sum |terms|.  Worth it from about 4 frequencies (10 sines and cosines per
  * pixel to seed).  GS_ERR_ARG for non-finite or non-positive frequencies, an unknown quad or
  * missing arrays; GS_ERR_NOMEM.  nfreq = 0 does nothing. */
 #define GS_PO_SWEEP_RESEED 1024

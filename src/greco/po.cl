@@ -4,9 +4,11 @@
  * double, like src/greco/po.c) or -DGS_FP64=0 (float, compensated sums, heights relative to a
  * reference height that the host multiplies back in double).
  *
- * Work-item (lane, fc) sums the pixels p = lane, lane + nlanes, lane + 2 nlanes, ... in that order
- * at frequency fc of the chunk and writes its partial (re, im) to part[2 (fc nlanes + lane)].
- * The partition depends only on n and nlanes, never on the device or the work-group size, and
+ * gs_po_partial, the direct sum: work-item (lane, fc) sums the pixels lane, lane + nlanes, ... (on
+ * a double device the groups of 8 pixels lane, lane + nlanes, ...) in that order at frequency fc
+ * of the chunk and writes its partial (re, im) to part[2 (fc nlanes + lane)].  gs_po_sweep, the
+ * uniform-sweep recurrence (double only): below.  The partitions depend only on n and the host's
+ * constants (and, for the sweep, whether the device is a CPU), never on the work-group size, and
  * the host adds the partials in a fixed order, so repeated runs are bit-identical.
  */
 #pragma OPENCL FP_CONTRACT OFF
@@ -178,9 +180,7 @@ __kernel void gs_po_partial(__global const real *h, __global const real *sx, __g
 {
     uint lane = (uint)get_global_id(0), fc = (uint)get_global_id(1), p;
     real two_k, k_d, re = 0, im = 0;
-#if !GS_FP64
     real cre = 0, cim = 0; /* Kahan compensations */
-#endif
     if (lane >= nlanes)
         return;
     two_k = k2[fc];
@@ -191,10 +191,6 @@ __kernel void gs_po_partial(__global const real *h, __global const real *sx, __g
         if (has_w)
             q *= w[p];
         s = sincos(ph, &c);
-#if GS_FP64
-        re += q * c;
-        im += q * s;
-#else
         {
             real y = q * c - cre, t = re + y;
             cre = (t - re) - y;
@@ -204,7 +200,6 @@ __kernel void gs_po_partial(__global const real *h, __global const real *sx, __g
             cim = (t - im) - y;
             im = t;
         }
-#endif
     }
     part[2 * ((size_t)fc * nlanes + lane)] = re;
     part[2 * ((size_t)fc * nlanes + lane) + 1] = im;
@@ -216,7 +211,7 @@ __kernel void gs_po_partial(__global const real *h, __global const real *sx, __g
 /*
  * The uniform-sweep sum (gs_po_integral_sweep_cl): the recurrences of src/greco/po_sweep.c.
  * Work-item lane takes the pixels [lane ppl, min((lane + 1) ppl, n)), GS_SWEEP_VW at a time in a
- * vector (the last group padded with weight 0), seeds each group's states at k0 (sincos), then
+ * vector (the last group padded with weight 0), seeds each group's states at k0 (gs_sincos8), then
  * runs the nb frequencies k0 + m dk of this launch, adding each group's terms into its own
  * accumulators part[(lane nb + m) 2 + {0: re, 1: im}] (one vector per pixel slot, fma in the
  * recurrences).  At the end it adds the 8 slots in a fixed order into out[lane nb + m]; the host

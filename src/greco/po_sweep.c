@@ -3,16 +3,15 @@
  *
  * At k_m = k_0 + m dk every factor of a pixel's term is a linear recurrence in m:
  *   e^{j 2 k_m h}               the rotation z_{m+1} = z_m e^{j 2 dk h};
- *   sinc(k_m a) = s_m / k_m,    (c_m, s_m) = (cos(k_m a), sin(k_m a) / a) advanced by the rotation
- *                               by dk a written in these scaled coordinates:
- *                                 c' = C c - S1 s,  s' = S2 c + C s,
- *                               C = cos(dk a), S2 = dk sinc(dk a), S1 = a^2 S2,
- *                               well conditioned for every a, including a = 0 (s = k, sinc = 1);
- * so the term is D^2 w z_m s^x_m s^y_m / k_m^2 and costs about 26 flops per pixel and frequency
- * instead of a sincos and two sines.  The states are seeded exactly (libm) every GS_PO_SWEEP_RESEED
- * frequencies, which bounds the rounding drift; pixels go CH at a time through vector code
- * (AVX-512 or AVX2 + FMA where the CPU has them, chosen at run time; GS_SWEEP_NO_AVX512 set in the
- * environment keeps to AVX2).
+ *   sinc(k_m a) = s_m / k_m,    s_m = sin(k_m a) / a by the three-term sine recurrence in
+ *                               Reinsch's form (seed_axis), well conditioned for every a,
+ *                               including a = 0 (s = k, sinc = 1);
+ * so the term is D^2 w z_m s^x_m s^y_m / k_m^2 and costs 11 vector operations per 8 pixels and
+ * frequency instead of a sincos and two sines per pixel.  The states are seeded exactly (libm)
+ * every GS_PO_SWEEP_RESEED frequencies, which bounds the rounding drift; pixels go CH at a time
+ * through vector code (AVX-512 or AVX2 + FMA where the CPU has them, chosen at run time;
+ * GS_SWEEP_NO_AVX512 set in the environment keeps to AVX2), in fixed blocks of GS_PO_SWEEP_BLOCK
+ * pixels that threads may share (gs_po_integral_sweep_mt: the same bits for any thread count).
  */
 #include "grecosim/greco.h"
 
