@@ -52,6 +52,13 @@ typedef struct gs_render_stats {
 } gs_render_stats;
 gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                          gs_render_stats *stats, gs_err *err);
+/* gs_render_fast on up to `threads` threads (at most GS_RENDER_MAX_THREADS): the triangles set up
+ * in shares of the faces, then rasterised in bands of rows in face order, so the frame and the
+ * counts are the same, bit for bit.  Small jobs (threads <= 1, under 1024 faces, or fewer than
+ * 2 rows a thread) go to gs_render_fast. */
+#define GS_RENDER_MAX_THREADS 64
+gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                            gs_render_stats *stats, int threads, gs_err *err);
 
 /* The geometry engine's work for a mesh, shared by the renderers that draw meshes directly:
  * every vertex transformed and lit into cv (mesh->nverts entries, the caller's array; a flat mesh's

@@ -114,7 +114,8 @@ typedef struct rcs_shared {
     const double *freqs;
     size_t nf, naspect;
     gs_view_req req;
-    int sum_threads;       /* threads for each aspect's C pixel sum: threads / workers (fewer aspects than threads) */
+    int sum_threads;       /* threads for each aspect's fast render and C pixel sum: threads / workers
+                              (fewer aspects than threads) */
     gs_rcs_row *rows;
     gs_tracer *tracer;     /* multiple reflections (bounces >= 2): shared, read-only */
     pthread_mutex_t lock;  /* guards next, done, stop and the progress callback */
@@ -151,7 +152,11 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     if (ppw < w->tm.min_ppw)
         w->tm.min_ppw = ppw;
     t0 = now_s();
-    if ((st = sh->render(job->machine, job->mesh, &v, &w->fb, &rs, &w->err)))
+    /* spare threads (fewer aspects than threads): the fast renderer in bands (the same frame) */
+    st = sh->render == gs_render_fast && sh->sum_threads > 1
+             ? gs_render_fast_mt(job->machine, job->mesh, &v, &w->fb, &rs, sh->sum_threads, &w->err)
+             : sh->render(job->machine, job->mesh, &v, &w->fb, &rs, &w->err);
+    if (st)
         return st;
     w->tm.sim_cycles += rs.sim_cycles;
     w->tm.sim_frame_s += rs.sim_frame_s;

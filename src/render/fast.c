@@ -4,6 +4,7 @@
  */
 #include "grecosim/render.h"
 
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -148,6 +149,205 @@ gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view
     s.tris_in = mesh->nfaces;
     rc = GS_OK;
 done:
+    free(cv);
+    if (stats)
+        *stats = s;
+    return rc;
+}
+
+/* ---- gs_render_fast_mt: the same frame on several threads ---- */
+
+/* One thread's share: faces [f0, f1) set up into tris (phase 1), then rows [y0, y1) rasterised
+ * from every share's triangles in face order (phase 2). */
+typedef struct mt_share {
+    const gs_machine *m;
+    const gs_mesh *mesh;
+    const gs_hw_state *st;
+    gs_hw_cvert *cv;
+    size_t v0, v1, f0, f1;
+    gs_hw_tri *tris;
+    size_t ntris, cap;
+    size_t bad_face; /* the first face of the share with an index out of range, or SIZE_MAX */
+    int nomem;
+    int y0, y1;
+    struct mt_share *all;
+    int nshare;
+    gs_frame *fb;
+    gs_render_stats s;
+} mt_share;
+
+static void *mt_setup(void *arg)
+{
+    mt_share *sh = arg;
+    size_t i;
+    for (i = sh->v0; i < sh->v1; i++) {
+        float p[3], n[3] = {0.0f, 0.0f, 1.0f};
+        to_float(sh->mesh->pos[i], p);
+        if (sh->mesh->nrm)
+            to_float(sh->mesh->nrm[i], n);
+        gs_hw_transform_light(sh->st, p, n, &sh->cv[i]);
+    }
+    return NULL;
+}
+
+static void *mt_triangles(void *arg)
+{
+    mt_share *sh = arg;
+    size_t f;
+    int i, np;
+    gs_hw_cvert tri[3], poly[9];
+    gs_hw_wvert w[9], t3[3];
+    for (f = sh->f0; f < sh->f1; f++) {
+        if (!gs_render_face_corners(sh->st, sh->mesh, sh->cv, f, tri)) {
+            sh->bad_face = f;
+            return NULL;
+        }
+        np = gs_hw_clip_triangle(sh->st, tri, poly);
+        if (np < 3)
+            continue;
+        for (i = 0; i < np; i++)
+            gs_hw_snap(sh->m, &poly[i], &w[i]);
+        t3[0] = w[0];
+        for (i = 1; i + 1 < np; i++) {
+            t3[1] = w[i];
+            t3[2] = w[i + 1];
+            if (sh->ntris == sh->cap) {
+                size_t nc = sh->cap ? 2 * sh->cap : 1024;
+                gs_hw_tri *q = realloc(sh->tris, nc * sizeof *q);
+                if (!q) {
+                    sh->nomem = 1;
+                    return NULL;
+                }
+                sh->tris = q;
+                sh->cap = nc;
+            }
+            if (gs_hw_setup(sh->m, sh->st, t3, &sh->tris[sh->ntris]))
+                sh->ntris++;
+        }
+    }
+    return NULL;
+}
+
+static void *mt_raster(void *arg)
+{
+    mt_share *sh = arg;
+    int k, y, x0, x1;
+    size_t i;
+    for (k = 0; k < sh->nshare; k++) {
+        const mt_share *o = &sh->all[k];
+        for (i = 0; i < o->ntris; i++) {
+            const gs_hw_tri *t = &o->tris[i];
+            int ya = t->ymin > sh->y0 ? t->ymin : sh->y0, yb = t->ymax < sh->y1 - 1 ? t->ymax : sh->y1 - 1;
+            for (y = ya; y <= yb; y++) {
+                if (!gs_hw_span(t, y, &x0, &x1))
+                    continue;
+                sh->s.fragments += (uint64_t)(x1 - x0 + 1);
+                sh->s.writes += (uint64_t)gs_hw_raster_span(sh->m, t, y, x0, x1, sh->fb);
+            }
+        }
+    }
+    return NULL;
+}
+
+/* Run fn on every share: shares 1.. on their own threads, share 0 here; a share whose thread
+ * cannot start runs here too. */
+static void mt_run(mt_share *sh, int n, void *(*fn)(void *))
+{
+    pthread_t tid[GS_RENDER_MAX_THREADS];
+    int started[GS_RENDER_MAX_THREADS], k;
+    for (k = 1; k < n; k++)
+        started[k] = pthread_create(&tid[k], NULL, fn, &sh[k]) == 0;
+    fn(&sh[0]);
+    for (k = 1; k < n; k++) {
+        if (started[k])
+            pthread_join(tid[k], NULL);
+        else
+            fn(&sh[k]);
+    }
+}
+
+/*
+ * PURPOSE  gs_render_fast on up to `threads` threads, the same frame and counts bit for bit.
+ * METHOD   Vertices transformed in contiguous shares; then each thread sets up the triangles of
+ *          a contiguous share of the faces (clip, snap, setup: the per-triangle cost, with its
+ *          exact 128-bit plane equations) into its own list; then each thread rasterises a band
+ *          of rows from all the lists in face order, so every pixel sees its fragments in the
+ *          order of the one-thread renderer (the covered span of a row is computed from the
+ *          row itself, gs_hw_span).  A face index out of range is reported for the first such
+ *          face, before anything is drawn.
+ */
+gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                            gs_render_stats *stats, int threads, gs_err *err)
+{
+    mt_share sh[GS_RENDER_MAX_THREADS];
+    gs_hw_state st;
+    gs_hw_cvert *cv = NULL;
+    gs_render_stats s;
+    gs_status rc;
+    int n = threads > GS_RENDER_MAX_THREADS ? GS_RENDER_MAX_THREADS : threads, k;
+    size_t bad = SIZE_MAX;
+    if (n <= 1 || mesh->nfaces < 1024 || v->height < 2 * n)
+        return gs_render_fast(m, mesh, v, fb, stats, err);
+    memset(&s, 0, sizeof s);
+    if (v->width < 1 || v->height < 1 || v->width > GS_HW_MAX_VIEWPORT || v->height > GS_HW_MAX_VIEWPORT)
+        return gs_err_set(err, GS_ERR_RANGE, "render: view size %dx%d out of range (1..%d a side)",
+                          v->width, v->height, GS_HW_MAX_VIEWPORT);
+    gs_view_state(v, &st);
+    rc = frame_prepare(fb, v->width, v->height, m);
+    if (rc == GS_ERR_RANGE)
+        return gs_err_set(err, rc, "render: machine formats out of range (z %d bits, colour %d bits)",
+                          m->z_bits, m->colour_bits);
+    if (rc != GS_OK)
+        return gs_err_set(err, rc, "render: cannot allocate a %dx%d frame buffer (z %d, colour %d bits)",
+                          v->width, v->height, m->z_bits, m->colour_bits);
+    if (mesh->nverts > 0) {
+        if (mesh->nverts > SIZE_MAX / sizeof *cv)
+            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
+        cv = malloc(mesh->nverts * sizeof *cv);
+        if (!cv)
+            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
+    }
+    memset(sh, 0, sizeof sh);
+    for (k = 0; k < n; k++) {
+        sh[k].m = m;
+        sh[k].mesh = mesh;
+        sh[k].st = &st;
+        sh[k].cv = cv;
+        sh[k].v0 = mesh->nverts * (size_t)k / (size_t)n;
+        sh[k].v1 = mesh->nverts * (size_t)(k + 1) / (size_t)n;
+        sh[k].f0 = mesh->nfaces * (size_t)k / (size_t)n;
+        sh[k].f1 = mesh->nfaces * (size_t)(k + 1) / (size_t)n;
+        sh[k].bad_face = SIZE_MAX;
+        sh[k].y0 = (int)((long)v->height * k / n);
+        sh[k].y1 = (int)((long)v->height * (k + 1) / n);
+        sh[k].all = sh;
+        sh[k].nshare = n;
+        sh[k].fb = fb;
+    }
+    mt_run(sh, n, mt_setup);
+    mt_run(sh, n, mt_triangles);
+    for (k = 0; k < n; k++) {
+        if (sh[k].bad_face < bad)
+            bad = sh[k].bad_face;
+        if (sh[k].nomem && bad == SIZE_MAX)
+            rc = GS_ERR_NOMEM;
+        s.tris_setup += sh[k].ntris;
+    }
+    if (bad != SIZE_MAX) {
+        rc = gs_err_set(err, GS_ERR_ARG, "render: face %zu has a vertex index out of range", bad);
+    } else if (rc == GS_ERR_NOMEM) {
+        rc = gs_err_set(err, GS_ERR_NOMEM, "render: %zu faces: out of memory for the set-up triangles", mesh->nfaces);
+    } else {
+        mt_run(sh, n, mt_raster);
+        for (k = 0; k < n; k++) {
+            s.fragments += sh[k].s.fragments;
+            s.writes += sh[k].s.writes;
+        }
+        s.tris_in = mesh->nfaces;
+        rc = GS_OK;
+    }
+    for (k = 0; k < n; k++)
+        free(sh[k].tris);
     free(cv);
     if (stats)
         *stats = s;

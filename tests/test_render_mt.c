@@ -1,0 +1,128 @@
+/* gs_render_fast_mt against gs_render_fast: on 2, 3 and 7 threads the same frame (every depth and
+ * colour code) and the same counts, bit for bit, for smooth built-in targets, a flat mesh, a
+ * 100,000-triangle wavy mesh, oblique and grazing views; a face
+ * with a vertex index out of range is reported by number, as by the one-thread renderer. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "grecosim/greco.h"
+#include "grecosim/render.h"
+#include "grecosim/targets.h"
+#include "testutil.h"
+
+/* z = 0.05 sin(12 x) cos(9 y) over the unit square, n x n cells, smooth normals */
+static int wavy(gs_mesh *m, int n)
+{
+    int i, j;
+    gs_mesh_init(m);
+    if (gs_mesh_reserve(m, (size_t)(n + 1) * (n + 1), (size_t)2 * n * n, 1))
+        return -1;
+    for (j = 0; j <= n; j++)
+        for (i = 0; i <= n; i++) {
+            double x = (double)i / n - 0.5, y = (double)j / n - 0.5;
+            double zx = 0.6 * cos(12 * x) * cos(9 * y), zy = -0.45 * sin(12 * x) * sin(9 * y);
+            uint32_t idx;
+            if (gs_mesh_add_vertex(m, gs_v3(x, y, 0.05 * sin(12 * x) * cos(9 * y)), gs_v3_unit(gs_v3(-zx, -zy, 1)), &idx))
+                return -1;
+        }
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
+            if (gs_mesh_add_face(m, a, b, d, 0) || gs_mesh_add_face(m, a, d, c, 0))
+                return -1;
+        }
+    return 0;
+}
+
+static void compare(const char *name, const gs_mesh *m, double th, double ph, int res)
+{
+    static const int counts[] = {2, 3, 7};
+    gs_machine mach;
+    gs_view v;
+    gs_view_req req = {0, 0, res, 4096, 2};
+    gs_frame f1 = {0}, fn = {0};
+    gs_render_stats s1, sn;
+    gs_err err;
+    size_t c;
+    gs_machine_default(&mach);
+    if (gs_view_fit(&v, m, th * GS_PI / 180, ph * GS_PI / 180, &req, NULL, &err) ||
+        gs_render_fast(&mach, m, &v, &f1, &s1, &err)) {
+        gt_check(0, "%s: one-thread frame: %s", name, err.msg);
+        return;
+    }
+    for (c = 0; c < sizeof counts / sizeof *counts; c++) {
+        size_t npix = (size_t)f1.width * (size_t)f1.height, zd = 0, cd = 0, i;
+        if (gs_render_fast_mt(&mach, m, &v, &fn, &sn, counts[c], &err)) {
+            gt_check(0, "%s: %d threads: %s", name, counts[c], err.msg);
+            continue;
+        }
+        for (i = 0; i < npix; i++) {
+            zd += fn.z[i] != f1.z[i];
+            cd += memcmp(fn.rgb + 3 * i, f1.rgb + 3 * i, 3 * sizeof *fn.rgb) != 0;
+        }
+        gt_check(fn.width == f1.width && fn.height == f1.height && zd == 0 && cd == 0 && sn.tris_setup == s1.tris_setup &&
+                     sn.fragments == s1.fragments && sn.writes == s1.writes && sn.tris_in == s1.tris_in,
+                 "%s (%g, %g) %dx%d, %zu faces: %d threads: %zu depth and %zu colour codes differ; set up %llu/%llu, "
+                 "fragments %llu/%llu, writes %llu/%llu",
+                 name, th, ph, f1.width, f1.height, m->nfaces, counts[c], zd, cd, (unsigned long long)sn.tris_setup,
+                 (unsigned long long)s1.tris_setup, (unsigned long long)sn.fragments, (unsigned long long)s1.fragments,
+                 (unsigned long long)sn.writes, (unsigned long long)s1.writes);
+    }
+    gs_frame_release(&f1);
+    gs_frame_release(&fn);
+}
+
+int main(void)
+{
+    static const char *targets[] = {"almond", "sphere:r=1", "trihedral:a=0.3", "cylinder:r=0.2,l=1", "ogive"};
+    gs_mesh m;
+    gs_err err;
+    size_t t;
+    for (t = 0; t < sizeof targets / sizeof *targets; t++) {
+        gs_mesh_init(&m);
+        if (gs_target_build(targets[t], 3e8 / 10e9 / 300, &m, &err)) {
+            gt_check(0, "build %s: %s", targets[t], err.msg);
+            continue;
+        }
+        compare(targets[t], &m, 90, 30, 512);
+        compare(targets[t], &m, 37, 211, 301);
+        compare(targets[t], &m, 89.5, 0, 256);
+        gs_mesh_release(&m);
+    }
+    if (wavy(&m, 224) == 0) {
+        compare("wavy 100k", &m, 20, 30, 1024);
+        compare("wavy 100k, grazing", &m, 88, 10, 700);
+        gs_mesh_release(&m);
+    } else {
+        gt_check(0, "wavy mesh");
+    }
+    /* flat: no vertex normals, each face lit by its own normal */
+    if (wavy(&m, 40) == 0) {
+        free(m.nrm);
+        m.nrm = NULL;
+        compare("wavy 3200, flat", &m, 30, 60, 400);
+        /* a bad index in face 2000: the same error on one thread and on three */
+        {
+            gs_machine mach;
+            gs_view v;
+            gs_view_req req = {0, 0, 200, 4096, 2};
+            gs_frame fb = {0};
+            gs_err e1, e3;
+            gs_status s1, s3;
+            gs_machine_default(&mach);
+            gs_view_fit(&v, &m, 0.3, 0.2, &req, NULL, &err);
+            m.tri[2000][1] = (uint32_t)m.nverts + 5;
+            s1 = gs_render_fast(&mach, &m, &v, &fb, NULL, &e1);
+            s3 = gs_render_fast_mt(&mach, &m, &v, &fb, NULL, 3, &e3);
+            gt_check(s1 == GS_ERR_ARG && s3 == GS_ERR_ARG && strcmp(e1.msg, e3.msg) == 0,
+                     "bad face: one thread '%s', three '%s'", e1.msg, e3.msg);
+            gs_frame_release(&fb);
+        }
+        gs_mesh_release(&m);
+    } else {
+        gt_check(0, "flat mesh");
+    }
+    return gt_finish("test_render_mt");
+}
