@@ -1,7 +1,9 @@
 /* gs_render_fast_mt against gs_render_fast: on 2, 3 and 7 threads the same frame (every depth and
  * colour code) and the same counts, bit for bit, for smooth built-in targets, a flat mesh, a
- * 100,000-triangle wavy mesh, oblique and grazing views; a face
- * with a vertex index out of range is reported by number, as by the one-thread renderer. */
+ * 100,000-triangle wavy mesh, oblique and grazing views; a face with a vertex index out of range
+ * is reported by number, as by the one-thread renderer.  And gs_po_frame_decode_mt against
+ * gs_po_frame_decode on each frame, with and without the silhouette window: the same pixels,
+ * heights, slopes and weights in the same order, bit for bit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,6 +72,41 @@ static void compare(const char *name, const gs_mesh *m, double th, double ph, in
                  (unsigned long long)s1.tris_setup, (unsigned long long)sn.fragments, (unsigned long long)s1.fragments,
                  (unsigned long long)sn.writes, (unsigned long long)s1.writes);
     }
+    /* the decode of the one-thread frame */
+    {
+        int win;
+        for (win = 0; win < 2; win++) {
+            gs_po_frame p1, pn;
+            gs_po_frame_init(&p1);
+            gs_po_frame_init(&pn);
+            if (gs_po_frame_decode(&p1, &f1, &v, win, &err)) {
+                gt_check(0, "%s: decode: %s", name, err.msg);
+            } else {
+                for (c = 0; c < sizeof counts / sizeof *counts; c++) {
+                    int same;
+                    size_t nw = 0, i;
+                    if (gs_po_frame_decode_mt(&pn, &f1, &v, win, counts[c], &err)) {
+                        gt_check(0, "%s: decode on %d threads: %s", name, counts[c], err.msg);
+                        continue;
+                    }
+                    same = pn.n == p1.n && pn.has_w == p1.has_w && pn.pixel_m == p1.pixel_m &&
+                           (p1.n == 0 || (!memcmp(pn.h_m, p1.h_m, p1.n * sizeof *p1.h_m) &&
+                                          !memcmp(pn.sx, p1.sx, p1.n * sizeof *p1.sx) &&
+                                          !memcmp(pn.sy, p1.sy, p1.n * sizeof *p1.sy) &&
+                                          !memcmp(pn.w, p1.w, p1.n * sizeof *p1.w) &&
+                                          !memcmp(pn.pix, p1.pix, p1.n * sizeof *p1.pix)));
+                    for (i = 0; i < p1.n; i++)
+                        nw += p1.w[i] < 1.0;
+                    gt_check(same, "%s: decode%s on %d threads (%s): %zu pixels (%zu tapered) the same as on one (%zu)", name,
+                             win ? " with the window" : "", counts[c],
+                             (size_t)f1.width * f1.height >= 65536 && f1.height / 8 >= 2 ? "in bands" : "small frame: one thread",
+                             pn.n, nw, p1.n);
+                }
+            }
+            gs_po_frame_release(&p1);
+            gs_po_frame_release(&pn);
+        }
+    }
     gs_frame_release(&f1);
     gs_frame_release(&fn);
 }
@@ -89,6 +126,9 @@ int main(void)
         compare(targets[t], &m, 90, 30, 512);
         compare(targets[t], &m, 37, 211, 301);
         compare(targets[t], &m, 89.5, 0, 256);
+        /* flat caps nearly edge-on beside a curved side: the window's crease map decides which cap
+         * pixels near the side are tapered */
+        compare(targets[t], &m, 82, 30, 600);
         gs_mesh_release(&m);
     }
     if (wavy(&m, 224) == 0) {

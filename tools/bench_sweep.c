@@ -22,6 +22,10 @@
  * lazy compile); tp_ratio_* = cl_* / c1_* (same method); one_aspect_run1, one_aspect_run_all:
  * gs_rcs_run of one aspect (recurrence, all its model terms) on 1 and on T threads (the aspect's
  * pixel sum split over the threads by pixel blocks), medians of 3.
+ *   bench_sweep_host case=NAME threads=T render_ms=.. decode_ms=.. render_mt_ms=.. decode_mt_ms=..
+ *     cl_sweep_hostmt=.. cl_direct_hostmt=.. tp_ratio_sweep_hostmt=..
+ * the host's part on one and on T threads (gs_render_fast_mt, gs_po_frame_decode_mt), and the
+ * OpenCL throughput with the host's part on T threads (tp_ratio_sweep_hostmt: against c1_sweep).
  *   bench_sweep_sums case=NAME c1_direct_ms=.. cl_direct_ms=.. sum_ratio_direct=.. c1_sweep_ms=..
  *     cl_sweep_ms=.. sum_ratio_sweep=.. c1_direct_over_cl_sweep=.. cl_max_rel_direct=.. cl_max_rel_sweep=..
  * the pixel sums alone at 256 frequencies (medians), their ratios for the same method, and the
@@ -131,7 +135,7 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
     double tr[REPS], td[REPS], t1[REPS], ts1[REPS], ts[REPS], td256[REPS_DIRECT], tm[REPS];
     double freqs[NF], f0 = 6e9, df = 4e9 / (NF - 1), f1 = 10e9, maxdb = 0;
     double complex idir[NF], isw[NF], i1, is1, imod[NF], icl[NF], icld[NF];
-    double tcl[REPS], tcld[REPS_DIRECT];
+    double tcl[REPS], tcld[REPS_DIRECT], trt[REPS], tdt[REPS];
     int capped, r, th = gs_default_threads();
     size_t f;
     gs_machine_default(&mach);
@@ -169,6 +173,17 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
         gs_po_integral(&pf, GS_QUAD_SINC, freqs, NF, idir);
         td256[r] = now_s() - h;
     }
+    /* render and decode on all the threads (as gs_rcs_run with fewer aspects than threads) */
+    for (r = 0; r < REPS; r++) {
+        double a = now_s(), b;
+        if (gs_render_fast_mt(&mach, m, &v, &fb, NULL, th, &err))
+            fail(&err);
+        b = now_s();
+        if (gs_po_frame_decode_mt(&pf, &fb, &v, 1, th, &err))
+            fail(&err);
+        trt[r] = b - a;
+        tdt[r] = now_s() - b;
+    }
     for (r = 0; r < REPS; r++) {
         double h = now_s();
         if (gs_rim_extract(&rim, m, &v, &fb, &err) || gs_edgefix_extract(&ef, m, &v, &fb, &err))
@@ -204,7 +219,7 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
     {
         double mr = median(tr, REPS), md = median(td, REPS), m1 = median(t1, REPS), ms1 = median(ts1, REPS);
         double ms = median(ts, REPS), mdir = median(td256, REPS_DIRECT), mm = median(tm, REPS);
-        double base = mr + md + m1, per = mr + md;
+        double base = mr + md + m1, per = mr + md, mrt = median(trt, REPS), mdt = median(tdt, REPS);
         double mcl = cl ? median(tcl, REPS) : 0, mcld = cl ? median(tcld, REPS_DIRECT) : 0;
         double tp_d1 = NF / (per + mdir), tp_s1 = NF / (per + ms), tp_dall, tp_sall;
         double tp_cld = 0, tp_cls = 0, tp_clrun_s1 = 0, tp_clrun_sall = 0, tp_clrun_d1 = 0, tp_one1, tp_oneall;
@@ -238,6 +253,10 @@ static void run_case(const char *name, const gs_mesh *m, int res, double theta, 
                "tp_ratio_direct=%.2f tp_ratio_sweep=%.2f one_aspect_run1=%.0f one_aspect_run_all=%.0f\n",
                name, NF, th, tp_d1, tp_s1, tp_dall, tp_sall, tp_cld, tp_cls, tp_clrun_d1, tp_clrun_s1, tp_clrun_sall,
                cl ? tp_cld / tp_d1 : 0, cl ? tp_cls / tp_s1 : 0, tp_one1, tp_oneall);
+        printf("bench_sweep_host case=%s threads=%d render_ms=%.2f decode_ms=%.2f render_mt_ms=%.2f decode_mt_ms=%.2f "
+               "cl_sweep_hostmt=%.0f cl_direct_hostmt=%.0f tp_ratio_sweep_hostmt=%.2f\n",
+               name, th, mr * 1e3, md * 1e3, mrt * 1e3, mdt * 1e3, cl ? NF / (mrt + mdt + mcl) : 0,
+               cl ? NF / (mrt + mdt + mcld) : 0, cl ? NF / (mrt + mdt + mcl) / tp_s1 : 0);
         printf("bench_sweep_sums case=%s c1_direct_ms=%.1f cl_direct_ms=%.1f sum_ratio_direct=%.2f c1_sweep_ms=%.2f "
                "cl_sweep_ms=%.2f sum_ratio_sweep=%.2f c1_direct_over_cl_sweep=%.1f cl_max_rel_direct=%.2e "
                "cl_max_rel_sweep=%.2e\n",

@@ -58,6 +58,11 @@ void gs_po_frame_release(gs_po_frame *pf);
 /* Decode the frame (depth -> height via the view, colour -> normal) into pf; window: 1 to apply
  * the silhouette window (use with the silhouette term), 0 for none. */
 gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err);
+/* gs_po_frame_decode on up to `threads` threads (bands of rows; the crease map in separable
+ * passes): the same pf, bit for bit.  Small frames (under 65,536 pixels or 8 rows a thread) are
+ * decoded on this thread. */
+gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, int threads,
+                                gs_err *err);
 
 /* The PO integral I (m^2) at each of nfreq frequencies. */
 void gs_po_integral(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,

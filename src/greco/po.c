@@ -199,6 +199,244 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
     return GS_OK;
 }
 
+/* ---- gs_po_frame_decode_mt: the same decode in bands of rows ---- */
+
+typedef struct dec_band {
+    const gs_frame *fb;
+    const gs_view *v;
+    gs_po_frame *pf;
+    int j0, j1, window, phase;
+    unsigned char *curved, *tmp, *pairs; /* width * height each (window) */
+    const double *lut;
+    double lim2, hscale;
+    size_t ncov, off, nout; /* covered pixels of the band, where its entries start, how many it wrote */
+} dec_band;
+
+/* The phases, each over the band's rows: 0 the covered count; 1 the smooth pairs (bit 0 the pair
+ * (p, p + 1), bit 1 the pair (p, p + w), as curved_map); 2 the curved map before the dilation;
+ * 3 its horizontal and 4 its vertical dilation; 5 the decode into the band's slots from b->off on
+ * (as gs_po_frame_decode). */
+static void dec_count(dec_band *b)
+{
+    const gs_frame *fb = b->fb;
+    uint32_t zc = gs_frame_zclear(fb);
+    size_t p, p0 = (size_t)b->j0 * fb->width, p1 = (size_t)b->j1 * fb->width, n = 0;
+    for (p = p0; p < p1; p++)
+        n += fb->z[p] != zc;
+    b->ncov = n;
+}
+
+static void dec_pairs(dec_band *b)
+{
+    const gs_frame *fb = b->fb;
+    int w = fb->width, h = fb->height, i, j;
+    uint32_t zc = gs_frame_zclear(fb);
+    for (j = b->j0; j < b->j1; j++)
+        for (i = 0; i < w; i++) {
+            size_t p = (size_t)j * w + i;
+            int r = 0, u = 0;
+            if (fb->z[p] != zc) {
+                r = i + 1 < w && fb->z[p + 1] != zc && smooth_pair(fb, p, p + 1, b->lim2);
+                u = j + 1 < h && fb->z[p + w] != zc && smooth_pair(fb, p, p + w, b->lim2);
+            }
+            b->pairs[p] = (unsigned char)(r | u << 1);
+        }
+}
+
+static void dec_curved(dec_band *b)
+{
+    int w = b->fb->width, i, j;
+    for (j = b->j0; j < b->j1; j++)
+        for (i = 0; i < w; i++) {
+            size_t p = (size_t)j * w + i;
+            b->curved[p] = (unsigned char)((b->pairs[p] & 3) != 0 || (i > 0 && (b->pairs[p - 1] & 1)) ||
+                                           (j > 0 && (b->pairs[p - w] & 2)));
+        }
+}
+
+static void dec_dilate_x(dec_band *b)
+{
+    int w = b->fb->width, i, j, d;
+    for (j = b->j0; j < b->j1; j++)
+        for (i = 0; i < w; i++) {
+            unsigned char c = 0;
+            for (d = -2; d <= 2 && !c; d++)
+                if (i + d >= 0 && i + d < w)
+                    c = b->curved[(size_t)j * w + i + d];
+            b->tmp[(size_t)j * w + i] = c;
+        }
+}
+
+static void dec_dilate_y(dec_band *b)
+{
+    int w = b->fb->width, h = b->fb->height, i, j, d;
+    for (j = b->j0; j < b->j1; j++)
+        for (i = 0; i < w; i++) {
+            unsigned char c = 0;
+            for (d = -2; d <= 2 && !c; d++)
+                if (j + d >= 0 && j + d < h)
+                    c = b->tmp[(size_t)(j + d) * w + i];
+            b->curved[(size_t)j * w + i] = c;
+        }
+}
+
+static void dec_decode(dec_band *b)
+{
+    const gs_frame *fb = b->fb;
+    gs_po_frame *pf = b->pf;
+    uint32_t zc = gs_frame_zclear(fb);
+    size_t p, p0 = (size_t)b->j0 * fb->width, p1 = (size_t)b->j1 * fb->width, q = b->off;
+    for (p = p0; p < p1; p++) {
+        const uint16_t *rgb = fb->rgb + 3 * p;
+        double nv[3], nz, wt = 1.0, len;
+        if (fb->z[p] == zc)
+            continue;
+        nv[0] = b->lut[rgb[0]];
+        nv[1] = b->lut[rgb[1]];
+        nv[2] = b->lut[rgb[2]];
+        len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+        if (len == 0.0) {
+            nv[0] = nv[1] = 0.0;
+            nv[2] = 1.0;
+        } else {
+            nv[0] /= len;
+            nv[1] /= len;
+            nv[2] /= len;
+        }
+        if (b->window && nv[2] < GS_PO_WIN_NZ1 && b->curved[p]) {
+            wt = window_weight(nv[2]);
+            if (wt == 0.0)
+                continue;
+        }
+        nz = nv[2] > 1e-12 ? nv[2] : 1e-12;
+        pf->h_m[q] = b->v->hmax_m - (double)fb->z[p] * b->hscale;
+        pf->sx[q] = clamp_slope(nv[0] / nz);
+        pf->sy[q] = clamp_slope(nv[1] / nz);
+        pf->w[q] = wt;
+        pf->pix[q] = p;
+        q++;
+    }
+    b->nout = q - b->off;
+}
+
+static void dec_rows(dec_band *b)
+{
+    static void (*const phase[])(dec_band *) = {dec_count, dec_pairs, dec_curved, dec_dilate_x, dec_dilate_y, dec_decode};
+    phase[b->phase](b);
+}
+
+static void *dec_work(void *arg)
+{
+    dec_rows(arg);
+    return NULL;
+}
+
+static void dec_phase(dec_band *b, int n, int phase)
+{
+    pthread_t tid[GS_MAX_THREADS];
+    int started[GS_MAX_THREADS], k;
+    for (k = 0; k < n; k++)
+        b[k].phase = phase;
+    for (k = 1; k < n; k++)
+        started[k] = pthread_create(&tid[k], NULL, dec_work, &b[k]) == 0;
+    dec_rows(&b[0]);
+    for (k = 1; k < n; k++) {
+        if (started[k])
+            pthread_join(tid[k], NULL);
+        else
+            dec_rows(&b[k]);
+    }
+}
+
+gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, int threads,
+                                gs_err *err)
+{
+    dec_band b[GS_MAX_THREADS];
+    size_t npix = (size_t)fb->width * (size_t)fb->height, n = 0, dst;
+    double lut[1 << 12], cmax = (double)((1u << fb->colour_bits) - 1);
+    double half = 0.5 * cmax;
+    unsigned char *maps = NULL;
+    unsigned c;
+    int nb = threads > GS_MAX_THREADS ? GS_MAX_THREADS : threads, k;
+    if (nb > fb->height / 8)
+        nb = fb->height / 8;
+    if (nb <= 1 || npix < 65536)
+        return gs_po_frame_decode(pf, fb, v, window, err);
+    memset(b, 0, sizeof b);
+    for (c = 0; c < (1u << fb->colour_bits) && c < (1u << 12); c++)
+        lut[c] = 2.0 * (double)c / cmax - 1.0;
+    for (k = 0; k < nb; k++) {
+        b[k].fb = fb;
+        b[k].v = v;
+        b[k].pf = pf;
+        b[k].j0 = (int)((long)fb->height * k / nb);
+        b[k].j1 = (int)((long)fb->height * (k + 1) / nb);
+        b[k].window = window;
+        b[k].lut = lut;
+        b[k].lim2 = (2 - 2 * GS_PO_SMOOTH_COS) * half * half;
+        b[k].hscale = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
+    }
+    dec_phase(b, nb, 0);
+    for (k = 0; k < nb; k++) {
+        b[k].off = n;
+        n += b[k].ncov;
+    }
+    pf->n = 0;
+    pf->pixel_m = v->pixel_m;
+    pf->has_w = window;
+    if (n > pf->cap) {
+        double *a = realloc(pf->h_m, n * sizeof *a), *s2 = a ? realloc(pf->sx, n * sizeof *s2) : NULL;
+        double *c2 = NULL, *d = NULL;
+        size_t *ix;
+        if (a)
+            pf->h_m = a;
+        if (s2)
+            pf->sx = s2;
+        c2 = s2 ? realloc(pf->sy, n * sizeof *c2) : NULL;
+        if (c2)
+            pf->sy = c2;
+        d = c2 ? realloc(pf->w, n * sizeof *d) : NULL;
+        if (d)
+            pf->w = d;
+        if (!d || !(ix = realloc(pf->pix, n * sizeof *ix))) {
+            gs_po_frame_release(pf);
+            return gs_err_set(err, GS_ERR_NOMEM, "PO: out of memory for %zu pixels", n);
+        }
+        pf->pix = ix;
+        pf->cap = n;
+    }
+    if (n == 0)
+        return GS_OK;
+    if (window) {
+        if (!(maps = malloc(3 * npix)))
+            return gs_err_set(err, GS_ERR_NOMEM, "PO: out of memory for %zu pixels", npix);
+        for (k = 0; k < nb; k++) {
+            b[k].curved = maps;
+            b[k].tmp = maps + npix;
+            b[k].pairs = maps + 2 * npix;
+        }
+        dec_phase(b, nb, 1);
+        dec_phase(b, nb, 2);
+        dec_phase(b, nb, 3);
+        dec_phase(b, nb, 4);
+    }
+    dec_phase(b, nb, 5);
+    /* the bands' entries one after another, in row order (as the one-thread decode) */
+    for (k = 0, dst = 0; k < nb; k++) {
+        if (dst != b[k].off && b[k].nout > 0) {
+            memmove(pf->h_m + dst, pf->h_m + b[k].off, b[k].nout * sizeof *pf->h_m);
+            memmove(pf->sx + dst, pf->sx + b[k].off, b[k].nout * sizeof *pf->sx);
+            memmove(pf->sy + dst, pf->sy + b[k].off, b[k].nout * sizeof *pf->sy);
+            memmove(pf->w + dst, pf->w + b[k].off, b[k].nout * sizeof *pf->w);
+            memmove(pf->pix + dst, pf->pix + b[k].off, b[k].nout * sizeof *pf->pix);
+        }
+        dst += b[k].nout;
+    }
+    pf->n = dst;
+    free(maps);
+    return GS_OK;
+}
+
 static double sinc(double u)
 {
     if (fabs(u) < 1e-4)

@@ -161,7 +161,7 @@ static gs_status rcs_aspect(rcs_worker *w, size_t a)
     w->tm.sim_cycles += rs.sim_cycles;
     w->tm.sim_frame_s += rs.sim_frame_s;
     t1 = now_s();
-    st = gs_po_frame_decode(&w->pf, &w->fb, &v, job->silhouette && model, &w->err);
+    st = gs_po_frame_decode_mt(&w->pf, &w->fb, &v, job->silhouette && model, sh->sum_threads, &w->err);
     if (!st && job->silhouette && model)
         st = gs_rim_extract(&w->rim, job->mesh, &v, &w->fb, &w->err);
     if (!st && job->edges && model)
