@@ -13,30 +13,7 @@
 #include "grecosim/render.h"
 #include "grecosim/targets.h"
 #include "testutil.h"
-
-/* z = 0.05 sin(12 x) cos(9 y) over the unit square, n x n cells, smooth normals */
-static int wavy(gs_mesh *m, int n)
-{
-    int i, j;
-    gs_mesh_init(m);
-    if (gs_mesh_reserve(m, (size_t)(n + 1) * (n + 1), (size_t)2 * n * n, 1))
-        return -1;
-    for (j = 0; j <= n; j++)
-        for (i = 0; i <= n; i++) {
-            double x = (double)i / n - 0.5, y = (double)j / n - 0.5;
-            double zx = 0.6 * cos(12 * x) * cos(9 * y), zy = -0.45 * sin(12 * x) * sin(9 * y);
-            uint32_t idx;
-            if (gs_mesh_add_vertex(m, gs_v3(x, y, 0.05 * sin(12 * x) * cos(9 * y)), gs_v3_unit(gs_v3(-zx, -zy, 1)), &idx))
-                return -1;
-        }
-    for (j = 0; j < n; j++)
-        for (i = 0; i < n; i++) {
-            uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
-            if (gs_mesh_add_face(m, a, b, d, 0) || gs_mesh_add_face(m, a, d, c, 0))
-                return -1;
-        }
-    return 0;
-}
+#include "../tools/benchutil.h" /* bench_wavy_grid, the benchmark meshes */
 
 static void compare(const char *name, const gs_mesh *m, double th, double ph, int res)
 {
@@ -131,7 +108,7 @@ int main(void)
         compare(targets[t], &m, 82, 30, 600);
         gs_mesh_release(&m);
     }
-    if (wavy(&m, 224) == 0) {
+    if (bench_wavy_grid(&m, 224) == 0) {
         compare("wavy 100k", &m, 20, 30, 1024);
         compare("wavy 100k, grazing", &m, 88, 10, 700);
         gs_mesh_release(&m);
@@ -139,7 +116,7 @@ int main(void)
         gt_check(0, "wavy mesh");
     }
     /* flat: no vertex normals, each face lit by its own normal */
-    if (wavy(&m, 40) == 0) {
+    if (bench_wavy_grid(&m, 40) == 0) {
         free(m.nrm);
         m.nrm = NULL;
         compare("wavy 3200, flat", &m, 30, 60, 400);

@@ -33,10 +33,10 @@ static inline double median(double *v, int n)
     return v[n / 2];
 }
 
-/* A wavy 224 x 224 grid: 100,352 triangles with smooth normals (the 100k-triangle benchmark mesh). */
-static inline int bench_wavy_mesh(gs_mesh *m)
+/* z = 0.05 sin(12 x) cos(9 y) over the unit square, n x n cells: 2 n^2 triangles with smooth
+ * normals (also used by tests/test_render_mt.c). */
+static inline int bench_wavy_grid(gs_mesh *m, int n)
 {
-    const int n = 224;
     int i, j;
     gs_mesh_init(m);
     if (gs_mesh_reserve(m, (size_t)(n + 1) * (n + 1), (size_t)2 * n * n, 1))
@@ -58,5 +58,8 @@ static inline int bench_wavy_mesh(gs_mesh *m)
         }
     return 0;
 }
+
+/* The wavy 224 x 224 grid: 100,352 triangles (the 100k-triangle benchmark mesh). */
+static inline int bench_wavy_mesh(gs_mesh *m) { return bench_wavy_grid(m, 224); }
 
 #endif

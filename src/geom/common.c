@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,4 +59,23 @@ int gs_parse_int(const char *s, long *out)
         return -1;
     *out = v;
     return 0;
+}
+
+void gs_run_parallel(int n, void *(*fn)(void *), void *items, size_t item_size)
+{
+    pthread_t tid[GS_PAR_MAX];
+    int started[GS_PAR_MAX], k;
+    char *base = items;
+    if (n > GS_PAR_MAX)
+        n = GS_PAR_MAX;
+    for (k = 1; k < n; k++)
+        started[k] = pthread_create(&tid[k], NULL, fn, base + (size_t)k * item_size) == 0;
+    if (n > 0)
+        fn(base);
+    for (k = 1; k < n; k++) {
+        if (started[k])
+            pthread_join(tid[k], NULL);
+        else
+            fn(base + (size_t)k * item_size);
+    }
 }

@@ -4,7 +4,6 @@
 #include "grecosim/greco.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -117,20 +116,46 @@ static void curved_map(const gs_frame *fb, unsigned char *curved, unsigned char 
         }
 }
 
-gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err)
+/* Covered pixel p of fb into pf's slot q: height, slopes, window weight (tapered where tapered
+ * is set and the normal leans past GS_PO_WIN_NZ1); returns 0 if its weight is 0 (nothing
+ * written), else 1.  The normal is decoded as gs_hw_decode_normal, channel by channel from lut. */
+static int decode_pixel(const gs_frame *fb, size_t p, const double *lut, int tapered, double hmax, double hscale,
+                        gs_po_frame *pf, size_t q)
 {
-    size_t npix = (size_t)fb->width * (size_t)fb->height, p, n = 0;
-    uint32_t zc = gs_frame_zclear(fb);
-    unsigned char *curved = NULL;
-    double lut[1 << 12], cmax = (double)((1u << fb->colour_bits) - 1);
-    double hscale = (v->hmax_m - v->hmin_m) / (double)zc;
-    int i, j;
-    unsigned c;
+    const uint16_t *rgb = fb->rgb + 3 * p;
+    double nv[3], nz, w = 1.0, len;
+    nv[0] = lut[rgb[0]];
+    nv[1] = lut[rgb[1]];
+    nv[2] = lut[rgb[2]];
+    len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+    if (len == 0.0) {
+        nv[0] = nv[1] = 0.0;
+        nv[2] = 1.0;
+    } else {
+        nv[0] /= len;
+        nv[1] /= len;
+        nv[2] /= len;
+    }
+    if (tapered && nv[2] < GS_PO_WIN_NZ1) {
+        w = window_weight(nv[2]);
+        if (w == 0.0)
+            return 0;
+    }
+    nz = nv[2] > 1e-12 ? nv[2] : 1e-12;
+    pf->h_m[q] = hmax - (double)fb->z[p] * hscale;
+    pf->sx[q] = clamp_slope(nv[0] / nz);
+    pf->sy[q] = clamp_slope(nv[1] / nz);
+    pf->w[q] = w;
+    pf->pix[q] = p;
+    return 1;
+}
 
-    for (p = 0; p < npix; p++)
-        n += fb->z[p] != zc;
+/* pf emptied for a frame of up to n pixels (its arrays grown to n if smaller); GS_ERR_NOMEM (pf
+ * released) if they cannot be. */
+static gs_status frame_reserve(gs_po_frame *pf, size_t n, double pixel_m, int window, gs_err *err)
+{
     pf->n = 0;
-    pf->pixel_m = v->pixel_m;
+    pf->pixel_m = pixel_m;
     pf->has_w = window;
     if (n > pf->cap) {
         double *a = realloc(pf->h_m, n * sizeof *a), *b = a ? realloc(pf->sx, n * sizeof *b) : NULL;
@@ -153,6 +178,23 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
         pf->pix = ix;
         pf->cap = n;
     }
+    return GS_OK;
+}
+
+gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err)
+{
+    size_t npix = (size_t)fb->width * (size_t)fb->height, p, n = 0;
+    uint32_t zc = gs_frame_zclear(fb);
+    unsigned char *curved = NULL;
+    double lut[1 << 12], cmax = (double)((1u << fb->colour_bits) - 1);
+    double hscale = (v->hmax_m - v->hmin_m) / (double)zc;
+    int i, j;
+    unsigned c;
+
+    for (p = 0; p < npix; p++)
+        n += fb->z[p] != zc;
+    if (frame_reserve(pf, n, v->pixel_m, window, err))
+        return GS_ERR_NOMEM;
     if (n == 0)
         return GS_OK;
     if (window) {
@@ -166,34 +208,9 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
         lut[c] = 2.0 * (double)c / cmax - 1.0;
     for (j = 0, p = 0; j < fb->height; j++)
         for (i = 0; i < fb->width; i++, p++) {
-            const uint16_t *rgb = fb->rgb + 3 * p;
-            double nv[3], nz, w = 1.0, len;
             if (fb->z[p] == zc)
                 continue;
-            nv[0] = lut[rgb[0]];
-            nv[1] = lut[rgb[1]];
-            nv[2] = lut[rgb[2]];
-            len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
-            if (len == 0.0) {
-                nv[0] = nv[1] = 0.0;
-                nv[2] = 1.0;
-            } else {
-                nv[0] /= len;
-                nv[1] /= len;
-                nv[2] /= len;
-            }
-            if (window && nv[2] < GS_PO_WIN_NZ1 && curved[p]) {
-                w = window_weight(nv[2]);
-                if (w == 0.0)
-                    continue;
-            }
-            nz = nv[2] > 1e-12 ? nv[2] : 1e-12;
-            pf->h_m[pf->n] = v->hmax_m - (double)fb->z[p] * hscale;
-            pf->sx[pf->n] = clamp_slope(nv[0] / nz);
-            pf->sy[pf->n] = clamp_slope(nv[1] / nz);
-            pf->w[pf->n] = w;
-            pf->pix[pf->n] = p;
-            pf->n++;
+            pf->n += decode_pixel(fb, p, lut, window && curved[p], v->hmax_m, hscale, pf, pf->n);
         }
     free(curved);
     return GS_OK;
@@ -287,34 +304,9 @@ static void dec_decode(dec_band *b)
     uint32_t zc = gs_frame_zclear(fb);
     size_t p, p0 = (size_t)b->j0 * fb->width, p1 = (size_t)b->j1 * fb->width, q = b->off;
     for (p = p0; p < p1; p++) {
-        const uint16_t *rgb = fb->rgb + 3 * p;
-        double nv[3], nz, wt = 1.0, len;
         if (fb->z[p] == zc)
             continue;
-        nv[0] = b->lut[rgb[0]];
-        nv[1] = b->lut[rgb[1]];
-        nv[2] = b->lut[rgb[2]];
-        len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
-        if (len == 0.0) {
-            nv[0] = nv[1] = 0.0;
-            nv[2] = 1.0;
-        } else {
-            nv[0] /= len;
-            nv[1] /= len;
-            nv[2] /= len;
-        }
-        if (b->window && nv[2] < GS_PO_WIN_NZ1 && b->curved[p]) {
-            wt = window_weight(nv[2]);
-            if (wt == 0.0)
-                continue;
-        }
-        nz = nv[2] > 1e-12 ? nv[2] : 1e-12;
-        pf->h_m[q] = b->v->hmax_m - (double)fb->z[p] * b->hscale;
-        pf->sx[q] = clamp_slope(nv[0] / nz);
-        pf->sy[q] = clamp_slope(nv[1] / nz);
-        pf->w[q] = wt;
-        pf->pix[q] = p;
-        q++;
+        q += decode_pixel(fb, p, b->lut, b->window && b->curved[p], b->v->hmax_m, b->hscale, pf, q);
     }
     b->nout = q - b->off;
 }
@@ -333,19 +325,10 @@ static void *dec_work(void *arg)
 
 static void dec_phase(dec_band *b, int n, int phase)
 {
-    pthread_t tid[GS_MAX_THREADS];
-    int started[GS_MAX_THREADS], k;
+    int k;
     for (k = 0; k < n; k++)
         b[k].phase = phase;
-    for (k = 1; k < n; k++)
-        started[k] = pthread_create(&tid[k], NULL, dec_work, &b[k]) == 0;
-    dec_rows(&b[0]);
-    for (k = 1; k < n; k++) {
-        if (started[k])
-            pthread_join(tid[k], NULL);
-        else
-            dec_rows(&b[k]);
-    }
+    gs_run_parallel(n, dec_work, b, sizeof *b);
 }
 
 gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, int threads,
@@ -381,30 +364,8 @@ gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_vi
         b[k].off = n;
         n += b[k].ncov;
     }
-    pf->n = 0;
-    pf->pixel_m = v->pixel_m;
-    pf->has_w = window;
-    if (n > pf->cap) {
-        double *a = realloc(pf->h_m, n * sizeof *a), *s2 = a ? realloc(pf->sx, n * sizeof *s2) : NULL;
-        double *c2 = NULL, *d = NULL;
-        size_t *ix;
-        if (a)
-            pf->h_m = a;
-        if (s2)
-            pf->sx = s2;
-        c2 = s2 ? realloc(pf->sy, n * sizeof *c2) : NULL;
-        if (c2)
-            pf->sy = c2;
-        d = c2 ? realloc(pf->w, n * sizeof *d) : NULL;
-        if (d)
-            pf->w = d;
-        if (!d || !(ix = realloc(pf->pix, n * sizeof *ix))) {
-            gs_po_frame_release(pf);
-            return gs_err_set(err, GS_ERR_NOMEM, "PO: out of memory for %zu pixels", n);
-        }
-        pf->pix = ix;
-        pf->cap = n;
-    }
+    if (frame_reserve(pf, n, v->pixel_m, window, err))
+        return GS_ERR_NOMEM;
     if (n == 0)
         return GS_OK;
     if (window) {
@@ -484,25 +445,17 @@ void gs_po_integral_mt(const gs_po_frame *pf, gs_quad quad, const double *freq_h
                        double complex *I_out, int threads)
 {
     direct_part part[GS_MAX_THREADS];
-    pthread_t tid[GS_MAX_THREADS];
-    int nthr = threads < 1 ? 1 : threads > GS_MAX_THREADS ? GS_MAX_THREADS : threads, t, started[GS_MAX_THREADS];
+    int nthr = threads < 1 ? 1 : threads > GS_MAX_THREADS ? GS_MAX_THREADS : threads, t;
     size_t f0 = 0;
     if ((size_t)nthr > nfreq)
         nthr = nfreq > 0 ? (int)nfreq : 1;
-    /* contiguous shares of the frequencies; a share whose thread cannot start is summed here */
+    /* contiguous shares of the frequencies */
     for (t = 0; t < nthr; t++) {
         size_t nf = nfreq / (size_t)nthr + ((size_t)t < nfreq % (size_t)nthr);
         part[t] = (direct_part){pf, quad, freq_hz + f0, nf, I_out + f0};
         f0 += nf;
-        started[t] = t > 0 && pthread_create(&tid[t], NULL, direct_work, &part[t]) == 0;
     }
-    direct_work(&part[0]);
-    for (t = 1; t < nthr; t++) {
-        if (started[t])
-            pthread_join(tid[t], NULL);
-        else
-            direct_work(&part[t]);
-    }
+    gs_run_parallel(nthr, direct_work, part, sizeof *part);
 }
 
 double complex gs_po_pixel_term(const gs_po_frame *pf, gs_quad quad, double freq_hz, size_t i)

@@ -246,8 +246,7 @@ gs_status gs_po_integral_sweep_mt(const gs_po_frame *pf, gs_quad quad, double f0
     double d2;
     sweep_job j;
     sweep_worker wk[GS_MAX_THREADS];
-    pthread_t tid[GS_MAX_THREADS];
-    int nthr, t, started = 0;
+    int nthr, t;
     gs_status st = GS_OK;
     if (!pf || (nfreq > 0 && !I_out))
         return gs_err_set(err, GS_ERR_ARG, "PO sweep: no frame or no output");
@@ -290,14 +289,7 @@ gs_status gs_po_integral_sweep_mt(const gs_po_frame *pf, gs_quad quad, double f0
         j.k0 = 2.0 * GS_PI * (f0_hz + (double)b * df_hz) / GS_C0;
         j.next = 0;
         /* this thread is one of the workers; the others run beside it */
-        for (t = 1, started = 0; t < nthr; t++) {
-            if (pthread_create(&tid[t], NULL, sweep_work, &wk[t]) != 0)
-                break;
-            started = t;
-        }
-        sweep_work(&wk[0]);
-        for (t = 1; t <= started; t++)
-            pthread_join(tid[t], NULL);
+        gs_run_parallel(nthr, sweep_work, wk, sizeof *wk);
         /* the blocks in order: the same sum for any number of threads */
         for (m = 0; m < j.nb; m++) {
             double re = 0, im = 0, kk = 2.0 * GS_PI * (f0_hz + (double)(b + m) * df_hz) / GS_C0;

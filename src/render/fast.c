@@ -4,7 +4,6 @@
  */
 #include "grecosim/render.h"
 
-#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,6 +19,34 @@ static gs_status frame_prepare(gs_frame *fb, int width, int height, const gs_mac
     }
     gs_frame_release(fb);
     return gs_frame_alloc(fb, width, height, m);
+}
+
+/* The start of a frame: the view checked, its state in *st, fb cleared (or allocated) in m's
+ * formats, and *cv an array for the mesh's transformed vertices (NULL for none). */
+static gs_status render_begin(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                              gs_hw_state *st, gs_hw_cvert **cv, gs_err *err)
+{
+    gs_status rc;
+    *cv = NULL;
+    if (v->width < 1 || v->height < 1 || v->width > GS_HW_MAX_VIEWPORT || v->height > GS_HW_MAX_VIEWPORT)
+        return gs_err_set(err, GS_ERR_RANGE, "render: view size %dx%d out of range (1..%d a side)",
+                          v->width, v->height, GS_HW_MAX_VIEWPORT);
+    gs_view_state(v, st);
+    rc = frame_prepare(fb, v->width, v->height, m);
+    if (rc == GS_ERR_RANGE)
+        return gs_err_set(err, rc, "render: machine formats out of range (z %d bits, colour %d bits)",
+                          m->z_bits, m->colour_bits);
+    if (rc != GS_OK)
+        return gs_err_set(err, rc, "render: cannot allocate a %dx%d frame buffer (z %d, colour %d bits)",
+                          v->width, v->height, m->z_bits, m->colour_bits);
+    if (mesh->nverts > 0) {
+        if (mesh->nverts > SIZE_MAX / sizeof **cv)
+            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
+        *cv = malloc(mesh->nverts * sizeof **cv);
+        if (!*cv)
+            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
+    }
+    return GS_OK;
 }
 
 /* Rasterise one clipped polygon (fan) into fb; updates the counters. */
@@ -115,25 +142,8 @@ gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view
     size_t f;
 
     memset(&s, 0, sizeof s);
-    if (v->width < 1 || v->height < 1 || v->width > GS_HW_MAX_VIEWPORT || v->height > GS_HW_MAX_VIEWPORT)
-        return gs_err_set(err, GS_ERR_RANGE, "render: view size %dx%d out of range (1..%d a side)",
-                          v->width, v->height, GS_HW_MAX_VIEWPORT);
-    gs_view_state(v, &st);
-    rc = frame_prepare(fb, v->width, v->height, m);
-    if (rc == GS_ERR_RANGE)
-        return gs_err_set(err, rc, "render: machine formats out of range (z %d bits, colour %d bits)",
-                          m->z_bits, m->colour_bits);
-    if (rc != GS_OK)
-        return gs_err_set(err, rc, "render: cannot allocate a %dx%d frame buffer (z %d, colour %d bits)",
-                          v->width, v->height, m->z_bits, m->colour_bits);
-
-    if (mesh->nverts > 0) {
-        if (mesh->nverts > SIZE_MAX / sizeof *cv)
-            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
-        cv = malloc(mesh->nverts * sizeof *cv);
-        if (!cv)
-            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
-    }
+    if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
+        return rc;
     gs_render_transform_mesh(&st, mesh, cv);
 
     for (f = 0; f < mesh->nfaces; f++) {
@@ -249,22 +259,7 @@ static void *mt_raster(void *arg)
     return NULL;
 }
 
-/* Run fn on every share: shares 1.. on their own threads, share 0 here; a share whose thread
- * cannot start runs here too. */
-static void mt_run(mt_share *sh, int n, void *(*fn)(void *))
-{
-    pthread_t tid[GS_RENDER_MAX_THREADS];
-    int started[GS_RENDER_MAX_THREADS], k;
-    for (k = 1; k < n; k++)
-        started[k] = pthread_create(&tid[k], NULL, fn, &sh[k]) == 0;
-    fn(&sh[0]);
-    for (k = 1; k < n; k++) {
-        if (started[k])
-            pthread_join(tid[k], NULL);
-        else
-            fn(&sh[k]);
-    }
-}
+static void mt_run(mt_share *sh, int n, void *(*fn)(void *)) { gs_run_parallel(n, fn, sh, sizeof *sh); }
 
 /*
  * PURPOSE  gs_render_fast on up to `threads` threads, the same frame and counts bit for bit.
@@ -289,24 +284,8 @@ gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_v
     if (n <= 1 || mesh->nfaces < 1024 || v->height < 2 * n)
         return gs_render_fast(m, mesh, v, fb, stats, err);
     memset(&s, 0, sizeof s);
-    if (v->width < 1 || v->height < 1 || v->width > GS_HW_MAX_VIEWPORT || v->height > GS_HW_MAX_VIEWPORT)
-        return gs_err_set(err, GS_ERR_RANGE, "render: view size %dx%d out of range (1..%d a side)",
-                          v->width, v->height, GS_HW_MAX_VIEWPORT);
-    gs_view_state(v, &st);
-    rc = frame_prepare(fb, v->width, v->height, m);
-    if (rc == GS_ERR_RANGE)
-        return gs_err_set(err, rc, "render: machine formats out of range (z %d bits, colour %d bits)",
-                          m->z_bits, m->colour_bits);
-    if (rc != GS_OK)
-        return gs_err_set(err, rc, "render: cannot allocate a %dx%d frame buffer (z %d, colour %d bits)",
-                          v->width, v->height, m->z_bits, m->colour_bits);
-    if (mesh->nverts > 0) {
-        if (mesh->nverts > SIZE_MAX / sizeof *cv)
-            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
-        cv = malloc(mesh->nverts * sizeof *cv);
-        if (!cv)
-            return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
-    }
+    if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
+        return rc;
     memset(sh, 0, sizeof sh);
     for (k = 0; k < n; k++) {
         sh[k].m = m;
