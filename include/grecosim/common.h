@@ -64,8 +64,9 @@ gs_vec3 gs_phi_hat(double theta_rad, double phi_rad);     /* H */
 int gs_parse_double(const char *s, double *out);
 int gs_parse_int(const char *s, long *out);
 
-/* fn(items + k * item_size) for k < n: k = 1.. on threads of their own, k = 0 on this one, all
- * joined before it returns; an item whose thread cannot be started runs on this thread. */
+/* fn(items + k * item_size) for k < n: k = 1 .. GS_PAR_MAX - 1 on threads of their own, the
+ * others on this one, all done before it returns; an item whose thread cannot be started runs on
+ * this thread. */
 #define GS_PAR_MAX 64
 void gs_run_parallel(int n, void *(*fn)(void *), void *items, size_t item_size);
 

@@ -64,15 +64,15 @@ int gs_parse_int(const char *s, long *out)
 void gs_run_parallel(int n, void *(*fn)(void *), void *items, size_t item_size)
 {
     pthread_t tid[GS_PAR_MAX];
-    int started[GS_PAR_MAX], k;
+    int started[GS_PAR_MAX], k, nt = n < GS_PAR_MAX ? n : GS_PAR_MAX;
     char *base = items;
-    if (n > GS_PAR_MAX)
-        n = GS_PAR_MAX;
-    for (k = 1; k < n; k++)
+    for (k = 1; k < nt; k++)
         started[k] = pthread_create(&tid[k], NULL, fn, base + (size_t)k * item_size) == 0;
     if (n > 0)
         fn(base);
-    for (k = 1; k < n; k++) {
+    for (k = nt; k < n; k++) /* beyond GS_PAR_MAX: here, one after another */
+        fn(base + (size_t)k * item_size);
+    for (k = 1; k < nt; k++) {
         if (started[k])
             pthread_join(tid[k], NULL);
         else
