@@ -93,6 +93,55 @@ static inline double ph_rcs(const gs_mesh *m, double theta_deg, double phi_deg, 
     return ph_rcs_with(m, theta_deg, phi_deg, freq, ppw, quad, mach, 1);
 }
 
+/* A one-value sweep. */
+static inline gs_sweep ph_point(double v)
+{
+    gs_sweep s;
+    memset(&s, 0, sizeof s);
+    s.start = s.stop = v;
+    s.n = 1;
+    return s;
+}
+
+/* job: the default chain for mesh on mach (sinc quadrature, silhouette and edges, 16 pixels per
+ * wavelength at the highest frequency, images to 4096 pixels with a 2-pixel margin) on threads
+ * threads; theta, phi and freq from START:STOP:STEP texts, each NULL to leave to the caller.
+ * Returns 0, or -1 after printing the parse error. */
+static inline int ph_job(gs_rcs_job *job, const gs_mesh *m, const gs_machine *mach, int threads, const char *th,
+                         const char *ph, const char *fr)
+{
+    gs_err err;
+    memset(job, 0, sizeof *job);
+    job->mesh = m;
+    job->machine = mach;
+    job->threads = threads;
+    if ((th && gs_sweep_parse(th, "--theta", &job->theta_deg, &err)) ||
+        (ph && gs_sweep_parse(ph, "--phi", &job->phi_deg, &err)) ||
+        (fr && gs_sweep_parse(fr, "--freq", &job->freq_hz, &err))) {
+        printf("sweep: %s\n", err.msg);
+        return -1;
+    }
+    job->req.ppw = 16;
+    job->req.max_res = 4096;
+    job->req.margin_px = 2;
+    job->quad = GS_QUAD_SINC;
+    job->silhouette = 1;
+    job->edges = 1;
+    return 0;
+}
+
+/* gs_rcs_run(job): rows malloc'd (the caller frees); times may be NULL.  Returns 0, or -1 after
+ * printing the error. */
+static inline int ph_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *n, gs_rcs_times *times)
+{
+    gs_err err;
+    if (gs_rcs_run(job, rows, n, times, &err)) {
+        printf("rcs: %s\n", err.msg);
+        return -1;
+    }
+    return 0;
+}
+
 /* A sweep through gs_rcs_run at a fixed resolution with the default chain (sinc, silhouette,
  * edges): theta, phi, freq as START:STOP:STEP texts; rows malloc'd (the caller frees); times may
  * be NULL.  Returns 0, or -1 after printing the error. */
@@ -100,28 +149,12 @@ static inline int ph_rcs_sweep(const gs_mesh *m, const gs_machine *mach, gs_rend
                                const char *ph, const char *fr, int res, gs_rcs_row **rows, size_t *n, gs_rcs_times *times)
 {
     gs_rcs_job job;
-    gs_err err;
-    memset(&job, 0, sizeof job);
-    job.mesh = m;
-    job.machine = mach;
+    if (ph_job(&job, m, mach, threads, th, ph, fr))
+        return -1;
     job.render = fn;
-    job.threads = threads;
-    if (gs_sweep_parse(th, "--theta", &job.theta_deg, &err) || gs_sweep_parse(ph, "--phi", &job.phi_deg, &err) ||
-        gs_sweep_parse(fr, "--freq", &job.freq_hz, &err)) {
-        printf("sweep: %s\n", err.msg);
-        return -1;
-    }
+    job.req.ppw = 0;
     job.req.res = res;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
-    if (gs_rcs_run(&job, rows, n, times, &err)) {
-        printf("rcs: %s\n", err.msg);
-        return -1;
-    }
-    return 0;
+    return ph_run(&job, rows, n, times);
 }
 
 /* Build a built-in target at the default chord (GS_DEFAULT_CHORD_WAVELENGTHS). */

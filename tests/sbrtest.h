@@ -13,6 +13,7 @@
 
 #include "grecosim/bvh.h"
 #include "grecosim/greco.h"
+#include "physics.h"
 
 /* theta, phi as START:STOP:STEP texts, one frequency.  Rows malloc'd (caller frees) or NULL
  * after printing the error. */
@@ -22,28 +23,14 @@ static inline gs_rcs_row *sbrt_run_threads(const gs_mesh *m, const gs_machine *m
 {
     gs_rcs_job job;
     gs_rcs_row *rows = NULL;
-    gs_err err;
-    memset(&job, 0, sizeof job);
-    job.mesh = m;
-    job.machine = mach;
-    job.threads = threads;
-    if (gs_sweep_parse(th, "--theta", &job.theta_deg, &err) || gs_sweep_parse(ph, "--phi", &job.phi_deg, &err)) {
-        printf("sweep: %s\n", err.msg);
+    if (ph_job(&job, m, mach, threads, th, ph, NULL))
         return NULL;
-    }
-    job.freq_hz.start = job.freq_hz.stop = f;
-    job.freq_hz.n = 1;
-    job.req.ppw = 16;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
+    job.freq_hz = ph_point(f);
     job.bounces = bounces;
     job.tracer = tracer;
     job.mats = mats;
-    if (gs_rcs_run(&job, &rows, n, NULL, &err)) {
-        printf("rcs: %s\n", err.msg);
+    if (ph_run(&job, &rows, n, NULL)) {
+        free(rows);
         return NULL;
     }
     return rows;

@@ -326,27 +326,18 @@ static int run1(const gs_mesh *m, const gs_material *mats, gs_renderer_fn fn, do
     gs_rcs_job job;
     gs_rcs_row *rows = NULL;
     size_t n = 0;
-    gs_err err;
     gs_machine mach;
     gs_machine_default(&mach);
-    memset(&job, 0, sizeof job);
-    job.mesh = m;
-    job.machine = &mach;
+    ph_job(&job, m, &mach, 1, NULL, NULL, NULL);
     job.render = fn;
-    job.theta_deg.start = job.theta_deg.stop = th;
-    job.phi_deg.start = job.phi_deg.stop = ph;
-    job.freq_hz.start = job.freq_hz.stop = f;
-    job.theta_deg.n = job.phi_deg.n = job.freq_hz.n = 1;
-    job.req.ppw = 16;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
+    job.theta_deg = ph_point(th);
+    job.phi_deg = ph_point(ph);
+    job.freq_hz = ph_point(f);
     job.silhouette = terms;
     job.edges = terms;
     job.mats = mats;
-    job.threads = 1;
-    if (gs_rcs_run(&job, &rows, &n, NULL, &err) || n != 1) {
-        printf("chain failed: %s\n", err.msg);
+    if (ph_run(&job, &rows, &n, NULL) || n != 1) {
+        printf("chain failed (%zu rows)\n", n);
         free(rows);
         return -1;
     }

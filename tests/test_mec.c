@@ -308,29 +308,12 @@ static int run_job_sil(const gs_mesh *m, const gs_machine *mach, const char *th,
                        int silhouette, gs_rcs_row **rows, size_t *n)
 {
     gs_rcs_job job;
-    gs_err err;
-    memset(&job, 0, sizeof job);
-    job.mesh = m;
-    job.machine = mach;
-    job.threads = 2;
-    if (gs_sweep_parse(th, "--theta", &job.theta_deg, &err) || gs_sweep_parse(ph, "--phi", &job.phi_deg, &err) ||
-        gs_sweep_parse(fr, "--freq", &job.freq_hz, &err)) {
-        printf("sweep: %s\n", err.msg);
+    if (ph_job(&job, m, mach, 2, th, ph, fr))
         return -1;
-    }
-    job.req.ppw = 16;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
     job.silhouette = silhouette;
-    job.edges = 1;
     job.edge_mode = mode;
     job.edge_first_order = 1; /* the references here are first-order; the double diffraction: test_mec2 */
-    if (gs_rcs_run(&job, rows, n, NULL, &err)) {
-        printf("rcs: %s\n", err.msg);
-        return -1;
-    }
-    return 0;
+    return ph_run(&job, rows, n, NULL);
 }
 
 static int run_job(const gs_mesh *m, const gs_machine *mach, const char *th, const char *ph, const char *fr, int mode,

@@ -65,31 +65,13 @@ static int run(const gs_mesh *m, const char *th, const char *ph, const char *fr,
 {
     gs_rcs_job job;
     gs_machine mach;
-    gs_err err;
     gs_machine_default(&mach);
-    memset(&job, 0, sizeof job);
-    job.mesh = m;
-    job.machine = &mach;
-    job.threads = 2;
-    if (gs_sweep_parse(th, "--theta", &job.theta_deg, &err) || gs_sweep_parse(ph, "--phi", &job.phi_deg, &err) ||
-        gs_sweep_parse(fr, "--freq", &job.freq_hz, &err)) {
-        printf("sweep: %s\n", err.msg);
+    if (ph_job(&job, m, &mach, 2, th, ph, fr))
         return -1;
-    }
-    job.req.ppw = 16;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
     job.edge_mode = GS_EDGES_MEC;
     job.edge_first_order = first_only;
     job.mats = g_mats;
-    if (gs_rcs_run(&job, rows, n, NULL, &err)) {
-        printf("rcs: %s\n", err.msg);
-        return -1;
-    }
-    return 0;
+    return ph_run(&job, rows, n, NULL);
 }
 
 /* ---- 1 and 2: the strip ---- */

@@ -60,29 +60,15 @@ static gs_rcs_row *run(const gs_mesh *m, const gs_material *mats, double th, dou
 {
     gs_rcs_job job;
     gs_rcs_row *rows = NULL;
-    gs_err err;
     gs_machine mach;
     gs_machine_default(&mach);
-    memset(&job, 0, sizeof job);
-    job.mesh = m;
-    job.machine = &mach;
-    job.theta_deg.start = job.theta_deg.stop = th;
-    job.phi_deg.start = job.phi_deg.stop = ph;
-    job.theta_deg.n = job.phi_deg.n = 1;
-    if (gs_sweep_parse(freqs, "--freq", &job.freq_hz, &err)) {
-        printf("sweep: %s\n", err.msg);
+    if (ph_job(&job, m, &mach, 1, NULL, NULL, freqs))
         return NULL;
-    }
-    job.req.ppw = 16;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
+    job.theta_deg = ph_point(th);
+    job.phi_deg = ph_point(ph);
     job.mats = mats;
-    job.threads = 1;
-    if (gs_rcs_run(&job, &rows, n, NULL, &err)) {
-        printf("chain failed: %s\n", err.msg);
+    if (ph_run(&job, &rows, n, NULL)) {
+        free(rows);
         return NULL;
     }
     return rows;

@@ -287,46 +287,8 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
     return GS_OK;
 }
 
-void gs_edgefix_integral(const gs_edgefix *ef, const double *freq_hz, size_t nfreq, double complex *I_acc)
-{
-    size_t f, i;
-    for (f = 0; f < nfreq; f++) {
-        double k2 = 4.0 * GS_PI * freq_hz[f] / GS_C0; /* 2k */
-        double complex acc = 0;
-        for (i = 0; i < ef->n; i++) {
-            const double *xy = ef->xy + i * 2 * GS_EDGEFIX_MAXV;
-            double ax = k2 * ef->gx[i], ay = k2 * ef->gy[i], a2 = ax * ax + ay * ay;
-            double complex base = cexp(I * k2 * ef->h0[i]), sum = 0;
-            int nv = ef->nv[i], v;
-            double diam2 = 0;
-            for (v = 0; v < nv; v++) {
-                double d2 = xy[2 * v] * xy[2 * v] + xy[2 * v + 1] * xy[2 * v + 1];
-                if (d2 > diam2)
-                    diam2 = d2;
-            }
-            if (a2 * diam2 < 1e-8) {
-                sum = ef->area[i];
-            } else {
-                /* divergence theorem: integral of e^{j a.x} = sum over edges (a . n_i) L_i / (j |a|^2)
-                 * e^{j a.m_i} sinc(a . e_i / 2), n_i L_i = (e_y, -e_x) for a CCW polygon */
-                for (v = 0; v < nv; v++) {
-                    const double *p = xy + 2 * v, *q = xy + 2 * ((v + 1) % nv);
-                    double ex = q[0] - p[0], ey = q[1] - p[1], mx = 0.5 * (p[0] + q[0]), my = 0.5 * (p[1] + q[1]);
-                    double an = ax * ey - ay * ex, u = 0.5 * (ax * ex + ay * ey);
-                    double sn = fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : sin(u) / u;
-                    sum += an * sn * cexp(I * (ax * mx + ay * my));
-                }
-                sum /= I * a2;
-            }
-            acc += ef->sign[i] * base * sum;
-        }
-        I_acc[f] += acc;
-    }
-}
-
 double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i)
 {
-    /* the body of gs_edgefix_integral's loop, for one polygon */
     double k2 = 4.0 * GS_PI * freq_hz / GS_C0;
     const double *xy = ef->xy + i * 2 * GS_EDGEFIX_MAXV;
     double ax = k2 * ef->gx[i], ay = k2 * ef->gy[i], a2 = ax * ax + ay * ay, diam2 = 0;
@@ -340,6 +302,8 @@ double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i)
     if (a2 * diam2 < 1e-8) {
         sum = ef->area[i];
     } else {
+        /* divergence theorem: integral of e^{j a.x} = sum over edges (a . n_i) L_i / (j |a|^2)
+         * e^{j a.m_i} sinc(a . e_i / 2), n_i L_i = (e_y, -e_x) for a CCW polygon */
         for (v = 0; v < nv; v++) {
             const double *p = xy + 2 * v, *q = xy + 2 * ((v + 1) % nv);
             double ex = q[0] - p[0], ey = q[1] - p[1], mx = 0.5 * (p[0] + q[0]), my = 0.5 * (p[1] + q[1]);
@@ -350,4 +314,15 @@ double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i)
         sum /= I * a2;
     }
     return ef->sign[i] * base * sum;
+}
+
+void gs_edgefix_integral(const gs_edgefix *ef, const double *freq_hz, size_t nfreq, double complex *I_acc)
+{
+    size_t f, i;
+    for (f = 0; f < nfreq; f++) {
+        double complex acc = 0;
+        for (i = 0; i < ef->n; i++)
+            acc += gs_edgefix_term(ef, freq_hz[f], i);
+        I_acc[f] += acc;
+    }
 }
