@@ -763,13 +763,16 @@ gs_status ig_real(ig_file *f, int i, int k, double *out)
     return GS_OK;
 }
 
+/* 1 if ptr is the sequence number of a Directory Entry's first line (odd, 1 .. 2 nde - 1) */
+static int de_pointer(const ig_file *f, long ptr) { return ptr >= 1 && ptr % 2 == 1 && ptr <= 2L * f->nde - 1; }
+
 gs_status ig_de_index(ig_file *f, long line, long ptr, int allow_null, int *idx)
 {
     if (ptr == 0 && allow_null) {
         *idx = -1;
         return GS_OK;
     }
-    if (ptr < 1 || ptr % 2 == 0 || ptr > 2L * f->nde - 1)
+    if (!de_pointer(f, ptr))
         return ig_error(f, line, "pointer %ld is not a Directory Entry (1..%ld, odd)", ptr, 2L * f->nde - 1);
     *idx = (int)((ptr - 1) / 2);
     return GS_OK;
@@ -785,7 +788,7 @@ gs_status ig_ptr(ig_file *f, int i, int k, int allow_null, int *idx)
         *idx = -1;
         return GS_OK;
     }
-    if (v < 1 || v % 2 == 0 || v > 2L * f->nde - 1)
+    if (!de_pointer(f, v))
         return ig_perr(f, i, k, "pointer %ld is not a Directory Entry (1..%ld, odd)", v, 2L * f->nde - 1);
     *idx = (int)((v - 1) / 2);
     if (f->de[*idx].type == 0)

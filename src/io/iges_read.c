@@ -1067,6 +1067,40 @@ static void outer_first(gs_nurbs_face *face)
     }
 }
 
+/* The head of list entity e (a 141 boundary or a 508 loop) that face owner (an entity owner_type)
+ * points to as its role: its type checked against want, its parameters read, its count of what
+ * (parameter count_par, at least 1) checked against its parameter count. */
+static gs_status list_head(ig_file *f, int owner, int owner_type, int e, int want, const char *role, int count_par,
+                           const char *what, long *n)
+{
+    gs_status st;
+    if (f->de[e].type != want)
+        return ig_error(f, ig_pline(f, owner, 0), "entity %d (DE %ld): %s DE %ld is entity %d, not %d", owner_type,
+                        ig_seq(owner), role, ig_seq(e), f->de[e].type, want);
+    if ((st = ig_params(f, e)))
+        return st;
+    f->de[e].used = 1;
+    if ((st = ig_int(f, e, count_par, n)))
+        return st;
+    if (*n < 1 || *n > f->de[e].ntok)
+        return ig_perr(f, e, count_par, "%ld %s, but the entity has %d parameters", *n, what, f->de[e].ntok - 1);
+    return GS_OK;
+}
+
+/* The np parameter-space curves whose pointers are parameters first, first + stride, ... of e,
+ * appended to l. */
+static gs_status read_pcurves(ig_reader *r, int e, long first, long stride, long np, ig_clist *l)
+{
+    long j;
+    gs_status st;
+    for (j = 0; j < np && !r->skip; j++) {
+        int pc;
+        if ((st = ig_ptr(&r->f, e, (int)(first + stride * j), 0, &pc)) || (st = read_curve(r, pc, 1, l, 0)))
+            return st;
+    }
+    return GS_OK;
+}
+
 /* 141 boundary of a 143: its curves (parameter-space ones where given, else model-space ones
  * projected) chained into one loop. */
 static gs_status loop_from_141(ig_reader *r, int face_i, int bi, const gs_nurbs_face *face, gs_trim_loop *loop)
@@ -1076,19 +1110,11 @@ static gs_status loop_from_141(ig_reader *r, int face_i, int bi, const gs_nurbs_
     long n, k, kk = 5;
     double dom[4];
     gs_status st;
-    if (f->de[bi].type != 141)
-        return ig_error(f, ig_pline(f, face_i, 0), "entity 143 (DE %ld): boundary DE %ld is entity %d, not 141",
-                        ig_seq(face_i), ig_seq(bi), f->de[bi].type);
-    if ((st = ig_params(f, bi)))
+    if ((st = list_head(f, face_i, 143, bi, 141, "boundary", 4, "curves", &n)))
         return st;
-    f->de[bi].used = 1;
-    if ((st = ig_int(f, bi, 4, &n)))
-        return st;
-    if (n < 1 || n > f->de[bi].ntok)
-        return ig_perr(f, bi, 4, "%ld curves, but the entity has %d parameters", n, f->de[bi].ntok - 1);
     gs_nurbs_surface_domain(&face->surf, &dom[0], &dom[1], &dom[2], &dom[3]);
     for (k = 0; k < n && !r->skip; k++) {
-        long sense, np, j;
+        long sense, np;
         int mc;
         if ((st = ig_ptr(f, bi, (int)kk, 1, &mc)) || (st = ig_int(f, bi, (int)kk + 1, &sense)) ||
             (st = ig_int(f, bi, (int)kk + 2, &np)))
@@ -1098,11 +1124,8 @@ static gs_status loop_from_141(ig_reader *r, int face_i, int bi, const gs_nurbs_
             goto fail;
         }
         if (np > 0) {
-            for (j = 0; j < np && !r->skip; j++) {
-                int pc;
-                if ((st = ig_ptr(f, bi, (int)(kk + 3 + j), 0, &pc)) || (st = read_curve(r, pc, 1, &l, 0)))
-                    goto fail;
-            }
+            if ((st = read_pcurves(r, bi, kk + 3, 1, np, &l)))
+                goto fail;
         } else if (mc >= 0) {
             if ((st = projected_curves(r, mc, &face->surf, &l)))
                 goto fail;
@@ -1170,19 +1193,11 @@ static gs_status loop_from_508(ig_reader *r, int face_i, int li, const gs_nurbs_
     long n, k, kk = 2;
     double dom[4];
     gs_status st;
-    if (f->de[li].type != 508)
-        return ig_error(f, ig_pline(f, face_i, 0), "entity 510 (DE %ld): loop DE %ld is entity %d, not 508",
-                        ig_seq(face_i), ig_seq(li), f->de[li].type);
-    if ((st = ig_params(f, li)))
+    if ((st = list_head(f, face_i, 510, li, 508, "loop", 1, "edges", &n)))
         return st;
-    f->de[li].used = 1;
-    if ((st = ig_int(f, li, 1, &n)))
-        return st;
-    if (n < 1 || n > f->de[li].ntok)
-        return ig_perr(f, li, 1, "%ld edges, but the entity has %d parameters", n, f->de[li].ntok - 1);
     gs_nurbs_surface_domain(&face->surf, &dom[0], &dom[1], &dom[2], &dom[3]);
     for (k = 0; k < n && !r->skip; k++) {
-        long type, ndx, of, np, j;
+        long type, ndx, of, np;
         int ei;
         if ((st = ig_int(f, li, (int)kk, &type)) || (st = ig_ptr(f, li, (int)kk + 1, 0, &ei)) ||
             (st = ig_int(f, li, (int)kk + 2, &ndx)) || (st = ig_int(f, li, (int)kk + 3, &of)) ||
@@ -1193,11 +1208,8 @@ static gs_status loop_from_508(ig_reader *r, int face_i, int li, const gs_nurbs_
             goto fail;
         }
         if (np > 0) {
-            for (j = 0; j < np && !r->skip; j++) {
-                int pc;
-                if ((st = ig_ptr(f, li, (int)(kk + 6 + 2 * j), 0, &pc)) || (st = read_curve(r, pc, 1, &l, 0)))
-                    goto fail;
-            }
+            if ((st = read_pcurves(r, li, kk + 6, 2, np, &l)))
+                goto fail;
         } else if (type == 0) {
             long ne;
             int mc;
