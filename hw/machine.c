@@ -203,17 +203,6 @@ static const char *key_home(const char *key)
     return NULL;
 }
 
-/* Trim leading and trailing white space in place; returns the new start. */
-static char *trim(char *s)
-{
-    char *e;
-    while (*s && isspace((unsigned char)*s))
-        s++;
-    e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return s;
-}
 
 /* Parse one "key = value" line (comment already stripped, trimmed, non-empty, not a header). */
 static gs_status parse_assignment(gs_machine *m, const char *path, long lineno, const char *section, char *line,
@@ -227,8 +216,8 @@ static gs_status parse_assignment(gs_machine *m, const char *path, long lineno, 
         return gs_err_set(err, GS_ERR_PARSE, "%s:%ld: expected 'key = value' or '[section]', got '%s'", path, lineno,
                           line);
     *eq = '\0';
-    key = trim(line);
-    val = trim(eq + 1);
+    key = gs_str_trim(line);
+    val = gs_str_trim(eq + 1);
     if (!*key)
         return gs_err_set(err, GS_ERR_PARSE, "%s:%ld: missing key before '='", path, lineno);
     if (!section)
@@ -411,7 +400,7 @@ gs_status gs_machine_load(gs_machine *m, const char *path, gs_err *err)
         c = strpbrk(buf, "#;");
         if (c)
             *c = '\0';
-        line = trim(buf);
+        line = gs_str_trim(buf);
         if (!*line)
             continue;
         if (*line == '[') {
@@ -425,7 +414,7 @@ gs_status gs_machine_load(gs_machine *m, const char *path, gs_err *err)
                 goto done;
             }
             *close = '\0';
-            name = trim(line + 1);
+            name = gs_str_trim(line + 1);
             if (!section_known(name)) {
                 st = gs_err_set(err, GS_ERR_PARSE, "%s:%ld: unknown section [%s]", path, lineno, name);
                 goto done;

@@ -64,6 +64,9 @@ gs_vec3 gs_phi_hat(double theta_rad, double phi_rad);     /* H */
 int gs_parse_double(const char *s, double *out);
 int gs_parse_int(const char *s, long *out);
 
+/* Trim leading and trailing white space (isspace) in place; returns the new start. */
+char *gs_str_trim(char *s);
+
 /* fn(items + k * item_size) for k < n: k = 1 .. GS_PAR_MAX - 1 on threads of their own, the
  * others on this one, all done before it returns; an item whose thread cannot be started runs on
  * this thread. */

@@ -1,12 +1,14 @@
-/* Common helpers: error messages, vectors, radar basis, number parsing. */
+/* Common helpers: error messages, vectors, radar basis, number parsing, trimming, parallel runs. */
 #include "grecosim/common.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 gs_status gs_err_set(gs_err *err, gs_status st, const char *fmt, ...)
 {
@@ -78,4 +80,15 @@ void gs_run_parallel(int n, void *(*fn)(void *), void *items, size_t item_size)
         else
             fn(base + (size_t)k * item_size);
     }
+}
+
+char *gs_str_trim(char *s)
+{
+    char *e;
+    while (*s && isspace((unsigned char)*s))
+        s++;
+    e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return s;
 }

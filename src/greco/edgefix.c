@@ -157,6 +157,19 @@ double gs_edgefix_side(const double a[2], const double b[2], double x, double y)
     return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
 }
 
+double gs_edgefix_face_side(const gs_mesh *m, size_t f, const gs_view *v, const double a[2], const double b[2])
+{
+    double best = 0;
+    int c;
+    for (c = 0; c < 3; c++) {
+        gs_vec3 p = m->pos[m->tri[f][c]];
+        double sd = gs_edgefix_side(a, b, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
+        if (fabs(sd) > fabs(best))
+            best = sd;
+    }
+    return best;
+}
+
 gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v, const gs_frame *fb, gs_err *err)
 {
     size_t e, cap = 0;
@@ -178,16 +191,8 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
             continue;
         for (k = 0; k < nf; k++) {
             size_t f = (size_t)ed->face[k];
-            int c;
-            double best = 0;
+            double best = gs_edgefix_face_side(m, f, v, A, B);
             pl[k] = face_plane(m, f, v);
-            /* the face lies on the side of its vertex farthest from the edge line */
-            for (c = 0; c < 3; c++) {
-                gs_vec3 p = m->pos[m->tri[f][c]];
-                double sd = gs_edgefix_side(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
-                if (fabs(sd) > fabs(best))
-                    best = sd;
-            }
             fside[k] = best > 0 ? 1 : -1;
             if (best == 0)
                 pl[k].ok = 0;

@@ -11,6 +11,9 @@
 int gs_edgefix_face_plane(const gs_mesh *m, size_t f, const gs_view *v, double *h0, double *gx, double *gy);
 /* Side of point (x, y) relative to the directed line a -> b: > 0 left. */
 double gs_edgefix_side(const double a[2], const double b[2], double x, double y);
+/* gs_edgefix_side of face f's vertex farthest from the line a -> b (screen metres): the face lies
+ * on that side (0 if all three lie on the line). */
+double gs_edgefix_face_side(const gs_mesh *m, size_t f, const gs_view *v, const double a[2], const double b[2]);
 /* Clip polygon poly (n vertices, xy pairs, room for GS_EDGEFIX_MAXV) by a x + b y + c >= 0; returns
  * the new count (0 if it would exceed GS_EDGEFIX_MAXV). */
 int gs_edgefix_clip_half(double *poly, int n, double a, double b, double c);

@@ -105,16 +105,6 @@ void gs_material_po_weight_c(const gs_material *m, double complex c, double ux, 
 
 /* ---- parsing ---- */
 
-static char *trim(char *s)
-{
-    char *e;
-    while (*s && isspace((unsigned char)*s))
-        s++;
-    e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = 0;
-    return s;
-}
 
 /* RE, RE+IMj, RE-IMj, IMj, j, -j (no spaces).  0 on success. */
 static int parse_complex(const char *text, double complex *z)
@@ -163,15 +153,15 @@ gs_status gs_material_parse(const char *text, gs_material *m, gs_err *err)
     if (strlen(text) >= sizeof buf)
         return gs_err_set(err, GS_ERR_ARG, "material kind too long");
     strcpy(buf, text);
-    kind = trim(buf);
+    kind = gs_str_trim(buf);
     params = strchr(kind, ':');
     if (params)
         *params++ = 0;
-    kind = trim(kind);
+    kind = gs_str_trim(kind);
     memset(m, 0, sizeof *m);
     if (strcmp(kind, "pec") == 0) {
-        if (params && *trim(params))
-            return gs_err_set(err, GS_ERR_ARG, "pec takes no parameters (got '%s')", trim(params));
+        if (params && *gs_str_trim(params))
+            return gs_err_set(err, GS_ERR_ARG, "pec takes no parameters (got '%s')", gs_str_trim(params));
         m->kind = GS_MAT_PEC;
         return GS_OK;
     }
@@ -185,10 +175,10 @@ gs_status gs_material_parse(const char *text, gs_material *m, gs_err *err)
     for (tok = params ? strtok_r(params, ",", &save) : NULL; tok; tok = strtok_r(NULL, ",", &save)) {
         char *eq = strchr(tok, '='), *key, *val;
         if (!eq)
-            return gs_err_set(err, GS_ERR_ARG, "%s: expected key=value, got '%s'", kind, trim(tok));
+            return gs_err_set(err, GS_ERR_ARG, "%s: expected key=value, got '%s'", kind, gs_str_trim(tok));
         *eq = 0;
-        key = trim(tok);
-        val = trim(eq + 1);
+        key = gs_str_trim(tok);
+        val = gs_str_trim(eq + 1);
         if (m->kind == GS_MAT_IMPEDANCE && strcmp(key, "eta") == 0) {
             if (have)
                 return gs_err_set(err, GS_ERR_ARG, "impedance: eta given twice");
@@ -308,8 +298,8 @@ static int split_spec(char *s, char **name, char **kind)
     if (!eq)
         return -1;
     *eq = 0;
-    *name = trim(s);
-    *kind = trim(eq + 1);
+    *name = gs_str_trim(s);
+    *kind = gs_str_trim(eq + 1);
     return 0;
 }
 
@@ -363,7 +353,7 @@ gs_status gs_mat_specs_load(gs_mat_specs *t, const char *path, gs_err *err)
         hash = strchr(line, '#');
         if (hash)
             *hash = 0;
-        s = trim(line);
+        s = gs_str_trim(line);
         if (!*s)
             continue;
         if (split_spec(s, &name, &kind)) {

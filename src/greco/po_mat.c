@@ -282,17 +282,9 @@ static gs_status seam_extract(gs_po_mat *pm, const gs_view *v, const gs_frame *f
         ty = (B[1] - A[1]) / len;
         for (k = 0; k < 2; k++) {
             size_t f = (size_t)se->face[k];
-            double best = 0;
-            int c;
             cls[k] = pm->face_class[f];
             ok[k] = face_plane(m, f, v, &pl[k][0], &pl[k][1], &pl[k][2], nrm[k]);
-            for (c = 0; c < 3; c++) {
-                gs_vec3 p = m->pos[m->tri[f][c]];
-                double sd = gs_edgefix_side(A, B, gs_v3_dot(p, v->ex), gs_v3_dot(p, v->ey));
-                if (fabs(sd) > fabs(best))
-                    best = sd;
-            }
-            fside[k] = best > 0 ? 1 : -1;
+            fside[k] = gs_edgefix_face_side(m, f, v, A, B) > 0 ? 1 : -1;
         }
         /* a fold seen edge-on or both faces on one side: no boundary in the image to place */
         if (!ok[0] || !ok[1] || fside[0] == fside[1])
