@@ -3,7 +3,8 @@
  * 100,000-triangle wavy mesh, oblique and grazing views; a face with a vertex index out of range
  * is reported by number, as by the one-thread renderer.  And gs_po_frame_decode_mt against
  * gs_po_frame_decode on each frame, with and without the silhouette window: the same pixels,
- * heights, slopes and weights in the same order, bit for bit. */
+ * heights, slopes and weights in the same order, bit for bit; on two synthetic frames split into
+ * two colours, also the tapered band's width against the crease map's definition. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -88,8 +89,73 @@ static void compare(const char *name, const gs_mesh *m, double th, double ph, in
     gs_frame_release(&fn);
 }
 
+/* A frame split into two flat colours (normals 15 degrees apart, both leaning past the window's
+ * GS_PO_WIN_NZ1) at column `split` (vertical = 0) or row `split` (vertical = 1): the window's
+ * crease map marks the two pixels beside the split in each line and dilates them by 2, so exactly
+ * the 6 lines split - 3 .. split + 2 are tapered, in the one-thread decode and in the banded one. */
+static void split_frame(int vertical)
+{
+    enum { W = 512, H = 256 };
+    static const int counts[] = {2, 3, 7};
+    gs_machine mach;
+    gs_frame fb = {0};
+    gs_view v;
+    gs_po_frame p1, pn;
+    gs_err err;
+    int split = vertical ? 101 : 301, i, j, c;
+    size_t k, nw = 0, nline = 0;
+    double na[3] = {0.85, 0.0, 0.0}, nb[3] = {0.80, 0.25, 0.0};
+    na[2] = sqrt(1 - na[0] * na[0]);
+    nb[2] = sqrt(1 - nb[0] * nb[0] - nb[1] * nb[1]);
+    gs_machine_default(&mach);
+    if (gs_frame_alloc(&fb, W, H, &mach)) {
+        gt_check(0, "split frame: allocation");
+        return;
+    }
+    memset(&v, 0, sizeof v);
+    v.pixel_m = 1e-3;
+    v.width = W;
+    v.height = H;
+    v.hmin_m = 0;
+    v.hmax_m = 1;
+    for (j = 0; j < H; j++)
+        for (i = 0; i < W; i++) {
+            size_t p = (size_t)j * W + i;
+            const double *n = (vertical ? j : i) < split ? na : nb;
+            fb.z[p] = 1000;
+            for (c = 0; c < 3; c++)
+                fb.rgb[3 * p + c] = (uint16_t)lround((n[c] + 1) / 2 * ((1 << fb.colour_bits) - 1));
+        }
+    gs_po_frame_init(&p1);
+    gs_po_frame_init(&pn);
+    if (gs_po_frame_decode(&p1, &fb, &v, 1, &err)) {
+        gt_check(0, "split frame: decode: %s", err.msg);
+    } else {
+        for (k = 0; k < p1.n; k++) {
+            int line = vertical ? (int)(p1.pix[k] / W) : (int)(p1.pix[k] % W);
+            nw += p1.w[k] < 1.0;
+            nline += p1.w[k] < 1.0 && line >= split - 3 && line <= split + 2;
+        }
+        gt_check(nw == (size_t)6 * (vertical ? W : H) && nline == nw,
+                 "split frame (%s): %zu pixels tapered, %zu of them in the 6 lines beside the split (expected %d)",
+                 vertical ? "rows" : "columns", nw, nline, 6 * (vertical ? W : H));
+        for (k = 0; k < sizeof counts / sizeof *counts; k++) {
+            int same = gs_po_frame_decode_mt(&pn, &fb, &v, 1, counts[k], &err) == GS_OK && pn.n == p1.n &&
+                       !memcmp(pn.w, p1.w, p1.n * sizeof *p1.w) && !memcmp(pn.pix, p1.pix, p1.n * sizeof *p1.pix) &&
+                       !memcmp(pn.sx, p1.sx, p1.n * sizeof *p1.sx) && !memcmp(pn.h_m, p1.h_m, p1.n * sizeof *p1.h_m);
+            gt_check(same, "split frame (%s): decode with the window on %d threads the same as on one", vertical ? "rows" : "columns",
+                     counts[k]);
+        }
+    }
+    gs_po_frame_release(&p1);
+    gs_po_frame_release(&pn);
+    gs_frame_release(&fb);
+}
+
 int main(void)
 {
+    split_frame(0);
+    split_frame(1);
     static const char *targets[] = {"almond", "sphere:r=1", "trihedral:a=0.3", "cylinder:r=0.2,l=1", "ogive"};
     gs_mesh m;
     gs_err err;

@@ -186,7 +186,7 @@ typedef struct mt_share {
     gs_render_stats s;
 } mt_share;
 
-static void *mt_setup(void *arg)
+static void *mt_transform(void *arg)
 {
     mt_share *sh = arg;
     size_t i;
@@ -303,7 +303,7 @@ gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_v
         sh[k].nshare = n;
         sh[k].fb = fb;
     }
-    mt_run(sh, n, mt_setup);
+    mt_run(sh, n, mt_transform);
     mt_run(sh, n, mt_triangles);
     for (k = 0; k < n; k++) {
         if (sh[k].bad_face < bad)
