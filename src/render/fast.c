@@ -83,16 +83,22 @@ static void to_float(gs_vec3 v, float f[3])
     f[2] = (float)v.z;
 }
 
-void gs_render_transform_mesh(const gs_hw_state *st, const gs_mesh *mesh, gs_hw_cvert *cv)
+/* Vertices [v0, v1) of mesh transformed and lit into cv. */
+static void transform_range(const gs_hw_state *st, const gs_mesh *mesh, gs_hw_cvert *cv, size_t v0, size_t v1)
 {
     size_t i;
-    for (i = 0; i < mesh->nverts; i++) {
+    for (i = v0; i < v1; i++) {
         float p[3], n[3] = {0.0f, 0.0f, 1.0f};
         to_float(mesh->pos[i], p);
         if (mesh->nrm)
             to_float(mesh->nrm[i], n);
         gs_hw_transform_light(st, p, n, &cv[i]);
     }
+}
+
+void gs_render_transform_mesh(const gs_hw_state *st, const gs_mesh *mesh, gs_hw_cvert *cv)
+{
+    transform_range(st, mesh, cv, 0, mesh->nverts);
 }
 
 int gs_render_face_corners(const gs_hw_state *st, const gs_mesh *mesh, const gs_hw_cvert *cv, size_t f,
@@ -189,14 +195,7 @@ typedef struct mt_share {
 static void *mt_transform(void *arg)
 {
     mt_share *sh = arg;
-    size_t i;
-    for (i = sh->v0; i < sh->v1; i++) {
-        float p[3], n[3] = {0.0f, 0.0f, 1.0f};
-        to_float(sh->mesh->pos[i], p);
-        if (sh->mesh->nrm)
-            to_float(sh->mesh->nrm[i], n);
-        gs_hw_transform_light(sh->st, p, n, &sh->cv[i]);
-    }
+    transform_range(sh->st, sh->mesh, sh->cv, sh->v0, sh->v1);
     return NULL;
 }
 
