@@ -444,38 +444,27 @@ static void edits(void)
                  "odd number of DE records: \"%s\"", st ? err.msg : "read");
         gs_nurbs_model_release(&md);
     }
-    /* parameter data pointer beyond the P section */
-    memcpy(b, base, n);
-    memcpy(rec(b, 3) + 8, "      99", 8);
-    spit(path, b, n);
-    st = load(path, &md, &info, &w, &err);
-    gt_check(st == GS_ERR_PARSE && strstr(err.msg, "edit.igs:4: ") && strstr(err.msg, "outside the P section"),
-             "PD pointer 99: \"%s\"", st ? err.msg : "read");
-    gs_nurbs_model_release(&md);
-    /* second DE record's type differs */
-    memcpy(b, base, n);
-    memcpy(rec(b, 4), "     126", 8);
-    spit(path, b, n);
-    st = load(path, &md, &info, &w, &err);
-    gt_check(st == GS_ERR_PARSE && strstr(err.msg, "edit.igs:5: ") && strstr(err.msg, "differs"),
-             "DE type mismatch: \"%s\"", st ? err.msg : "read");
-    gs_nurbs_model_release(&md);
-    /* status number with a letter */
-    memcpy(b, base, n);
-    memcpy(rec(b, 3) + 64, "0000x000", 8);
-    spit(path, b, n);
-    st = load(path, &md, &info, &w, &err);
-    gt_check(st == GS_ERR_PARSE && strstr(err.msg, "edit.igs:4: ") && strstr(err.msg, "status"),
-             "status 0000x000: \"%s\"", st ? err.msg : "read");
-    gs_nurbs_model_release(&md);
-    /* bad sequence number */
-    memcpy(b, base, n);
-    memcpy(rec(b, 5) + 73, "   1x  ", 7);
-    spit(path, b, n);
-    st = load(path, &md, &info, &w, &err);
-    gt_check(st == GS_ERR_PARSE && strstr(err.msg, "edit.igs:6: ") && strstr(err.msg, "sequence number"),
-             "sequence '   1x  ': \"%s\"", st ? err.msg : "read");
-    gs_nurbs_model_release(&md);
+    /* one field patched: the error names the record's line and what is wrong */
+    {
+        static const struct {
+            int rec, off;
+            const char *bytes, *line, *what, *label;
+        } patch[] = {
+            {3, 8, "      99", "edit.igs:4: ", "outside the P section", "PD pointer 99"},
+            {4, 0, "     126", "edit.igs:5: ", "differs", "DE type mismatch"},
+            {3, 64, "0000x000", "edit.igs:4: ", "status", "status 0000x000"},
+            {5, 73, "   1x  ", "edit.igs:6: ", "sequence number", "sequence '   1x  '"},
+        };
+        for (k = 0; k < (int)(sizeof patch / sizeof *patch); k++) {
+            memcpy(b, base, n);
+            memcpy(rec(b, patch[k].rec) + patch[k].off, patch[k].bytes, strlen(patch[k].bytes));
+            spit(path, b, n);
+            st = load(path, &md, &info, &w, &err);
+            gt_check(st == GS_ERR_PARSE && strstr(err.msg, patch[k].line) && strstr(err.msg, patch[k].what), "%s: \"%s\"",
+                     patch[k].label, st ? err.msg : "read");
+            gs_nurbs_model_release(&md);
+        }
+    }
     /* sections out of order: swap a G and the S record */
     memcpy(b, base, n);
     memcpy(rec(b, 0), base + 81, 81);
