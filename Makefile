@@ -103,7 +103,7 @@ endif
 # ---- end Embree ----
 FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE)
 
-LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
+LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/run/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 BENCH_SRC:= $(sort $(wildcard tools/bench*.c))

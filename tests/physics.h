@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "grecosim/greco.h"
 #include "grecosim/targets.h"
 
@@ -64,7 +65,10 @@ static inline double ph_rcs_with(const gs_mesh *m, double theta_deg, double phi_
     size_t n = 0;
     gs_err err;
     double complex s;
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = m;
     job.machine = mach;
     job.theta_deg.start = job.theta_deg.stop = theta_deg;
@@ -74,9 +78,9 @@ static inline double ph_rcs_with(const gs_mesh *m, double theta_deg, double phi_
     job.req.ppw = ppw;
     job.req.max_res = 4096;
     job.req.margin_px = 2;
-    job.quad = quad;
-    job.silhouette = model_terms;
-    job.edges = model_terms;
+    job.terms.po.quad = quad;
+    job.terms.silhouette.on = model_terms;
+    job.terms.subpixel_edges.on = model_terms;
     if (gs_rcs_run(&job, &rows, &n, NULL, &err) || n != 1) {
         printf("chain failed: %s\n", err.msg);
         free(rows);
@@ -111,7 +115,8 @@ static inline int ph_job(gs_rcs_job *job, const gs_mesh *m, const gs_machine *ma
                          const char *ph, const char *fr)
 {
     gs_err err;
-    memset(job, 0, sizeof *job);
+    gs_rcs_job_init(job, NULL, NULL);
+    job->terms.edge_currents.mode = GS_EDGES_NONE; /* PO references; the edge-current tests set it */
     job->mesh = m;
     job->machine = mach;
     job->threads = threads;
@@ -124,9 +129,9 @@ static inline int ph_job(gs_rcs_job *job, const gs_mesh *m, const gs_machine *ma
     job->req.ppw = 16;
     job->req.max_res = 4096;
     job->req.margin_px = 2;
-    job->quad = GS_QUAD_SINC;
-    job->silhouette = 1;
-    job->edges = 1;
+    job->terms.po.quad = GS_QUAD_SINC;
+    job->terms.silhouette.on = 1;
+    job->terms.subpixel_edges.on = 1;
     return 0;
 }
 

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "grecosim/bvh.h"
 #include "grecosim/greco.h"
 #include "physics.h"
@@ -26,9 +27,9 @@ static inline gs_rcs_row *sbrt_run_threads(const gs_mesh *m, const gs_machine *m
     if (ph_job(&job, m, mach, threads, th, ph, NULL))
         return NULL;
     job.freq_hz = ph_point(f);
-    job.bounces = bounces;
-    job.tracer = tracer;
-    job.mats = mats;
+    job.terms.sbr.bounces = bounces;
+    job.terms.sbr.tracer = tracer;
+    job.terms.materials.mats = mats;
     if (ph_run(&job, &rows, n, NULL)) {
         free(rows);
         return NULL;

@@ -37,7 +37,8 @@ int main(void)
     gt_run(cmd, NULL, 0);
 
     /* good runs */
-    snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=0.2 --freq 3e9:4e9:0.5e9 --theta 0:90:45 --pol all", cli);
+    /* (k a from 63: no term leaves its regime, so nothing on stderr) */
+    snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=1 --freq 3e9:4e9:0.5e9 --theta 0:90:45 --pol all", cli);
     rc = gt_run(cmd, out, sizeof out);
     gt_check(rc == 0 && strncmp(out, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm", 45) == 0,
              "rcs to stdout: exit %d, header '%.*s'", rc, (int)strcspn(out, "\n"), out);

@@ -6,6 +6,7 @@
  * (one radius infinite: GO undefined), a plate facing the radar (flat: GO undefined) and tilted
  * (no specular point), and the per-pixel radii map on a sphere.
  */
+#include "grecosim/run.h"
 #include "grecosim/curvature.h"
 #include "physics.h"
 #include "testutil.h"
@@ -305,7 +306,10 @@ static void sweep_case(const gs_machine *mach)
     int ok = 1;
     if (ph_target("ellipsoid", FREQ_HZ, &m))
         return;
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = &m;
     job.machine = mach;
     gs_sweep_parse("60", "--theta", &job.theta_deg, &err);
@@ -314,9 +318,9 @@ static void sweep_case(const gs_machine *mach)
     job.req.ppw = PPW;
     job.req.max_res = 4096;
     job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = job.edges = 1;
-    job.go_check = 1;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 1;
+    job.terms.go_check.on = 1;
     job.threads = 2;
     if (gs_rcs_run(&job, &rows, &n, NULL, &err)) {
         gt_check(0, "sweep with go_check: %s", err.msg);
@@ -333,7 +337,7 @@ static void sweep_case(const gs_machine *mach)
     }
     gt_check(ok && n == 6, "sweep with go_check: %zu rows, each GO within 0.5 dB of the closed form", n);
     free(rows);
-    job.go_check = 0;
+    job.terms.go_check.on = 0;
     job.phi_deg.n = 1;
     if (!gs_rcs_run(&job, &rows, &n, NULL, &err))
         gt_check(n == 2 && isnan(rows[0].go_m2) && isnan(rows[1].go_m2), "sweep without go_check: go_m2 NaN");
@@ -377,7 +381,10 @@ static double go_of(const gs_mesh *m, const gs_machine *mach, double th, double 
     size_t n = 0;
     gs_err err;
     double go = NAN;
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = m;
     job.machine = mach;
     job.theta_deg.start = job.theta_deg.stop = th;
@@ -387,8 +394,8 @@ static double go_of(const gs_mesh *m, const gs_machine *mach, double th, double 
     job.req.ppw = ppw;
     job.req.max_res = 4096;
     job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.go_check = 1;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.go_check.on = 1;
     *kind = -1;
     if (!gs_rcs_run(&job, &rows, &n, NULL, &err) && n == 1) {
         go = rows[0].go_m2;
@@ -461,12 +468,12 @@ static void cli_case(void)
     snprintf(cmd, sizeof cmd, "%s rcs --target ellipsoid --freq 10e9 --theta %g --phi %g --go-check", cli, th, ph);
     rc = gt_run(cmd, out, sizeof out);
     {
-        const char *hdr = "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im,go_m2,go_dbsm,go_kind\n";
+        const char *hdr = "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im,go_m2,go_dbsm,go_kind,warnings\n";
         const char *row = strncmp(out, hdr, strlen(hdr)) == 0 ? out + strlen(hdr) : NULL;
         char kind[16] = "";
         double t, p, f, sig, re, im, gm;
         char pol[8];
-        if (row && sscanf(row, "%lf,%lf,%lf,%7[^,],%lf,%lf,%lf,%lf,%lf,%lf,%15s", &t, &p, &f, pol, &sig, &po_db, &re, &im,
+        if (row && sscanf(row, "%lf,%lf,%lf,%7[^,],%lf,%lf,%lf,%lf,%lf,%lf,%15[^,\n]", &t, &p, &f, pol, &sig, &po_db, &re, &im,
                           &gm, &go_db, kind) == 11)
             gt_check(rc == 0 && strcmp(kind, "point") == 0 && fabs(go_db - ph_db(ref)) <= GO_TOL_DB,
                      "rcs --go-check ellipsoid 10 GHz th=60 ph=30: PO %.4f dBsm, GO %.4f dBsm (%s) vs closed form "
@@ -477,7 +484,7 @@ static void cli_case(void)
     }
     snprintf(cmd, sizeof cmd, "%s rcs --target plate --freq 5e9 --theta 0:20:20 --go-check", cli);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 0 && strstr(out, ",nan,nan,flat\n") && strstr(out, ",nan,nan,none\n"),
+    gt_check(rc == 0 && strstr(out, ",nan,nan,flat,\n") && strstr(out, ",nan,nan,none,\n"),
              "rcs --go-check plate th=0 and 20: flat and none, GO nan (rc %d)", rc);
     snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=0.3 --freq 5e9 --out %s/g.csv --go-check", cli, gt_tmpdir());
     rc = gt_run(cmd, out, sizeof out);

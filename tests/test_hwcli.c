@@ -47,11 +47,12 @@ int main(void)
     int rc, rc2;
 
     /* rcs: sim == fast, to the last digit */
-    snprintf(cmd, sizeof cmd, "%s rcs --target almond --freq 7e9:9.92e9:1.46e9 --theta 90 --phi 0:180:30 --pol all", cli);
+    /* the CSV alone (the almond's rim has k R < 15: a warning on stderr) */
+    snprintf(cmd, sizeof cmd, "{ %s rcs --target almond --freq 7e9:9.92e9:1.46e9 --theta 90 --phi 0:180:30 --pol all 2>/dev/null; }", cli);
     rc = gt_run(cmd, out, sizeof out);
     snprintf(cmd, sizeof cmd,
-             "%s rcs --target almond --freq 7e9:9.92e9:1.46e9 --theta 90 --phi 0:180:30 --pol all --renderer sim "
-             "--machine hw/machines/vgx.ini",
+             "{ %s rcs --target almond --freq 7e9:9.92e9:1.46e9 --theta 90 --phi 0:180:30 --pol all --renderer sim "
+             "--machine hw/machines/vgx.ini 2>/dev/null; }",
              cli);
     rc2 = gt_run(cmd, out2, sizeof out2);
     gt_check(rc == 0 && rc2 == 0 && lines(out) == 1 + 7 * 3 * 4 && strcmp(out, out2) == 0,

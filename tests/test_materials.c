@@ -5,6 +5,7 @@
  * and back faces) and a two-material plate against the two halves' closed forms. */
 #include <complex.h>
 
+#include "grecosim/run.h"
 #include "grecosim/idpass.h"
 #include "grecosim/osmesa.h"
 #include "grecosim/sim.h"
@@ -333,9 +334,9 @@ static int run1(const gs_mesh *m, const gs_material *mats, gs_renderer_fn fn, do
     job.theta_deg = ph_point(th);
     job.phi_deg = ph_point(ph);
     job.freq_hz = ph_point(f);
-    job.silhouette = terms;
-    job.edges = terms;
-    job.mats = mats;
+    job.terms.silhouette.on = terms;
+    job.terms.subpixel_edges.on = terms;
+    job.terms.materials.mats = mats;
     if (ph_run(&job, &rows, &n, NULL) || n != 1) {
         printf("chain failed (%zu rows)\n", n);
         free(rows);
@@ -612,7 +613,10 @@ static void check_threads(void)
     for (t = 0; t < 2; t++) {
         gs_rcs_job job;
         gs_err err;
-        memset(&job, 0, sizeof job);
+        gs_rcs_job_init(&job, NULL, NULL);
+        job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+        job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+        job.threads = 1;
         job.mesh = &m;
         job.machine = &mach;
         gs_sweep_parse("0:150:30", "--theta", &job.theta_deg, &err);
@@ -621,9 +625,9 @@ static void check_threads(void)
         job.req.ppw = 16;
         job.req.max_res = 4096;
         job.req.margin_px = 2;
-        job.quad = GS_QUAD_SINC;
-        job.silhouette = job.edges = 1;
-        job.mats = mats;
+        job.terms.po.quad = GS_QUAD_SINC;
+        job.terms.silhouette.on = job.terms.subpixel_edges.on = 1;
+        job.terms.materials.mats = mats;
         job.threads = t ? 3 : 1;
         if (gs_rcs_run(&job, &rows[t], &n[t], NULL, &err)) {
             printf("chain failed: %s\n", err.msg);

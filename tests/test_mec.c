@@ -18,6 +18,7 @@
  *      H and V: PO + MEC against the first-order GTD of its three visible edges;
  *   7. the CLI flag --edges: default on for a target with edges, bad values exit 2.
  */
+#include "grecosim/run.h"
 #include "grecosim/mec.h"
 #include "physics.h"
 #include "testutil.h"
@@ -310,9 +311,9 @@ static int run_job_sil(const gs_mesh *m, const gs_machine *mach, const char *th,
     gs_rcs_job job;
     if (ph_job(&job, m, mach, 2, th, ph, fr))
         return -1;
-    job.silhouette = silhouette;
-    job.edge_mode = mode;
-    job.edge_first_order = 1; /* the references here are first-order; the double diffraction: test_mec2 */
+    job.terms.silhouette.on = silhouette;
+    job.terms.edge_currents.mode = mode;
+    job.terms.edge_currents.first_order = 1; /* the references here are first-order; the double diffraction: test_mec2 */
     return ph_run(&job, rows, n, NULL);
 }
 

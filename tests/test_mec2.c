@@ -16,6 +16,7 @@
  *   4. reciprocity S_HV = S_VH with the second order on, at oblique aspects;
  *   5. no second-order term on a face that is not PEC (the coefficients are the PEC half-plane's).
  */
+#include "grecosim/run.h"
 #include "grecosim/mec.h"
 #include "physics.h"
 #include "testutil.h"
@@ -68,9 +69,9 @@ static int run(const gs_mesh *m, const char *th, const char *ph, const char *fr,
     gs_machine_default(&mach);
     if (ph_job(&job, m, &mach, 2, th, ph, fr))
         return -1;
-    job.edge_mode = GS_EDGES_MEC;
-    job.edge_first_order = first_only;
-    job.mats = g_mats;
+    job.terms.edge_currents.mode = GS_EDGES_MEC;
+    job.terms.edge_currents.first_order = first_only;
+    job.terms.materials.mats = g_mats;
     return ph_run(&job, rows, n, NULL);
 }
 

@@ -7,6 +7,7 @@
  * magnitudes of the co-polar edge terms in the plate's principal plane, theta <= 60 degrees.  Also: a smooth body (sphere) has no edge in the
  * image (its silhouette is not one), so the bitmap adds nothing there.
  */
+#include "grecosim/run.h"
 #include "physics.h"
 #include "testutil.h"
 
@@ -18,9 +19,9 @@ static int run(const gs_mesh *m, const gs_machine *mach, const char *th, const c
     gs_rcs_job job;
     if (ph_job(&job, m, mach, 2, th, ph, "6e9"))
         return -1;
-    job.silhouette = silhouette;
-    job.edge_mode = mode;
-    job.edge_first_order = 1; /* bitmap against model edges: both first order (double diffraction: test_mec2) */
+    job.terms.silhouette.on = silhouette;
+    job.terms.edge_currents.mode = mode;
+    job.terms.edge_currents.first_order = 1; /* bitmap against model edges: both first order (double diffraction: test_mec2) */
     return ph_run(&job, rows, n, NULL);
 }
 

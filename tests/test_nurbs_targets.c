@@ -19,6 +19,7 @@
  *    polarisation where the analytic value is within 20 dB of the cut's peak (both
  *    polarisations); the others are printed, not judged.
  */
+#include "grecosim/run.h"
 #include "grecosim/greco.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/targets.h"
@@ -568,7 +569,10 @@ static size_t rcs_cut(const gs_mesh *m, const gs_machine *mach, const rcase *rc,
     gs_rcs_row *rows = NULL;
     size_t n = 0, i;
     gs_err err;
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = m;
     job.machine = mach;
     if (gs_sweep_parse(rc->theta, "--theta", &job.theta_deg, &err) ||
@@ -581,9 +585,9 @@ static size_t rcs_cut(const gs_mesh *m, const gs_machine *mach, const rcase *rc,
     job.req.ppw = RCS_PPW;
     job.req.max_res = 4096;
     job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = 1;
+    job.terms.subpixel_edges.on = 1;
     if (gs_rcs_run(&job, &rows, &n, NULL, &err) || n > cap) {
         printf("rcs failed: %s\n", err.msg);
         free(rows);
@@ -756,7 +760,10 @@ static void ogive_diagnosis(void)
                 gs_rcs_job job;
                 gs_rcs_row *rows = NULL;
                 size_t n = 0;
-                memset(&job, 0, sizeof job);
+                gs_rcs_job_init(&job, NULL, NULL);
+                job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+                job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+                job.threads = 1;
                 job.mesh = &m;
                 job.machine = &mach;
                 job.theta_deg.start = job.theta_deg.stop = t ? 45 : 0;
@@ -766,9 +773,9 @@ static void ogive_diagnosis(void)
                 job.req.ppw = RCS_PPW;
                 job.req.max_res = 4096;
                 job.req.margin_px = 2;
-                job.quad = GS_QUAD_SINC;
-                job.silhouette = sil;
-                job.edges = 1;
+                job.terms.po.quad = GS_QUAD_SINC;
+                job.terms.silhouette.on = sil;
+                job.terms.subpixel_edges.on = 1;
                 if (gs_rcs_run(&job, &rows, &n, NULL, &e) == GS_OK && n == 1) {
                     double complex s = rows[0].S.s[GS_POL_VV];
                     double v = creal(s) * creal(s) + cimag(s) * cimag(s);

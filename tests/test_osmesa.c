@@ -4,6 +4,7 @@
  * coverage edge of both images, colours within a code or two, and the RCS (default chain) within
  * 0.05 dB.  Skips (77) in a build without OSMesa or where no OSMesa context can be created.
  */
+#include "grecosim/run.h"
 #include "testutil.h"
 
 #include <math.h>
@@ -36,7 +37,10 @@ static double rcs_one(const gs_mesh *mesh, const gs_machine *m, gs_renderer_fn f
     size_t nrows = 0;
     gs_err err = {{0}};
     double db;
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = mesh;
     job.machine = m;
     job.render = fn;
@@ -49,9 +53,9 @@ static double rcs_one(const gs_mesh *mesh, const gs_machine *m, gs_renderer_fn f
     job.req.res = 256;
     job.req.max_res = 4096;
     job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = 1;
+    job.terms.subpixel_edges.on = 1;
     if (gs_rcs_run(&job, &rows, &nrows, NULL, &err) || nrows != 1) {
         printf("rcs: %s\n", err.msg);
         free(rows);

@@ -21,6 +21,7 @@
  *     (phi 20), with it placed but not carried through the silhouette band 0.49 dB. */
 #include <complex.h>
 
+#include "grecosim/run.h"
 #include "physics.h"
 #include "testutil.h"
 
@@ -66,7 +67,7 @@ static gs_rcs_row *run(const gs_mesh *m, const gs_material *mats, double th, dou
         return NULL;
     job.theta_deg = ph_point(th);
     job.phi_deg = ph_point(ph);
-    job.mats = mats;
+    job.terms.materials.mats = mats;
     if (ph_run(&job, &rows, n, NULL)) {
         free(rows);
         return NULL;

@@ -51,7 +51,7 @@ static unsigned char *read_ppm(const char *path, int *w, int *h)
 
 int main(void)
 {
-    const char *disp = getenv("DISPLAY"), *spec = "sphere:r=0.2";
+    const char *disp = getenv("DISPLAY"), *spec = "sphere:r=1"; /* k a 63: no term faded */
     const double freq = 3e9, theta = 60, phi0 = 10;
     const int frames = 3;
     char cmd[8192], shot[1024], prefix[256] = "", env[1200] = "";

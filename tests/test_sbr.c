@@ -19,6 +19,7 @@
  * - a plate alone: 3 bounces give the rows of 1 bit for bit, and no ray contributes;
  * - the ray density rule: at 4 pixels per wavelength each pixel launches ceil(10/4)^2 = 9 rays
  *   and the dihedral peak still holds. */
+#include "grecosim/run.h"
 #include "physics.h"
 #include "sbrtest.h"
 #include "testutil.h"

@@ -3,6 +3,7 @@
  * multiple-bounce terms alone likewise) on the dihedral, both trihedrals and the almond, with 2
  * and 3 bounces; and the same hits on random rays against the almond's mesh.  Skipped (77)
  * where the build has no Embree. */
+#include "grecosim/run.h"
 #include "physics.h"
 #include "sbrtest.h"
 #include "testutil.h"

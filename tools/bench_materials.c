@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "grecosim/greco.h"
 #include "grecosim/targets.h"
 
@@ -37,7 +38,10 @@ static double run_ms(const gs_mesh *m, const gs_material *mats, const char *freq
     double t[REPS], t0;
     int r;
     gs_machine_default(&mach);
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = m;
     job.machine = &mach;
     if (gs_sweep_parse("90", "--theta", &job.theta_deg, &err) || gs_sweep_parse("0:45:15", "--phi", &job.phi_deg, &err) ||
@@ -46,11 +50,11 @@ static double run_ms(const gs_mesh *m, const gs_material *mats, const char *freq
     job.req.ppw = 16;
     job.req.max_res = 4096;
     job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = 1;
+    job.terms.subpixel_edges.on = 1;
     job.threads = 1;
-    job.mats = mats;
+    job.terms.materials.mats = mats;
     for (r = 0; r < REPS; r++) {
         t0 = now_s();
         if (gs_rcs_run(&job, &rows, &n, NULL, &err))

@@ -21,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "grecosim/sbr.h"
 #include "grecosim/targets.h"
 
@@ -44,7 +45,10 @@ static double chain_ms(const gs_mesh *m, double th, double ph, double f0, double
     double t[REPS], tr[REPS];
     int r;
     gs_machine_default(&mach);
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = m;
     job.machine = &mach;
     job.theta_deg = (gs_sweep){th, th, 0, 1};
@@ -53,12 +57,12 @@ static double chain_ms(const gs_mesh *m, double th, double ph, double f0, double
     job.req.ppw = 16;
     job.req.max_res = 4096;
     job.req.margin_px = 2;
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = 1;
+    job.terms.subpixel_edges.on = 1;
     job.threads = 1;
-    job.bounces = bounces;
-    job.tracer = tracer;
+    job.terms.sbr.bounces = bounces;
+    job.terms.sbr.tracer = tracer;
     for (r = 0; r < REPS; r++) {
         gs_rcs_row *rows = NULL;
         size_t n = 0;

@@ -40,6 +40,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "grecosim/greco.h"
 #include "grecosim/po_cl.h"
 #include "grecosim/targets.h"
@@ -82,19 +83,22 @@ static double rcs_run_s(const gs_mesh *m, int res, double theta, double phi, int
     gs_err err;
     double t0;
     gs_machine_default(&mach);
-    memset(&job, 0, sizeof job);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
     job.mesh = m;
     job.machine = &mach;
     job.theta_deg = (gs_sweep){theta, theta + 1, 1, naspect > 1 ? 2 : 1};
     job.phi_deg = (gs_sweep){phi, phi + 1, 1, naspect > 1 ? naspect / 2 : 1};
     job.freq_hz = (gs_sweep){6e9, 10e9, 4e9 / (NF - 1), NF};
     job.req = (gs_view_req){10e9, 16, res, GS_HW_MAX_VIEWPORT, 2};
-    job.quad = GS_QUAD_SINC;
-    job.silhouette = 1;
-    job.edges = 1;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = 1;
+    job.terms.subpixel_edges.on = 1;
     job.threads = threads;
-    job.compute = compute;
-    job.sweep_direct = direct;
+    job.terms.po.compute = compute;
+    job.terms.po.sweep_direct = direct;
     t0 = now_s();
     if (gs_rcs_run(&job, &rows, &nrows, &tm, &err))
         fail(&err);

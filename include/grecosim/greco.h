@@ -149,24 +149,6 @@ void gs_po_smatrix_pec(double complex i_po, double freq_hz, gs_smatrix *S);
 /* sigma (m^2) -> dBsm (-INFINITY for 0). */
 double gs_dbsm(double sigma_m2);
 
-/* ---- sweeps ---- */
-
-/* START:STOP:STEP (inclusive) or a single value; n >= 1 values start + i*step. */
-typedef struct gs_sweep {
-    double start, stop, step;
-    size_t n;
-} gs_sweep;
-#define GS_SWEEP_MAX 10000000
-/* Parse a sweep; what names it in messages ("--phi").  Values must be finite; the step must
- * point from START to STOP. */
-gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_err *err);
-double gs_sweep_value(const gs_sweep *sw, size_t i);
-double gs_sweep_max(const gs_sweep *sw);
-
-/* A renderer: fills fb (allocating it) with the frame of mesh seen through v. */
-typedef gs_status (*gs_renderer_fn)(const gs_machine *m, const gs_mesh *mesh, const gs_view *v,
-                                    gs_frame *fb, gs_render_stats *stats, gs_err *err);
-
 /* One result row: an aspect, a frequency, the scattering matrix. */
 typedef struct gs_rcs_row {
     double theta_deg, phi_deg, freq_hz;
@@ -175,7 +157,11 @@ typedef struct gs_rcs_row {
     double go_m2;              /* GO estimate sum pi |R1 R2| over the aspect's specular points, m^2
                                   (the same at every frequency); NAN when undefined or not asked */
     int go_kind;               /* gs_go_kind: GS_GO_POINT, _NONE, _SINGLY, _FLAT (0 if not asked) */
+    unsigned warnings;         /* GS_WARN_* bits (include/grecosim/aspect.h): the terms that left their
+                                  regime at this aspect and frequency and were faded or dropped */
 } gs_rcs_row;
+
+#define GS_MAX_THREADS 64 /* threads of one job, or of one aspect's frame-wide work */
 
 #define GS_EDGES_NONE 0
 #define GS_EDGES_MEC 1    /* equivalent edge currents on the model's edges */
@@ -183,62 +169,6 @@ typedef struct gs_rcs_row {
 
 #define GS_COMPUTE_C 0
 #define GS_COMPUTE_OPENCL 1 /* include/grecosim/po_cl.h; one OpenCL context per worker thread */
-
-/* A monostatic RCS sweep: one render per aspect, reused for every frequency. */
-typedef struct gs_rcs_job {
-    const gs_mesh *mesh;
-    const gs_machine *machine;
-    gs_renderer_fn render;     /* gs_render_fast if NULL */
-    gs_sweep theta_deg, phi_deg, freq_hz;
-    gs_view_req req;           /* freq_hz is set from the sweep's highest frequency */
-    gs_quad quad;
-    int silhouette;            /* 1: add the silhouette term (with GS_QUAD_SINC) */
-    int edges;                 /* 1: correct model edges to sub-pixel accuracy (with GS_QUAD_SINC) */
-    int threads;               /* aspects rendered and summed in parallel (<= 1: one thread); the
-                                  rows are the same, bit for bit, whatever the count */
-    int compute;               /* GS_COMPUTE_C or GS_COMPUTE_OPENCL: where the pixel sums run */
-    int sweep_direct;          /* 1: the per-frequency direct sum even for a uniform sweep; 0: the
-                                  recurrence of gs_po_integral_sweep from 4 frequencies on (C) */
-    /* ---- beyond plain PO (each 0/NULL by default: the PEC PO chain above) ---- */
-    const gs_material *mats;   /* indexed by the mesh's material id (mesh->nmats entries), or
-                                  NULL: every face PEC */
-    int bounces;               /* reflections traced: <= 1 PO only (default), 2.. multiple bounces */
-    int edge_mode;             /* GS_EDGES_NONE (0), GS_EDGES_MEC, GS_EDGES_BITMAP */
-    int edge_first_order;      /* 1: GS_EDGES_MEC without the double diffraction across flat faces
-                                  (src/greco/mec2.c); 0 (default): first + second order */
-    int go_check;              /* 1: also estimate GO (pi R1 R2) at the specular pixels */
-    /* Called after each aspect with the number of aspects done and in all (from the worker
-     * threads, one at a time); may be NULL. */
-    void (*progress)(size_t done, size_t total, void *ud);
-    void *progress_ud;
-    /* ---- multiple reflections (include/grecosim/sbr.h; with bounces >= 2) ---- */
-    int tracer;                 /* gs_tracer_kind (bvh.h): 0 = GS_TRACER_AUTO (Embree where the build
-                                   has it, else the own BVH), GS_TRACER_BVH, GS_TRACER_EMBREE */
-    double rays_per_wavelength; /* launch density along each screen axis at the highest frequency;
-                                   <= 0: GS_SBR_RAYS_PER_WAVELENGTH */
-    /* ---- end multiple reflections ---- */
-} gs_rcs_job;
-
-/* Timing of the job, seconds of host time. */
-typedef struct gs_rcs_times {
-    double render_s, decode_s, sum_s;
-    int capped;                /* 1 if some aspect's image hit max_res */
-    double min_ppw;            /* lowest pixels per wavelength actually used */
-    int max_width, max_height; /* largest image */
-    uint64_t sim_cycles;       /* cycle-level renderer: simulated cycles, all aspects */
-    double sim_frame_s;        /* cycle-level renderer: simulated frame time, all aspects, s */
-    double trace_s;            /* multiple reflections: ray tracing, all aspects, s (the per-frequency
-                                  sums of their terms are in sum_s) */
-} gs_rcs_times;
-
-#define GS_MAX_THREADS 64
-/* The number of cores, at most GS_MAX_THREADS. */
-int gs_default_threads(void);
-
-/* Run the job; *rows (malloc'd, caller frees) receives theta-major, then phi, then frequency
- * rows, *nrows their count. */
-gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs_rcs_times *times,
-                     gs_err *err);
 
 /* ---- the pixel sum over a uniform frequency sweep (docs/performance.md) ----
  *
@@ -277,17 +207,16 @@ typedef struct gs_po_mat gs_po_mat;
 /* Per-worker state for mesh with materials mats (mesh->nmats entries). */
 gs_status gs_po_mat_open(gs_po_mat **pm, const gs_mesh *mesh, const gs_material *mats, gs_err *err);
 void gs_po_mat_close(gs_po_mat *pm);
-/* Distinct materials among the faces (1: no ID pass). */
-int gs_po_mat_classes(const gs_po_mat *pm);
 /* The scattering matrices rows[f].S (only S is written) of one aspect: fb, pf (decoded from fb),
- * rim and ef (NULL when off) as the PEC chain has them; render, mach and v draw the ID pass. */
-gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn render, const gs_view *v,
-                           const gs_frame *fb, const gs_po_frame *pf, gs_quad quad, const gs_rim *rim,
-                           const gs_edgefix *ef, const double *freq_hz, size_t nfreq, gs_rcs_row *rows,
-                           gs_err *err);
-/* The renderer's counts for the last aspect's ID pass (all zero without one): the cycle-level
- * renderer's simulated cycles and frame time of the second frame. */
-void gs_po_mat_id_stats(const gs_po_mat *pm, gs_render_stats *rs);
+ * rim and ef (NULL when off) as the PEC chain has them; id_class: the material class of each
+ * pixel of fb (-1 uncovered) from the ID pass, drawn by the caller when
+ * gs_po_mat_face_classes gives more than one class (NULL otherwise). */
+gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, const int16_t *id_class,
+                           const gs_po_frame *pf, gs_quad quad, const gs_rim *rim, const gs_edgefix *ef,
+                           const double *freq_hz, size_t nfreq, gs_rcs_row *rows, gs_err *err);
+/* The class of each face (mesh->nfaces entries, into *face_class when not NULL) for the ID pass,
+ * and the number of classes (returned; 1: no ID pass needed). */
+int gs_po_mat_face_classes(const gs_po_mat *pm, const uint16_t **face_class);
 /* Gauss-Laguerre rule for the weight t e^{-t} on [0, inf): n nodes t[] and weights w[] (sum 1). */
 void gs_po_mat_laguerre(int n, double *t, double *w);
 #define GS_PO_MAT_LAGUERRE 8

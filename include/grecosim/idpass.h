@@ -16,7 +16,7 @@
 #ifndef GRECOSIM_IDPASS_H
 #define GRECOSIM_IDPASS_H
 
-#include "grecosim/greco.h"
+#include "grecosim/render.h"
 
 typedef struct gs_idpass {
     gs_mesh mesh;          /* the copy: 3 vertices per face of the source mesh */
@@ -47,5 +47,7 @@ gs_status gs_idpass_render(gs_idpass *ip, const gs_machine *m, const gs_mesh *me
                            int nclass, const gs_view *v, gs_renderer_fn render, gs_err *err);
 /* Class shown at pixel pix of ip->fb: 0..nclass-1, or -1 (uncovered, or not a code). */
 int gs_idpass_class(const gs_idpass *ip, size_t pix);
+/* gs_idpass_class of every pixel of ip->fb into cls (width * height entries). */
+void gs_idpass_classes(const gs_idpass *ip, int16_t *cls);
 
 #endif

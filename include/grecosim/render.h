@@ -50,6 +50,10 @@ typedef struct gs_render_stats {
     uint64_t sim_cycles;  /* cycle-level renderer: simulated core cycles (0 for the fast path) */
     double sim_frame_s;   /* cycle-level renderer: simulated frame time, s (0 for the fast path) */
 } gs_render_stats;
+
+/* A renderer: fills fb (allocating it) with the frame of mesh seen through v. */
+typedef gs_status (*gs_renderer_fn)(const gs_machine *m, const gs_mesh *mesh, const gs_view *v,
+                                    gs_frame *fb, gs_render_stats *stats, gs_err *err);
 gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                          gs_render_stats *stats, gs_err *err);
 /* gs_render_fast on up to `threads` threads (at most GS_RENDER_MAX_THREADS): the triangles set up

@@ -1,4 +1,5 @@
 /* Argument parsing, error reporting, target/machine loading and progress for the CLI. */
+#include "grecosim/run.h"
 #include "cli.h"
 
 #include <math.h>
@@ -301,11 +302,11 @@ int cli_renderer(const cli_cmd *cmd, gs_renderer_fn *fn)
     return cli_usage_error("--renderer: unknown renderer '%s' (fast, sim or osmesa)", r);
 }
 
-gs_status cli_view(const cli_cmd *cmd, const gs_mesh *m, int default_res, gs_view *v, int *capped, gs_err *err)
+gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, double *theta_deg, double *phi_deg,
+                       gs_err *err)
 {
     double th = 0, ph = 0, freq = 0, ppw = 16;
     long res = 0, maxres = 4096;
-    gs_view_req req;
     const char *s;
     if ((s = cli_get(cmd, "theta")) && gs_parse_double(s, &th))
         return gs_err_set(err, GS_ERR_ARG, "--theta: '%s' is not a finite number", s);
@@ -323,12 +324,62 @@ gs_status cli_view(const cli_cmd *cmd, const gs_mesh *m, int default_res, gs_vie
         return gs_err_set(err, GS_ERR_ARG, "%s: --ppw needs --freq", cmd->name);
     if (cli_get(cmd, "ppw") && cli_get(cmd, "res"))
         return gs_err_set(err, GS_ERR_ARG, "%s: give --ppw or --res, not both", cmd->name);
-    req.freq_hz = freq;
-    req.ppw = ppw;
-    req.res = res ? (int)res : (freq > 0 ? 0 : default_res);
-    req.max_res = (int)maxres;
-    req.margin_px = 2;
+    req->freq_hz = freq;
+    req->ppw = ppw;
+    req->res = res ? (int)res : (freq > 0 ? 0 : default_res);
+    req->max_res = (int)maxres;
+    req->margin_px = 2;
+    if (theta_deg)
+        *theta_deg = th;
+    if (phi_deg)
+        *phi_deg = ph;
+    return GS_OK;
+}
+
+gs_status cli_view(const cli_cmd *cmd, const gs_mesh *m, int default_res, gs_view *v, int *capped, gs_err *err)
+{
+    gs_view_req req;
+    double th, ph;
+    gs_status st;
+    if ((st = cli_view_req(cmd, default_res, &req, &th, &ph, err)))
+        return st;
     return gs_view_fit(v, m, th * GS_PI / 180, ph * GS_PI / 180, &req, capped, err);
+}
+
+/* on|off of a flag into *on (default 1). */
+static int on_off(const cli_cmd *cmd, const char *name, int *on)
+{
+    const char *s = cli_get(cmd, name);
+    if (!s || strcmp(s, "on") == 0)
+        *on = 1;
+    else if (strcmp(s, "off") == 0)
+        *on = 0;
+    else
+        return cli_usage_error("--%s: '%s' must be on or off", name, s);
+    return 0;
+}
+
+int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o)
+{
+    const char *qs = cli_get(cmd, "quad"), *es = cli_get(cmd, "edges");
+    int rc;
+    if (!qs || strcmp(qs, "sinc") == 0)
+        o->po.quad = GS_QUAD_SINC;
+    else if (strcmp(qs, "plain") == 0)
+        o->po.quad = GS_QUAD_PLAIN;
+    else
+        return cli_usage_error("--quad: unknown quadrature '%s' (sinc or plain)", qs);
+    if ((rc = on_off(cmd, "silhouette", &o->silhouette.on)) || (rc = on_off(cmd, "subpixel-edges", &o->subpixel_edges.on)))
+        return rc;
+    if (!es || strcmp(es, "mec") == 0) /* the default: on the model's edges, none where it has none */
+        o->edge_currents.mode = GS_EDGES_MEC;
+    else if (strcmp(es, "bitmap") == 0)
+        o->edge_currents.mode = GS_EDGES_BITMAP;
+    else if (strcmp(es, "none") == 0)
+        o->edge_currents.mode = GS_EDGES_NONE;
+    else
+        return cli_usage_error("--edges: '%s' must be mec, bitmap or none", es);
+    return 0;
 }
 
 double cli_now(void)

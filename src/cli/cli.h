@@ -2,6 +2,7 @@
 #ifndef GRECOSIM_CLI_H
 #define GRECOSIM_CLI_H
 
+#include "grecosim/run.h"
 #include "grecosim/common.h"
 #include "grecosim/greco.h"
 #include "grecosim/machine.h"
@@ -76,6 +77,30 @@ gs_status cli_load_machine(const cli_cmd *cmd, gs_machine *m, gs_err *err);
 int cli_renderer(const cli_cmd *cmd, gs_renderer_fn *fn);
 /* The view of --theta/--phi with --res N or --freq F [--ppw P] (default_res when neither). */
 gs_status cli_view(const cli_cmd *cmd, const gs_mesh *m, int default_res, gs_view *v, int *capped, gs_err *err);
+/* The view request of --theta, --phi, --freq, --ppw, --res, --max-res (default_res pixels without
+ * --freq or --res), as cli_view fits it; theta_deg, phi_deg may be NULL. */
+gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, double *theta_deg, double *phi_deg,
+                       gs_err *err);
+/* The chain flags every command that computes RCS takes: --quad sinc|plain, --silhouette on|off,
+ * --subpixel-edges on|off, --edges mec|bitmap|none, into o (after gs_aspect_opts_init).  Returns 0 or
+ * CLI_EXIT_USAGE after the message. */
+int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o);
+/* Their option entries, for a command's cli_opt table. */
+#define CLI_TERM_OPTS                                                                                                  \
+    {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},                       \
+        {"silhouette", "on|off",                                                                                       \
+         "with --quad sinc: add the silhouette term of PO from the model, faded out where k R < 15 (none below 5) "     \
+         "with a warning (default on)",                                                                                \
+         NULL, NULL},                                                                                                  \
+        {"subpixel-edges", "on|off",                                                                                   \
+         "with --quad sinc: place the model's edges to sub-pixel accuracy, dropped below 2 pixels per wavelength "      \
+         "(default on)",                                                                                               \
+         NULL, NULL},                                                                                                  \
+        {"edges", "mec|bitmap|none",                                                                                   \
+         "edge diffraction by equivalent edge currents: on the model's edges with visibility from the z-buffer, plus "  \
+         "the double diffraction across flat faces between opposite parallel boundary edges (mec, the default where "   \
+         "the model has boundary or crease edges), on edges found in the image (bitmap), or none (plain PO)",          \
+         NULL, NULL}
 
 /* Progress on stderr when it is a terminal and the job has run over a second. */
 typedef struct cli_progress {

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "cli.h"
 #include "grecosim/io.h"
 #include "grecosim/osmesa.h"
@@ -23,6 +24,7 @@ static cli_opt compare_opts[] = {
     {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
     {"a", "R", "first renderer: fast, sim, osmesa or osmesa-gl (default fast)", NULL, NULL},
     {"b", "R", "second renderer: fast, sim, osmesa or osmesa-gl (default osmesa)", NULL, NULL},
+    CLI_TERM_OPTS,
     {"json", "FILE", "write the comparison as JSON", NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL}};
 
@@ -34,8 +36,9 @@ cli_cmd cli_cmd_compare = {
     "Render the same view with renderers A and B (fast, sim, osmesa: Mesa's OpenGL off-screen,\n"
     "fed the hardware's snapped vertices; osmesa-gl: object metres through GL's own matrices) and\n"
     "report pixels covered by each and by one only, colour differences per channel and PSNR,\n"
-    "depth differences in LSB where both cover, and the RCS (VV, the default chain: tangent-plane\n"
-    "sum, silhouette and edge terms) of both frames with the difference in dB.  Pixels covered by\n"
+    "depth differences in LSB where both cover, and the RCS (VV and HH, the rcs command's chain:\n"
+    "tangent-plane sum, silhouette, sub-pixel edges and edge currents, or as the chain flags say)\n"
+    "of both frames with the difference in dB; side A equals 'grecosim rcs' at the same aspect.  Pixels covered by\n"
     "one only come from edge-ownership ties and sub-pixel rounding at the silhouette; depth\n"
     "differences of a few LSB from llvmpipe's float depth plane (grecosim's is exact integer).",
     compare_opts,
@@ -56,31 +59,16 @@ static int compare_renderer(const char *what, const char *r, gs_renderer_fn *fn)
     return 0;
 }
 
-/* sigma (m^2, VV) of frame fb of the view: the default chain of src/greco/sweep.c. */
-static gs_status compare_rcs(const gs_mesh *mesh, const gs_view *v, const gs_frame *fb, double freq,
-                             double *sigma, gs_err *err)
+static double sigma_of(const gs_rcs_row *r, gs_pol p)
 {
-    gs_po_frame pf;
-    gs_rim rim;
-    gs_edgefix ef;
-    double complex ipo = 0;
-    gs_smatrix S;
-    gs_status st;
-    gs_po_frame_init(&pf);
-    gs_rim_init(&rim);
-    gs_edgefix_init(&ef);
-    if (!(st = gs_po_frame_decode(&pf, fb, v, 1, err)) && !(st = gs_rim_extract(&rim, mesh, v, fb, err)) &&
-        !(st = gs_edgefix_extract(&ef, mesh, v, fb, err))) {
-        gs_po_integral(&pf, GS_QUAD_SINC, &freq, 1, &ipo);
-        gs_rim_integral(&rim, &freq, 1, &ipo);
-        gs_edgefix_integral(&ef, &freq, 1, &ipo);
-        gs_po_smatrix_pec(ipo, freq, &S);
-        *sigma = creal(S.s[GS_POL_VV]) * creal(S.s[GS_POL_VV]) + cimag(S.s[GS_POL_VV]) * cimag(S.s[GS_POL_VV]);
-    }
-    gs_po_frame_release(&pf);
-    gs_rim_release(&rim);
-    gs_edgefix_release(&ef);
-    return st;
+    double complex x = r->S.s[p];
+    return creal(x) * creal(x) + cimag(x) * cimag(x);
+}
+
+static void say_warning(const char *text, void *ud)
+{
+    (void)ud;
+    cli_warn("%s", text);
 }
 
 /* A number for JSON: null where not finite. */
@@ -96,17 +84,21 @@ int cmd_compare(cli_cmd *cmd)
 {
     gs_mesh mesh;
     gs_machine mach;
-    gs_view v;
     gs_err err = {{0}};
     gs_status st;
-    gs_frame fa = {0}, fb = {0};
     gs_frame_diff d;
     gs_renderer_fn ra, rb;
+    gs_rcs_job ja, jb;
+    gs_eval *ea = NULL, *eb = NULL;
+    gs_rcs_row rowa, rowb;
+    gs_rcs_times ta, tb;
+    const gs_view *vp;
+    const gs_frame *fa, *fb;
     const char *na = cli_get(cmd, "a") ? cli_get(cmd, "a") : "fast";
     const char *nb = cli_get(cmd, "b") ? cli_get(cmd, "b") : "osmesa";
     const char *json = cli_get(cmd, "json"), *fs = cli_get(cmd, "freq");
-    double freq = 10e9, sa = 0, sb = 0, da, db, ddb;
-    int capped = 0, rc;
+    double freq = 10e9, sa, sb, da, db, ddb, th, ph;
+    int rc;
 
     if ((rc = compare_renderer("a", na, &ra)) || (rc = compare_renderer("b", nb, &rb)))
         return rc;
@@ -115,25 +107,43 @@ int cmd_compare(cli_cmd *cmd)
     if ((st = cli_load_machine(cmd, &mach, &err)))
         return cli_fail(st, &err);
     gs_mesh_init(&mesh);
-    if ((st = cli_load_target(cmd, fs ? freq : 0, &mesh, &err)) || (st = cli_view(cmd, &mesh, 256, &v, &capped, &err)))
+    gs_rcs_job_init(&ja, &mesh, &mach);
+    if ((rc = cli_terms(cmd, &ja.terms)))
+        return rc;
+    ja.freq_hz = gs_sweep_point(freq);
+    if ((st = cli_view_req(cmd, 256, &ja.req, &th, &ph, &err)) || (st = cli_load_target(cmd, fs ? freq : 0, &mesh, &err)))
         goto fail;
-    if (capped)
-        cli_warn("compare: image capped at %dx%d (%.3g pixels per wavelength)", v.width, v.height,
-                 GS_C0 / freq / v.pixel_m);
-    if ((st = ra(&mach, &mesh, &v, &fa, NULL, &err)) || (st = rb(&mach, &mesh, &v, &fb, NULL, &err)) ||
-        (st = gs_frame_compare(&fa, &fb, &d, &err)) || (st = compare_rcs(&mesh, &v, &fa, freq, &sa, &err)) ||
-        (st = compare_rcs(&mesh, &v, &fb, freq, &sb, &err)))
+    /* an OSMesa context is current per thread: the frame-wide work on this one */
+    if (strncmp(na, "osmesa", 6) == 0 || strncmp(nb, "osmesa", 6) == 0)
+        ja.threads = 1;
+    jb = ja;
+    ja.render = ra;
+    jb.render = rb;
+    if ((st = gs_eval_open(&ea, &ja, &err)) || (st = gs_eval_open(&eb, &jb, &err)) ||
+        (st = gs_eval_aspect(ea, th, ph, NULL, &rowa, &ta, &err)) ||
+        (st = gs_eval_aspect(eb, th, ph, NULL, &rowb, &tb, &err)))
         goto fail;
+    vp = gs_eval_view(ea);
+    fa = gs_eval_frame(ea);
+    fb = gs_eval_frame(eb);
+    gs_aspect_measures_merge(&ta.meas, &tb.meas);
+    gs_rcs_warnings(&ta.meas, say_warning, NULL);
+    if (ta.capped)
+        cli_warn("compare: image capped at %dx%d (%.3g pixels per wavelength)", vp->width, vp->height,
+                 GS_C0 / freq / vp->pixel_m);
+    if ((st = gs_frame_compare(fa, fb, &d, &err)))
+        goto fail;
+    sa = sigma_of(&rowa, GS_POL_VV);
+    sb = sigma_of(&rowb, GS_POL_VV);
     da = gs_dbsm(sa);
     db = gs_dbsm(sb);
     ddb = (sa == sb) ? 0.0 : db - da;
 
     if (strncmp(na, "osmesa", 6) == 0 || strncmp(nb, "osmesa", 6) == 0)
         printf("Mesa: %s\n", gs_osmesa_version() ? gs_osmesa_version() : "(none)");
-    printf("view: %dx%d pixels of %.4g m, theta %.6g, phi %.6g deg\n", v.width, v.height, v.pixel_m,
-           v.theta_rad * 180 / GS_PI, v.phi_rad * 180 / GS_PI);
-    printf("A = %s (z %d, colour %d bits), B = %s (z %d, colour %d bits)\n", na, fa.z_bits, fa.colour_bits, nb,
-           fb.z_bits, fb.colour_bits);
+    printf("view: %dx%d pixels of %.4g m, theta %.6g, phi %.6g deg\n", vp->width, vp->height, vp->pixel_m, th, ph);
+    printf("A = %s (z %d, colour %d bits), B = %s (z %d, colour %d bits)\n", na, fa->z_bits, fa->colour_bits, nb,
+           fb->z_bits, fb->colour_bits);
     printf("covered: A %zu, B %zu, both %zu; only A %zu, only B %zu (%zu of them on both coverage edges)\n",
            d.covered_a, d.covered_b, d.both, d.only_a, d.only_b, d.only_edge);
     printf("depth where both cover (LSB of %d bits): max %.6g, mean %.4g; %zu pixels over 1 LSB, %zu over %g\n",
@@ -143,6 +153,8 @@ int cmd_compare(cli_cmd *cmd)
            d.colour_max[0], d.colour_max[1], d.colour_max[2], d.colour_mean[0], d.colour_mean[1], d.colour_mean[2],
            d.colour_over1, d.psnr_db);
     printf("RCS VV at %.6g Hz: A %.4f dBsm, B %.4f dBsm, B - A %.4f dB\n", freq, da, db, ddb);
+    printf("RCS HH at %.6g Hz: A %.4f dBsm, B %.4f dBsm\n", freq, gs_dbsm(sigma_of(&rowa, GS_POL_HH)),
+           gs_dbsm(sigma_of(&rowb, GS_POL_HH)));
     printf("where the rules differ: only-one pixels are edge-ownership ties and sub-pixel rounding at\n"
            "the silhouette; depth differences of a few LSB are llvmpipe's float plane evaluation\n"
            "(grecosim's is exact integer); colour differences of 1 code are rounding.\n");
@@ -151,7 +163,7 @@ int cmd_compare(cli_cmd *cmd)
         if ((st = gs_outfile_open(&o, json, &err)))
             goto fail;
         fprintf(o.f, "{\n  \"a\": \"%s\",\n  \"b\": \"%s\",\n", na, nb);
-        fprintf(o.f, "  \"width\": %d,\n  \"height\": %d,\n", v.width, v.height);
+        fprintf(o.f, "  \"width\": %d,\n  \"height\": %d,\n", vp->width, vp->height);
         fprintf(o.f, "  \"covered_a\": %zu,\n  \"covered_b\": %zu,\n  \"covered_both\": %zu,\n", d.covered_a,
                 d.covered_b, d.both);
         fprintf(o.f, "  \"covered_only_a\": %zu,\n  \"covered_only_b\": %zu,\n  \"covered_only_edge\": %zu,\n",
@@ -164,6 +176,7 @@ int cmd_compare(cli_cmd *cmd)
         fprintf(o.f, "  \"colour_mean\": [%.6g, %.6g, %.6g],\n", d.colour_mean[0], d.colour_mean[1], d.colour_mean[2]);
         json_num(o.f, "psnr_db", d.psnr_db, 0);
         json_num(o.f, "freq_hz", freq, 0);
+        fprintf(o.f, "  \"warnings\": %u,\n", ta.meas.warnings);
         json_num(o.f, "rcs_a_dbsm", da, 0);
         json_num(o.f, "rcs_b_dbsm", db, 0);
         json_num(o.f, "rcs_diff_db", ddb, 1);
@@ -172,13 +185,13 @@ int cmd_compare(cli_cmd *cmd)
             goto fail;
         printf("wrote %s\n", json);
     }
-    gs_frame_release(&fa);
-    gs_frame_release(&fb);
+    gs_eval_close(ea);
+    gs_eval_close(eb);
     gs_mesh_release(&mesh);
     return CLI_EXIT_OK;
 fail:
-    gs_frame_release(&fa);
-    gs_frame_release(&fb);
+    gs_eval_close(ea);
+    gs_eval_close(eb);
     gs_mesh_release(&mesh);
     return cli_fail(st, &err);
 }

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "cli.h"
 #include "grecosim/io.h"
 #include "grecosim/sim.h"
@@ -47,6 +48,8 @@ static cli_opt preview_opts[] = {
     {"view", "V", "first view: colour, depth or po (default colour)", NULL, NULL},
     {"frames", "N", "render N updates (phi + 1 degree each after the first), print the rate, exit", NULL, NULL},
     {"screenshot", "FILE", "with --frames: save the window after the last update as binary PPM", NULL, NULL},
+    {"json", "FILE", "with --frames: write the last update's readout as JSON (theta_deg, phi_deg, freq_hz, rcs_dbsm VV and HH, warnings)", NULL, NULL},
+    CLI_TERM_OPTS,
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_preview = {"preview",
@@ -100,15 +103,17 @@ typedef struct preview {
     double theta0, phi0, ppw0, res0; /* what 'r' resets to */
     int view, map;
     int help;
-    /* per update */
-    gs_view v;
+    /* per update: the aspect through the rcs command's chain (gs_eval) */
+    gs_rcs_job job;
+    gs_eval *ev;
+    gs_rcs_row row;        /* the readout */
+    const gs_view *vp;     /* the evaluator's view and frame */
+    const gs_frame *fbp;
     int capped;
-    gs_frame fb, disp; /* disp: a scalar view's codes in all three channels */
-    gs_po_frame pf;
-    gs_rim rim;
-    gs_edgefix ef;
+    gs_frame disp;         /* a scalar view's codes in all three channels */
+    double complex *pot;   /* the PO view: each pixel's term */
+    size_t pot_cap;
     gs_colourtable ct;
-    double complex i_po;
     double t_render, t_decode, t_sum, t_host, sim_frame_s;
     uint8_t *img;      /* the frame through the colour table, top row first, w*h*3 */
     size_t img_cap;
@@ -178,42 +183,32 @@ static void load_table(preview *p)
     }
 }
 
-static gs_status fit_view(preview *p, gs_err *err)
+static void preview_req(const preview *p, gs_view_req *req)
 {
-    gs_view_req req;
-    req.freq_hz = p->freq_hz;
-    req.ppw = p->ppw;
-    req.res = p->use_res ? (int)lround(p->res) : 0;
-    req.max_res = p->max_res;
-    req.margin_px = 2;
-    return gs_view_fit(&p->v, &p->mesh, p->theta_deg * GS_PI / 180, p->phi_deg * GS_PI / 180, &req, &p->capped, err);
+    req->freq_hz = p->freq_hz;
+    req->ppw = p->ppw;
+    req->res = p->use_res ? (int)lround(p->res) : 0;
+    req->max_res = p->max_res;
+    req->margin_px = 2;
 }
 
-/* Render the aspect and compute the RCS with the rcs command's default chain (sinc quadrature,
- * silhouette term, sub-pixel edges), as gs_rcs_run does, from the one frame. */
+/* Render the aspect and compute the RCS with the rcs command's chain (gs_eval: the same view,
+ * frames and terms as gs_rcs_run), from the one frame. */
 static gs_status update_frame(preview *p, gs_err *err)
 {
-    gs_render_stats rs;
+    gs_view_req req;
+    gs_rcs_times tm;
     gs_status st;
-    double t0, t1, t2;
-    if ((st = fit_view(p, err)))
+    preview_req(p, &req);
+    if ((st = gs_eval_aspect(p->ev, p->theta_deg, p->phi_deg, &req, &p->row, &tm, err)))
         return st;
-    t0 = cli_now();
-    memset(&rs, 0, sizeof rs);
-    if ((st = p->render(&p->mach, &p->mesh, &p->v, &p->fb, &rs, err)))
-        return st;
-    t1 = cli_now();
-    if ((st = gs_po_frame_decode(&p->pf, &p->fb, &p->v, 1, err)) || (st = gs_rim_extract(&p->rim, &p->mesh, &p->v, &p->fb, err)) ||
-        (st = gs_edgefix_extract(&p->ef, &p->mesh, &p->v, &p->fb, err)))
-        return st;
-    t2 = cli_now();
-    gs_po_integral(&p->pf, GS_QUAD_SINC, &p->freq_hz, 1, &p->i_po);
-    gs_rim_integral(&p->rim, &p->freq_hz, 1, &p->i_po);
-    gs_edgefix_integral(&p->ef, &p->freq_hz, 1, &p->i_po);
-    p->t_render = t1 - t0;
-    p->t_decode = t2 - t1;
-    p->t_sum = cli_now() - t2;
-    p->sim_frame_s = rs.sim_frame_s;
+    p->vp = gs_eval_view(p->ev);
+    p->fbp = gs_eval_frame(p->ev);
+    p->capped = tm.capped;
+    p->t_render = tm.render_s;
+    p->t_decode = tm.decode_s;
+    p->t_sum = tm.sum_s;
+    p->sim_frame_s = tm.sim_frame_s;
     return GS_OK;
 }
 
@@ -233,7 +228,7 @@ static int grow(uint8_t **buf, size_t *cap, size_t n)
  * 1 + round((2^b - 2)(1 + dB / 40)) clamped, dB = 20 log10(|term| / D^2); uncovered pixels 0. */
 static gs_status frame_image(preview *p, gs_err *err)
 {
-    const gs_frame *fb = &p->fb;
+    const gs_frame *fb = p->fbp;
     size_t n = (size_t)fb->width * (size_t)fb->height, i;
     unsigned cmax = (1u << fb->colour_bits) - 1;
     if (grow(&p->img, &p->img_cap, 3 * n))
@@ -256,16 +251,27 @@ static gs_status frame_image(preview *p, gs_err *err)
                 p->disp.rgb[3 * i] = p->disp.rgb[3 * i + 1] = p->disp.rgb[3 * i + 2] = (uint16_t)c;
             }
     } else {
-        double d2 = p->pf.pixel_m * p->pf.pixel_m;
-        for (i = 0; i < p->pf.n; i++) {
-            double a = cabs(gs_po_pixel_term(&p->pf, GS_QUAD_SINC, p->freq_hz, i)) / d2;
-            double db = a > 0 ? 20 * log10(a) : -PO_DB_RANGE;
-            double u = 1 + db / PO_DB_RANGE;
+        double d2 = p->vp->pixel_m * p->vp->pixel_m;
+        if (n > p->pot_cap) {
+            free(p->pot);
+            p->pot = malloc(n * sizeof *p->pot);
+            p->pot_cap = p->pot ? n : 0;
+            if (!p->pot)
+                return gs_err_set(err, GS_ERR_NOMEM, "preview: out of memory");
+        }
+        memset(p->pot, 0, n * sizeof *p->pot);
+        gs_aspect_pixel_terms(gs_eval_chain(p->ev), p->freq_hz, p->pot);
+        for (i = 0; i < n; i++) {
+            double a, db, u;
             unsigned c;
-            size_t px = p->pf.pix[i];
+            if (!gs_frame_covered(fb, i))
+                continue;
+            a = cabs(p->pot[i]) / d2;
+            db = a > 0 ? 20 * log10(a) : -PO_DB_RANGE;
+            u = 1 + db / PO_DB_RANGE;
             u = u < 0 ? 0 : u > 1 ? 1 : u;
             c = 1 + (unsigned)lround((cmax - 1) * u);
-            p->disp.rgb[3 * px] = p->disp.rgb[3 * px + 1] = p->disp.rgb[3 * px + 2] = (uint16_t)c;
+            p->disp.rgb[3 * i] = p->disp.rgb[3 * i + 1] = p->disp.rgb[3 * i + 2] = (uint16_t)c;
         }
     }
     gs_colourtable_image(&p->ct, &p->disp, p->img);
@@ -303,10 +309,10 @@ static const char *help_lines[] = {"keys:",
 /* The whole window into p->win (row 0 bottom). */
 static gs_status compose(preview *p, gs_err *err)
 {
-    int w = p->fb.width, h = p->fb.height, aw = p->W, ah = p->H - PREVIEW_BAND, dw, dh, X, Y;
+    int w = p->fbp->width, h = p->fbp->height, aw = p->W, ah = p->H - PREVIEW_BAND, dw, dh, X, Y;
     char line[256];
     double dbv, dbh;
-    gs_smatrix S;
+    const gs_smatrix S = p->row.S;
     if (ah < 1)
         ah = 1;
     if (grow(&p->win, &p->win_cap, 3 * (size_t)p->W * (size_t)p->H))
@@ -336,7 +342,6 @@ static gs_status compose(preview *p, gs_err *err)
             memcpy(dst + 3 * X, src + 3 * i, 3);
         }
     }
-    gs_po_smatrix_pec(p->i_po, p->freq_hz, &S);
     dbv = gs_dbsm(creal(S.s[GS_POL_VV]) * creal(S.s[GS_POL_VV]) + cimag(S.s[GS_POL_VV]) * cimag(S.s[GS_POL_VV]));
     dbh = gs_dbsm(creal(S.s[GS_POL_HH]) * creal(S.s[GS_POL_HH]) + cimag(S.s[GS_POL_HH]) * cimag(S.s[GS_POL_HH]));
     snprintf(line, sizeof line, "theta %.1f  phi %.1f  f %.4g GHz", p->theta_deg, p->phi_deg, p->freq_hz / 1e9);
@@ -349,7 +354,7 @@ static gs_status compose(preview *p, gs_err *err)
         snprintf(line, sizeof line, "frame %.1f ms host (render %.1f, PO %.1f)", 1e3 * p->t_host, 1e3 * p->t_render,
                  1e3 * (p->t_decode + p->t_sum));
     text_line(p, 2, line);
-    snprintf(line, sizeof line, "%dx%d px, %.3g ppw%s%s  %s / %s  h: keys", w, h, GS_C0 / p->freq_hz / p->v.pixel_m,
+    snprintf(line, sizeof line, "%dx%d px, %.3g ppw%s%s  %s / %s  h: keys", w, h, GS_C0 / p->freq_hz / p->vp->pixel_m,
              p->capped ? " (capped)" : "", p->k > 1 ? " (1:k)" : "", view_names[p->view], map_names[p->map]);
     text_line(p, 3, line);
     if (p->help) {
@@ -388,6 +393,32 @@ static gs_status update(preview *p, GLFWwindow *w, gs_err *err)
     glRasterPos2f(-1, -1);
     glDrawPixels(p->W, p->H, GL_RGB, GL_UNSIGNED_BYTE, p->win);
     return GS_OK;
+}
+
+/* The readout of the last update as JSON. */
+static gs_status write_json(const preview *p, const char *path, gs_err *err)
+{
+    gs_outfile o;
+    gs_status st;
+    int q;
+    if ((st = gs_outfile_open(&o, path, err)))
+        return st;
+    fprintf(o.f, "{\"theta_deg\": %.10g, \"phi_deg\": %.10g, \"freq_hz\": %.10g, \"rcs_dbsm\": {", p->row.theta_deg,
+            p->row.phi_deg, p->row.freq_hz);
+    for (q = 0; q < 2; q++) {
+        double complex x = p->row.S.s[q == 0 ? GS_POL_VV : GS_POL_HH];
+        double db = gs_dbsm(creal(x) * creal(x) + cimag(x) * cimag(x));
+        if (isfinite(db))
+            fprintf(o.f, "%s\"%s\": %.10g", q ? ", " : "", q ? "HH" : "VV", db);
+        else
+            fprintf(o.f, "%s\"%s\": null", q ? ", " : "", q ? "HH" : "VV");
+    }
+    fprintf(o.f, "}, \"warnings\": [");
+    for (q = 0; q < GS_WARN_COUNT; q++)
+        if (p->row.warnings & (1u << q))
+            fprintf(o.f, "%s\"%s\"", (p->row.warnings & ((1u << q) - 1)) ? ", " : "", gs_warn_name(q));
+    fprintf(o.f, "]}\n");
+    return gs_outfile_commit(&o, err);
 }
 
 static gs_status screenshot(preview *p, const char *path, gs_err *err)
@@ -506,7 +537,7 @@ int cmd_preview(cli_cmd *cmd)
     gs_err err = {{0}};
     gs_status st = GS_OK;
     GLFWwindow *win = NULL;
-    const char *s, *shot = cli_get(cmd, "screenshot");
+    const char *s, *shot = cli_get(cmd, "screenshot"), *json = cli_get(cmd, "json");
     long frames = 0, maxres = 4096, res = 0, W = 1024, H = 720;
     int rc = CLI_EXIT_OK;
 
@@ -543,6 +574,10 @@ int cmd_preview(cli_cmd *cmd)
     }
     if (shot && !cli_get(cmd, "frames"))
         return cli_usage_error("preview: --screenshot needs --frames N");
+    if (json && !cli_get(cmd, "frames"))
+        return cli_usage_error("preview: --json needs --frames N");
+    if (json && !gs_path_has_ext(json, ".json"))
+        return cli_usage_error("--json: '%s' must end in .json", json);
     if (shot && !gs_path_has_ext(shot, ".ppm"))
         return cli_usage_error("--screenshot: '%s' must end in .ppm", shot);
     p->sim = p->render == gs_render_sim;
@@ -552,10 +587,14 @@ int cmd_preview(cli_cmd *cmd)
     if ((st = cli_load_machine(cmd, &p->mach, &err)))
         return cli_fail(st, &err);
     gs_mesh_init(&p->mesh);
-    gs_po_frame_init(&p->pf);
-    gs_rim_init(&p->rim);
-    gs_edgefix_init(&p->ef);
-    if ((st = cli_load_target(cmd, p->freq_hz, &p->mesh, &err)) || (st = fit_view(p, &err))) {
+    gs_rcs_job_init(&p->job, &p->mesh, &p->mach);
+    if ((rc = cli_terms(cmd, &p->job.terms)))
+        goto done;
+    p->job.render = p->render;
+    p->job.freq_hz = gs_sweep_point(p->freq_hz);
+    preview_req(p, &p->job.req);
+    if ((st = cli_load_target(cmd, p->freq_hz, &p->mesh, &err)) || (st = gs_eval_open(&p->ev, &p->job, &err)) ||
+        (st = update_frame(p, &err))) {
         rc = cli_fail(st, &err);
         goto done;
     }
@@ -613,10 +652,16 @@ int cmd_preview(cli_cmd *cmd)
                1e3 * host / frames);
         printf("last: theta %.6g phi %.6g, frame %dx%d, window %dx%d, image area %dx%d below a %d-pixel readout, "
                "scale %d, step %d, at %d,%d\n",
-               p->theta_deg, p->phi_deg, p->fb.width, p->fb.height, p->W, p->H, p->W, p->H - PREVIEW_BAND, PREVIEW_BAND, p->s, p->k,
+               p->theta_deg, p->phi_deg, p->fbp->width, p->fbp->height, p->W, p->H, p->W, p->H - PREVIEW_BAND, PREVIEW_BAND, p->s, p->k,
                p->ox, p->oy);
+        if (json && (st = write_json(p, json, &err))) {
+            rc = cli_fail(st, &err);
+            goto done;
+        }
         if (shot)
             printf("wrote %s\n", shot);
+        if (json)
+            printf("wrote %s\n", json);
         goto done;
     }
 
@@ -642,10 +687,8 @@ done:
         glfwDestroyWindow(win);
     glfwTerminate();
     gs_mesh_release(&p->mesh);
-    gs_po_frame_release(&p->pf);
-    gs_rim_release(&p->rim);
-    gs_edgefix_release(&p->ef);
-    gs_frame_release(&p->fb);
+    gs_eval_close(p->ev);
+    free(p->pot);
     gs_frame_release(&p->disp);
     free(p->img);
     free(p->win);

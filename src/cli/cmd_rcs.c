@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "cli.h"
 #include "grecosim/curvature.h"
 #include "grecosim/exr.h"
@@ -21,10 +22,7 @@ static cli_opt rcs_opts[] = {
     {"ppw", "P", "pixels per wavelength at the highest frequency (default 16)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent instead of --ppw", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
-    {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},
-    {"silhouette", "on|off", "with --quad sinc: add the silhouette term of PO from the model (default on)", NULL, NULL},
-    {"subpixel-edges", "on|off", "with --quad sinc: place the model's edges to sub-pixel accuracy (default on)", NULL, NULL},
-    {"edges", "mec|bitmap|none", "edge diffraction by equivalent edge currents: on the model's edges with visibility from the z-buffer, plus the double diffraction across flat faces between opposite parallel boundary edges (mec, the default where the model has boundary or crease edges), on edges found in the image (bitmap), or none (plain PO)", NULL, NULL},
+    CLI_TERM_OPTS,
     {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300)", NULL, NULL},
     {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
@@ -109,11 +107,22 @@ static void fmt_go(char *buf, size_t n, const gs_rcs_row *r)
         snprintf(buf, n, "%.4f", gs_dbsm(r->go_m2));
 }
 
+/* The warnings column: the names of the row's GS_WARN_* bits joined by ';' (empty: none). */
+static void write_warnings(FILE *f, unsigned w)
+{
+    int i, first = 1;
+    for (i = 0; i < GS_WARN_COUNT; i++)
+        if (w & (1u << i)) {
+            fprintf(f, "%s%s", first ? "" : ";", gs_warn_name(i));
+            first = 0;
+        }
+}
+
 static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t r;
     int p;
-    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s\n", go ? ",go_m2,go_dbsm,go_kind" : "");
+    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s,warnings\n", go ? ",go_m2,go_dbsm,go_kind" : "");
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
             double complex s = rows[r].S.s[p];
@@ -132,6 +141,8 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
                 else
                     fprintf(f, ",nan,nan,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
             }
+            fputc(',', f);
+            write_warnings(f, rows[r].warnings);
             fputc('\n', f);
         }
 }
@@ -232,42 +243,35 @@ done:
     return st;
 }
 
-/* The EXR of the job's single aspect: the frame rendered again exactly as gs_rcs_run rendered it
- * (same view request and renderer), with each covered pixel's PO term at the first frequency (the
- * pixel sum only: the silhouette and sub-pixel edge terms are not per pixel). */
+/* The EXR of the job's single aspect: the frame and chain of gs_rcs_run again, through the
+ * one-aspect evaluator (the same view, frames and re-render), with each covered pixel's PO term at
+ * the first frequency (the pixel sum: the silhouette and sub-pixel edge terms are not per pixel). */
 static gs_status write_exr(const char *path, const gs_rcs_job *job, gs_err *err)
 {
-    gs_renderer_fn render = job->render ? job->render : gs_render_fast;
-    gs_view_req req = job->req;
-    gs_view v;
-    gs_frame fb = {0};
-    gs_po_frame pf;
-    gs_render_stats rs;
+    gs_eval *e = NULL;
+    gs_rcs_row *rows = malloc(job->freq_hz.n * sizeof *rows);
     double complex *po = NULL;
-    double f0 = gs_sweep_value(&job->freq_hz, 0);
-    int capped = 0;
-    size_t i;
+    const gs_frame *fb;
     gs_status st;
 
-    gs_po_frame_init(&pf);
-    req.freq_hz = gs_sweep_max(&job->freq_hz);
-    if ((st = gs_view_fit(&v, job->mesh, gs_sweep_value(&job->theta_deg, 0) * GS_PI / 180.0,
-                          gs_sweep_value(&job->phi_deg, 0) * GS_PI / 180.0, &req, &capped, err)) ||
-        (st = render(job->machine, job->mesh, &v, &fb, &rs, err)) ||
-        (st = gs_po_frame_decode(&pf, &fb, &v, job->silhouette && job->quad == GS_QUAD_SINC, err)))
+    if (!rows)
+        return gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
+    if ((st = gs_eval_open(&e, job, err)) ||
+        (st = gs_eval_aspect(e, gs_sweep_value(&job->theta_deg, 0), gs_sweep_value(&job->phi_deg, 0), NULL, rows, NULL,
+                             err)))
         goto done;
-    po = calloc((size_t)fb.width * (size_t)fb.height, sizeof *po);
+    fb = gs_eval_frame(e);
+    po = calloc((size_t)fb->width * (size_t)fb->height, sizeof *po);
     if (!po) {
         st = gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
         goto done;
     }
-    for (i = 0; i < pf.n; i++)
-        po[pf.pix[i]] = gs_po_pixel_term(&pf, job->quad, f0, i);
-    st = gs_exr_write_frame(path, &fb, &v, po, err);
+    gs_aspect_pixel_terms(gs_eval_chain(e), gs_sweep_value(&job->freq_hz, 0), po);
+    st = gs_exr_write_frame(path, fb, gs_eval_view(e), po, err);
 done:
     free(po);
-    gs_po_frame_release(&pf);
-    gs_frame_release(&fb);
+    free(rows);
+    gs_eval_close(e);
     return st;
 }
 
@@ -343,6 +347,12 @@ fail:
 }
 /* ---- end materials ---- */
 
+static void say_warning(const char *text, void *ud)
+{
+    (void)ud;
+    cli_warn("%s", text);
+}
+
 int cmd_rcs(cli_cmd *cmd)
 {
     gs_rcs_job job;
@@ -356,15 +366,15 @@ int cmd_rcs(cli_cmd *cmd)
     int sel[GS_NPOL], rc;
     long res, maxres;
     double ppw;
-    const char *qs = cli_get(cmd, "quad"), *out = cli_get(cmd, "out"), *plot = cli_get(cmd, "plot");
+    const char *out = cli_get(cmd, "out"), *plot = cli_get(cmd, "plot");
     const char *exr = cli_get(cmd, "exr");
     int wrote_exr = 0;
     cli_progress prog;
     gs_outfile of;
     gs_material *mats = NULL;
 
-    memset(&job, 0, sizeof job);
     gs_mesh_init(&mesh);
+    gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
     if (!cli_get(cmd, "freq"))
         return cli_usage_error("rcs: --freq is required (Hz)");
     if ((st = gs_sweep_parse(cli_get(cmd, "freq"), "--freq", &job.freq_hz, &err)) ||
@@ -383,30 +393,8 @@ int cmd_rcs(cli_cmd *cmd)
         return rc;
     if (cli_get(cmd, "ppw") && cli_get(cmd, "res"))
         return cli_usage_error("rcs: give --ppw or --res, not both");
-    if (!qs || strcmp(qs, "sinc") == 0)
-        job.quad = GS_QUAD_SINC;
-    else if (strcmp(qs, "plain") == 0)
-        job.quad = GS_QUAD_PLAIN;
-    else
-        return cli_usage_error("--quad: unknown quadrature '%s' (sinc or plain)", qs);
-    {
-        const char *sil = cli_get(cmd, "silhouette");
-        if (!sil || strcmp(sil, "on") == 0)
-            job.silhouette = 1;
-        else if (strcmp(sil, "off") == 0)
-            job.silhouette = 0;
-        else
-            return cli_usage_error("--silhouette: '%s' must be on or off", sil);
-    }
-    {
-        const char *se = cli_get(cmd, "subpixel-edges");
-        if (!se || strcmp(se, "on") == 0)
-            job.edges = 1;
-        else if (strcmp(se, "off") == 0)
-            job.edges = 0;
-        else
-            return cli_usage_error("--subpixel-edges: '%s' must be on or off", se);
-    }
+    if ((rc = cli_terms(cmd, &job.terms)))
+        return rc;
     if (out && !gs_path_has_ext(out, ".csv"))
         return cli_usage_error("--out: '%s' must end in .csv", out);
     if (plot && !gs_path_has_ext(plot, ".svg"))
@@ -437,9 +425,9 @@ int cmd_rcs(cli_cmd *cmd)
     {
         const char *cs = cli_get(cmd, "compute");
         if (!cs || strcmp(cs, "c") == 0)
-            job.compute = GS_COMPUTE_C;
+            job.terms.po.compute = GS_COMPUTE_C;
         else if (strcmp(cs, "opencl") == 0)
-            job.compute = GS_COMPUTE_OPENCL;
+            job.terms.po.compute = GS_COMPUTE_OPENCL;
         else {
             gs_mesh_release(&mesh);
             return cli_usage_error("--compute: '%s' must be c or opencl", cs);
@@ -448,9 +436,9 @@ int cmd_rcs(cli_cmd *cmd)
     {
         const char *sm = cli_get(cmd, "sweep-method");
         if (!sm || strcmp(sm, "fast") == 0)
-            job.sweep_direct = 0;
+            job.terms.po.sweep_direct = 0;
         else if (strcmp(sm, "direct") == 0)
-            job.sweep_direct = 1;
+            job.terms.po.sweep_direct = 1;
         else {
             gs_mesh_release(&mesh);
             return cli_usage_error("--sweep-method: '%s' must be fast or direct", sm);
@@ -470,14 +458,14 @@ int cmd_rcs(cli_cmd *cmd)
             gs_mesh_release(&mesh);
             return cli_usage_error("--ray-density: %g is more than 1000 rays per wavelength", rd);
         }
-        job.bounces = (int)nb;
-        job.rays_per_wavelength = rd;
+        job.terms.sbr.bounces = (int)nb;
+        job.terms.sbr.rays_per_wavelength = rd;
         if (!ts || strcmp(ts, "auto") == 0) {
-            job.tracer = GS_TRACER_AUTO;
+            job.terms.sbr.tracer = GS_TRACER_AUTO;
         } else if (strcmp(ts, "bvh") == 0) {
-            job.tracer = GS_TRACER_BVH;
+            job.terms.sbr.tracer = GS_TRACER_BVH;
         } else if (strcmp(ts, "embree") == 0) {
-            job.tracer = GS_TRACER_EMBREE;
+            job.terms.sbr.tracer = GS_TRACER_EMBREE;
             if (!gs_tracer_have_embree()) {
                 gs_mesh_release(&mesh);
                 return cli_usage_error("--tracer: this build has no Embree (install libembree-dev and rebuild)");
@@ -493,27 +481,9 @@ int cmd_rcs(cli_cmd *cmd)
         gs_mesh_release(&mesh);
         return rc;
     }
-    job.mats = mats;
+    job.terms.materials.mats = mats;
     /* ---- end materials ---- */
-    job.go_check = cli_get(cmd, "go-check") != NULL; /* GO check */
-    /* ---- edge diffraction (issue 8 section 2) ---- */
-    {
-        const char *es = cli_get(cmd, "edges");
-        if (!es)
-            job.edge_mode = mesh.nedges > 0 ? GS_EDGES_MEC : GS_EDGES_NONE;
-        else if (strcmp(es, "mec") == 0)
-            job.edge_mode = GS_EDGES_MEC;
-        else if (strcmp(es, "bitmap") == 0)
-            job.edge_mode = GS_EDGES_BITMAP;
-        else if (strcmp(es, "none") == 0)
-            job.edge_mode = GS_EDGES_NONE;
-        else {
-            gs_mesh_release(&mesh);
-            return cli_usage_error("--edges: '%s' must be mec, bitmap or none", es);
-        }
-    }
-    job.mesh = &mesh;
-    job.machine = &mach;
+    job.terms.go_check.on = cli_get(cmd, "go-check") != NULL; /* GO check */
     job.req.ppw = ppw;
     job.req.res = (int)res;
     job.req.max_res = (int)maxres;
@@ -528,6 +498,7 @@ int cmd_rcs(cli_cmd *cmd)
         gs_mesh_release(&mesh);
         return cli_fail(st, &err);
     }
+    gs_rcs_warnings(&tm.meas, say_warning, NULL);
     if (tm.capped)
         cli_warn("image capped at %ld pixels (--max-res): %.2f pixels per wavelength instead of %g; "
                  "PO accuracy degrades below about 8 (docs/validation.md)",
@@ -551,7 +522,7 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        write_csv(of.f, rows, nrows, sel, job.go_check);
+        write_csv(of.f, rows, nrows, sel, job.terms.go_check.on);
         if ((st = gs_outfile_commit(&of, &err))) {
             if (plot)
                 remove(plot);
@@ -559,12 +530,12 @@ int cmd_rcs(cli_cmd *cmd)
             goto done;
         }
         if (!cli_get(cmd, "quiet")) {
-            print_summary(rows, nrows, sel, job.go_check);
+            print_summary(rows, nrows, sel, job.terms.go_check.on);
             printf("%zu aspects x %zu frequencies; image up to %d x %d px; %zu triangles\n",
                    job.theta_deg.n * job.phi_deg.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
-            if (job.bounces >= 2) /* ---- multiple reflections ---- */
-                printf("multiple reflections: up to %d bounces, tracer %s, %.3g s of ray tracing\n", job.bounces,
-                       gs_tracer_kind_name(job.tracer != GS_TRACER_AUTO ? (gs_tracer_kind)job.tracer
+            if (job.terms.sbr.bounces >= 2) /* ---- multiple reflections ---- */
+                printf("multiple reflections: up to %d bounces, tracer %s, %.3g s of ray tracing\n", job.terms.sbr.bounces,
+                       gs_tracer_kind_name(job.terms.sbr.tracer != GS_TRACER_AUTO ? (gs_tracer_kind)job.terms.sbr.tracer
                                            : gs_tracer_have_embree() ? GS_TRACER_EMBREE : GS_TRACER_BVH),
                        tm.trace_s);
             if (job.render == gs_render_sim)
@@ -577,7 +548,7 @@ int cmd_rcs(cli_cmd *cmd)
                 printf("wrote %s\n", exr);
         }
     } else {
-        write_csv(stdout, rows, nrows, sel, job.go_check);
+        write_csv(stdout, rows, nrows, sel, job.terms.go_check.on);
         if (fflush(stdout) != 0)
             rc = cli_usage_error("standard output: write failed");
     }

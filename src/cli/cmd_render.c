@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "grecosim/run.h"
 #include "cli.h"
 #include "grecosim/exr.h"
 #include "grecosim/io.h"

@@ -29,7 +29,6 @@
  * keeps the part of its term that the window tapers away (see band_classes).
  */
 #include "grecosim/greco.h"
-#include "grecosim/idpass.h"
 #include "edgefix_int.h"
 
 #include <math.h>
@@ -47,7 +46,7 @@ struct gs_po_mat {
     int nclass;                /* distinct materials among the faces */
     gs_material *cls;          /* nclass materials */
     uint16_t *face_class;      /* mesh->nfaces classes */
-    gs_idpass ip;              /* the ID pass (nclass > 1) */
+    const int16_t *idc;        /* this aspect's class per frame pixel, from the ID pass (nclass > 1) */
     double complex *w;         /* 3 weights (VV, HH, HV) per covered pixel */
     size_t wcap;
     double complex *ew;        /* 3 weights per edge polygon */
@@ -314,7 +313,7 @@ static gs_status seam_extract(gs_po_mat *pm, const gs_view *v, const gs_frame *f
                     continue;
                 if (!gs_frame_covered(fb, p))
                     continue;
-                cp = gs_idpass_class(&pm->ip, p);
+                cp = pm->idc[p];
                 if (cp == cls[0])
                     owner = 0;
                 else if (cp == cls[1])
@@ -359,7 +358,6 @@ gs_status gs_po_mat_open(gs_po_mat **out, const gs_mesh *mesh, const gs_material
     *out = NULL;
     if (!pm)
         return gs_err_set(err, GS_ERR_NOMEM, "materials: out of memory");
-    gs_idpass_init(&pm->ip);
     pm->mesh = mesh;
     pm->cls = malloc(nm * sizeof *pm->cls);
     pm->face_class = malloc((mesh->nfaces ? mesh->nfaces : 1) * sizeof *pm->face_class);
@@ -405,7 +403,6 @@ void gs_po_mat_close(gs_po_mat *pm)
 {
     if (!pm)
         return;
-    gs_idpass_release(&pm->ip);
     free(pm->cls);
     free(pm->face_class);
     free(pm->w);
@@ -418,14 +415,11 @@ void gs_po_mat_close(gs_po_mat *pm)
     free(pm);
 }
 
-int gs_po_mat_classes(const gs_po_mat *pm) { return pm->nclass; }
-
-void gs_po_mat_id_stats(const gs_po_mat *pm, gs_render_stats *rs)
+int gs_po_mat_face_classes(const gs_po_mat *pm, const uint16_t **face_class)
 {
-    if (pm->nclass > 1)
-        *rs = pm->ip.stats;
-    else
-        memset(rs, 0, sizeof *rs);
+    if (face_class)
+        *face_class = pm->face_class;
+    return pm->nclass;
 }
 
 static gs_status grow(double complex **a, size_t *cap, size_t n, gs_err *err)
@@ -501,7 +495,7 @@ static gs_status band_classes(gs_po_mat *pm, const gs_view *v, const gs_frame *f
     }
     for (k = 0; k < nb; k++) {
         size_t pp = (size_t)pm->order[k], q;
-        int i = (int)(pp % (size_t)fb->width), j = (int)(pp / (size_t)fb->width), di, dj, own = gs_idpass_class(&pm->ip, pp);
+        int i = (int)(pp % (size_t)fb->width), j = (int)(pp / (size_t)fb->width), di, dj, own = pm->idc[pp];
         double n[3], rho, hp, hq;
         gs_hw_decode_normal(fb, pp, n);
         rho = hypot(n[0], n[1]);
@@ -525,21 +519,18 @@ static gs_status band_classes(gs_po_mat *pm, const gs_view *v, const gs_frame *f
     return GS_OK;
 }
 
-gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn render, const gs_view *v,
-                           const gs_frame *fb, const gs_po_frame *pf, gs_quad quad, const gs_rim *rim,
-                           const gs_edgefix *ef, const double *freq_hz, size_t nfreq, gs_rcs_row *rows,
-                           gs_err *err)
+gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, const int16_t *id_class,
+                           const gs_po_frame *pf, gs_quad quad, const gs_rim *rim, const gs_edgefix *ef,
+                           const double *freq_hz, size_t nfreq, gs_rcs_row *rows, gs_err *err)
 {
     size_t i, f;
     double d2 = pf->pixel_m * pf->pixel_m;
     gs_status st;
     int band;
 
-    if (pm->nclass > 1 && (st = gs_idpass_render(&pm->ip, mach, pm->mesh, pm->face_class, pm->nclass, v, render, err)))
-        return st;
-    if (pm->nclass > 1 && (pm->ip.fb.width != fb->width || pm->ip.fb.height != fb->height))
-        return gs_err_set(err, GS_ERR_INTERNAL, "material ID pass: frame %dx%d, GRECO frame %dx%d", pm->ip.fb.width,
-                          pm->ip.fb.height, fb->width, fb->height);
+    if (pm->nclass > 1 && !id_class)
+        return gs_err_set(err, GS_ERR_INTERNAL, "materials: %d classes but no ID pass", pm->nclass);
+    pm->idc = id_class;
     if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef && (st = seam_extract(pm, v, fb, err)))
         return st;
     band = pm->nclass > 1 && pf->has_w && rim;
@@ -550,7 +541,7 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_machine *mach, gs_renderer_fn
     for (i = 0; i < pf->n; i++) {
         int c = 0;
         double n[3];
-        if (pm->nclass > 1 && (c = gs_idpass_class(&pm->ip, pf->pix[i])) < 0)
+        if (pm->nclass > 1 && (c = pm->idc[pf->pix[i]]) < 0)
             return gs_err_set(err, GS_ERR_INTERNAL,
                               "material ID pass: pixel %zu is covered in the GRECO frame but has no material code",
                               pf->pix[i]);

@@ -174,3 +174,10 @@ int gs_idpass_class(const gs_idpass *ip, size_t pix)
         return -1;
     return ip->cell[a * ip->ngrid + b];
 }
+
+void gs_idpass_classes(const gs_idpass *ip, int16_t *cls)
+{
+    size_t i, n = (size_t)ip->fb.width * (size_t)ip->fb.height;
+    for (i = 0; i < n; i++)
+        cls[i] = (int16_t)gs_idpass_class(ip, i);
+}
