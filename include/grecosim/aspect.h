@@ -29,14 +29,15 @@
  *   po              the target's largest dimension against the wavelength: PO is a high-frequency
  *                   method; below GS_PO_MIN_SIZE_WAVELENGTHS it is still summed (it is the base of
  *                   the chain) but the rows carry GS_WARN_PO_SIZE.  The pixels per wavelength used:
- *                   below GS_PO_MIN_PPW the rows carry GS_WARN_PO_PPW.
+ *                   below GS_PO_MIN_PPW the rows carry GS_WARN_PO_PPW.  A frame under GS_PO_MIN_RES
+ *                   pixels across (an electrically small target) asks for GS_ASPECT_FINE_RES.
  *   silhouette      k R, R the radius of curvature of the contour's normal section along the radar
  *                   direction, per contour segment: the term is the asymptotic form of the band's
  *                   integral for k R >> 1; it is weighted by the quintic smoothstep from 0 at
  *                   k R = GS_SIL_KR0 to 1 at GS_SIL_KR1, and the silhouette window of the pixel sum
  *                   is faded with it (by the contour's mean weight), so a faded term leaves the
  *                   plain tangent-plane sum.  GS_WARN_SILHOUETTE_KR.  A faded aspect asks for a frame
- *                   of at least GS_SIL_FADE_MIN_RES pixels across (gs_aspect_out.want_res): the
+ *                   of at least GS_ASPECT_FINE_RES pixels across (gs_aspect_out.want_res): the
  *                   pixel sum then has to resolve the shadow boundary itself.
  *   subpixel_edges  the pixel is the unit the corrections are placed in: below GS_SUBPIX_MIN_PPW
  *                   pixels per wavelength the term is dropped.  GS_WARN_SUBPIX_PPW.
@@ -107,7 +108,11 @@ void gs_aspect_opts_init(gs_aspect_opts *o);
 #define GS_PO_MIN_PPW 4.0              /* pixels per wavelength of the pixel sum */
 #define GS_SIL_KR0 5.0                 /* silhouette weight 0 at and below this k R */
 #define GS_SIL_KR1 15.0                /* silhouette weight 1 at and above this k R */
-#define GS_SIL_FADE_MIN_RES 256        /* pixels across a frame whose silhouette term is faded */
+#define GS_ASPECT_FINE_RES 256         /* pixels across the frame asked for where the pixel sum must
+                                          resolve the target itself (a faded silhouette term, or a
+                                          frame under GS_PO_MIN_RES pixels across) */
+#define GS_PO_MIN_RES 32               /* pixels across the frame below which the pixel sum asks for
+                                          GS_ASPECT_FINE_RES (a target under 2 wavelengths at 16 px) */
 #define GS_SUBPIX_MIN_PPW 2.0          /* pixels per wavelength of the sub-pixel edges */
 
 /* Bits of gs_rcs_row.warnings: which terms left their regime at the row's aspect and frequency. */

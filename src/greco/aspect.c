@@ -138,6 +138,7 @@ gs_status gs_aspect_open(gs_aspect **out, const gs_mesh *mesh, const gs_aspect_o
     a->ctx.o = &a->o;
     a->ctx.tracer = tracer;
     gs_po_frame_init(&a->ctx.pf);
+    gs_po_frame_init(&a->ctx.pf_plain);
     for (i = 0; i < NTERM; i++) {
         a->on[i] = chain[i]->active(&a->o, mesh);
         if (!a->on[i])
@@ -168,6 +169,7 @@ void gs_aspect_close(gs_aspect *a)
         free(a->state[i]);
     }
     gs_po_frame_release(&a->ctx.pf);
+    gs_po_frame_release(&a->ctx.pf_plain);
     free(a->ctx.sil_fade);
     free(a->ctx.subpix_on);
     free(a->ctx.ipo);
@@ -260,6 +262,7 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     c->rim = NULL;
     c->ef = NULL;
     c->sil_partial = 0;
+    c->has_plain = 0;
     c->polarimetric = 0;
     for (f = 0; f < nf; f++) {
         c->sil_fade[f] = 1.0;
@@ -305,6 +308,18 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     return GS_OK;
 }
 
+gs_status gs_aspect_plain_frame(gs_aspect_ctx *c, const gs_po_frame **pf, gs_err *err)
+{
+    gs_status st;
+    if (!c->has_plain) {
+        if ((st = gs_po_frame_decode_mt(&c->pf_plain, c->in->fb, c->in->v, 0, c->in->threads, err)))
+            return st;
+        c->has_plain = 1;
+    }
+    *pf = &c->pf_plain;
+    return GS_OK;
+}
+
 const gs_po_frame *gs_aspect_po_frame(const gs_aspect *a) { return &a->ctx.pf; }
 
 void gs_aspect_pixel_terms(const gs_aspect *a, double freq_hz, double complex *po)
@@ -321,15 +336,14 @@ void gs_aspect_pixel_terms(const gs_aspect *a, double freq_hz, double complex *p
                 best = f;
         s = c->sil_fade[best];
     }
-    for (i = 0; i < pf->n; i++) {
-        if (s < 1.0 && pf->has_w) {
-            gs_po_frame one = *pf;
-            double complex win = gs_po_pixel_term(pf, a->o.po.quad, freq_hz, i), nowin;
-            one.has_w = 0;
-            nowin = gs_po_pixel_term(&one, a->o.po.quad, freq_hz, i);
-            po[pf->pix[i]] = s * win + (1.0 - s) * nowin;
-        } else {
-            po[pf->pix[i]] = gs_po_pixel_term(pf, a->o.po.quad, freq_hz, i);
-        }
+    if (s < 1.0 && c->has_plain) {
+        const gs_po_frame *pp = &c->pf_plain;
+        for (i = 0; i < pf->n; i++)
+            po[pf->pix[i]] = s * gs_po_pixel_term(pf, a->o.po.quad, freq_hz, i);
+        for (i = 0; i < pp->n; i++)
+            po[pp->pix[i]] += (1.0 - s) * gs_po_pixel_term(pp, a->o.po.quad, freq_hz, i);
+        return;
     }
+    for (i = 0; i < pf->n; i++)
+        po[pf->pix[i]] = gs_po_pixel_term(pf, a->o.po.quad, freq_hz, i);
 }

@@ -19,6 +19,8 @@ typedef struct gs_aspect_ctx {
     const gs_aspect_in *in;    /* this aspect's frames and frequencies */
     int model;                 /* the quadrature takes model terms (GS_QUAD_SINC) */
     gs_po_frame pf;            /* the decoded frame (po's prepare) */
+    gs_po_frame pf_plain;      /* the frame decoded without the window (gs_aspect_plain_frame) */
+    int has_plain;             /* pf_plain is this aspect's */
     const gs_rim *rim;         /* the contour (silhouette's prepare), or NULL when off */
     const gs_edgefix *ef;      /* the edge polygons (subpixel_edges' prepare), or NULL when off */
     double *sil_fade;          /* nfreq weights of the silhouette term and window in [0, 1] (silhouette's
@@ -59,6 +61,10 @@ extern const gs_term gs_term_po, gs_term_silhouette, gs_term_subpixel_edges, gs_
 
 /* The materials term's ID pass classes (aspect.c asks it for gs_aspect_id_classes). */
 int gs_term_materials_classes(const void *state, const uint16_t **face_class);
+
+/* The frame decoded without the silhouette window (for a faded silhouette term: the window drops
+ * the pixels it weights 0), decoded on the first call of an aspect. */
+gs_status gs_aspect_plain_frame(gs_aspect_ctx *c, const gs_po_frame **pf, gs_err *err);
 
 /* The quintic smoothstep of t clamped to [0, 1]. */
 static inline double gs_smooth5(double t)

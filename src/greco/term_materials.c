@@ -69,9 +69,9 @@ static gs_status mat_add(void *state, gs_aspect_ctx *c, gs_err *err)
     }
     memcpy(s->plain, c->rows, nf * sizeof *s->plain);
     {
-        gs_po_frame plain = c->pf;
-        plain.has_w = 0;
-        if ((st = gs_po_mat_aspect(s->pm, in->v, in->fb, in->id_class, &plain, c->o->po.quad, NULL, ef, in->freq_hz, nf,
+        const gs_po_frame *plain;
+        if ((st = gs_aspect_plain_frame(c, &plain, err)) ||
+            (st = gs_po_mat_aspect(s->pm, in->v, in->fb, in->id_class, plain, c->o->po.quad, NULL, ef, in->freq_hz, nf,
                                    s->plain, err)))
             return st;
     }

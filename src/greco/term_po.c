@@ -41,6 +41,9 @@ static gs_status po_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     (void)state;
     if ((st = gs_po_frame_decode_mt(&c->pf, in->fb, in->v, window, in->threads, err)))
         return st;
+    /* a handful of pixels cannot sum the target's area and phase: ask for a finer frame */
+    if ((in->v->width > in->v->height ? in->v->width : in->v->height) < GS_PO_MIN_RES)
+        c->out->want_res = GS_ASPECT_FINE_RES;
     for (f = 0; f < in->nfreq; f++) {
         double ppw = GS_C0 / in->freq_hz[f] / in->v->pixel_m;
         if (ppw < GS_PO_MIN_PPW) {
@@ -99,9 +102,8 @@ static gs_status po_add(void *state, gs_aspect_ctx *c, gs_err *err)
     for (f = 0; f < nf; f++)
         any_window |= c->sil_fade[f] > 0;
     {
-        gs_po_frame plain = c->pf;
-        plain.has_w = 0;
-        if ((st = po_sum(s, c, &plain, s->plain, err)))
+        const gs_po_frame *plain;
+        if ((st = gs_aspect_plain_frame(c, &plain, err)) || (st = po_sum(s, c, plain, s->plain, err)))
             return st;
     }
     if (any_window && (st = po_sum(s, c, &c->pf, c->ipo, err)))

@@ -7,7 +7,7 @@
  * by the mean over the segments, weighted by their contributions dl/R, of the quintic smoothstep
  * from 0 at k R = GS_SIL_KR0 to 1 at GS_SIL_KR1 (ctx->sil_fade; the po term fades the silhouette
  * window with it, so that a faded term leaves the plain tangent-plane sum).  A faded aspect asks
- * for a frame of GS_SIL_FADE_MIN_RES pixels across (the pixel sum then resolves the boundary).
+ * for a frame of GS_ASPECT_FINE_RES pixels across (the pixel sum then resolves the boundary).
  * Measured against exact PO of a sphere: tests/test_validity.c.
  */
 #include "term.h"
@@ -60,7 +60,7 @@ static gs_status sil_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     }
     if (c->sil_partial) {
         /* the aspect is affected as a whole: a finer frame for every frequency */
-        c->out->want_res = GS_SIL_FADE_MIN_RES;
+        c->out->want_res = GS_ASPECT_FINE_RES;
         for (f = 0; f < c->in->nfreq; f++)
             c->rows[f].warnings |= GS_WARN_SILHOUETTE_KR;
     }
