@@ -3,7 +3,7 @@
  * Utilisation of a stage = busy / (cycles * units); the bottleneck is the stage where it is
  * highest.
  */
-#include "grecosim/io.h"
+#include "grecosim/file.h"
 #include "grecosim/sim.h"
 
 #include <stdio.h>

@@ -1,29 +1,14 @@
 /*
- * Output files: written atomically (temporary name in the same folder, renamed on success), so a
- * failed run never leaves a partial file; images of the read-back buffers; SVG plots.
+ * Images of the read-back buffers and SVG plots, written through the atomic output files of
+ * file.h (src/util), which this header includes for its users.
  */
 #ifndef GRECOSIM_IO_H
 #define GRECOSIM_IO_H
 
 #include <stdio.h>
 
+#include "grecosim/file.h"
 #include "grecosim/hw.h"
-
-typedef struct gs_outfile {
-    char path[4096]; /* final name */
-    char tmp[4096];  /* temporary name while writing */
-    FILE *f;         /* open stream, write to it */
-} gs_outfile;
-
-/* Open a temporary file beside path.  On failure nothing is left behind. */
-gs_status gs_outfile_open(gs_outfile *o, const char *path, gs_err *err);
-/* Flush, close and rename onto the final name; on any error the temporary is removed. */
-gs_status gs_outfile_commit(gs_outfile *o, gs_err *err);
-/* Close and remove the temporary (safe to call on a committed or never-opened outfile). */
-void gs_outfile_abort(gs_outfile *o);
-
-/* 1 if the path ends with ext (case-insensitive, ext includes the dot). */
-int gs_path_has_ext(const char *path, const char *ext);
 
 /* The colour buffer as an 8-bit RGB image (codes scaled from colour_bits), top row first:
  * .ppm (binary P6) always, .png where built with libpng (16-bit when colour_bits > 8). */

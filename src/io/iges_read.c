@@ -18,7 +18,7 @@
  * the Global section's unit and model space scale.
  */
 #include "iges_int.h"
-#include "readfile.h"
+#include "grecosim/file.h"
 
 #include <float.h>
 #include <math.h>

@@ -14,7 +14,7 @@
  */
 #include "grecosim/targets.h"
 
-#include "readfile.h"
+#include "grecosim/file.h"
 
 #include <ctype.h>
 #include <errno.h>

@@ -13,7 +13,7 @@
 #include "grecosim/targets.h"
 
 #include "../geom/weld.h"
-#include "readfile.h"
+#include "grecosim/file.h"
 
 #include <ctype.h>
 #include <errno.h>

@@ -18,7 +18,7 @@
 #include "grecosim/cmd.h"
 #include "grecosim/io.h"
 
-#include "readfile.h"
+#include "grecosim/file.h"
 
 #include <stdlib.h>
 #include <string.h>

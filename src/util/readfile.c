@@ -1,7 +1,7 @@
 /*
- * Whole-file reader shared by the model loaders (see readfile.h).
+ * Whole-file reader shared by the model and trace loaders (include/grecosim/file.h).
  */
-#include "readfile.h"
+#include "grecosim/file.h"
 
 #include <errno.h>
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* Atomic output files: write to a temporary beside the target, rename on success. */
-#include "grecosim/io.h"
+#include "grecosim/file.h"
 
 #include <ctype.h>
 #include <errno.h>
