@@ -7,6 +7,7 @@
 
 #include "grecosim/idpass.h"
 #include "grecosim/osmesa.h"
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "physics.h"
 #include "testutil.h"

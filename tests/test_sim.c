@@ -10,6 +10,7 @@
  */
 #include "testutil.h"
 
+#include "grecosim/driver.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
 
@@ -386,7 +387,7 @@ static void test_starved(void)
                    frames_equal(&fe, &f2) && s1.cycles > s2.cycles;
             /* the starved machine ticked every cycle without lookahead: the same counts */
             good =
-                good && gs_sim_run_opts(&starved, &b, &f1, &s3, NULL, &o, NULL, &err) == GS_OK && stats_equal(&s1, &s3);
+                good && gs_sim_run_opts(&starved, &b, &f1, &s3, NULL, &o, &err) == GS_OK && stats_equal(&s1, &s3);
             printf("  %-10s %-16s every FIFO 1 deep: %8llu cycles, 4096 deep: %8llu cycles (%.2fx); stalled cycles "
                    "host %llu / %llu, span %llu / %llu\n",
                    w ? "sphere" : "plate", m->name, (unsigned long long)s1.cycles, (unsigned long long)s2.cycles,
@@ -442,7 +443,7 @@ static void test_stall_detector(void)
             double t0 = now_s(), dt;
             gs_status st;
             memset(&err, 0, sizeof err);
-            st = gs_sim_run_opts(&m, &b, &fb, &ss, NULL, &o, NULL, &err);
+            st = gs_sim_run_opts(&m, &b, &fb, &ss, NULL, &o, &err);
             dt = now_s() - t0;
             if (st != GS_ERR_RANGE || !strstr(err.msg, "simulation stalled at cycle") || !strstr(err.msg, fifos[k]) ||
                 dt > 30)
@@ -558,7 +559,7 @@ static void test_skipping(void)
             gs_status r0 = gs_sim_run(&mk, &b, &f0, &ref, NULL, &err);
             for (mode = 1; mode < 4; mode++) {
                 sim_opts o = {mode & 1, (mode >> 1) & 1, NULL};
-                gs_status r1 = gs_sim_run_opts(&mk, &b, &f1, &alt, NULL, &o, NULL, &err);
+                gs_status r1 = gs_sim_run_opts(&mk, &b, &f1, &alt, NULL, &o, &err);
                 n++;
                 if (r0 != r1 || (r0 == GS_OK && (!stats_equal(&ref, &alt) || !frames_equal(&f0, &f1)))) {
                     size_t q;

@@ -13,6 +13,7 @@
  */
 #include "testutil.h"
 
+#include "grecosim/driver.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
 

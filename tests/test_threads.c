@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "physics.h"
 #include "testutil.h"

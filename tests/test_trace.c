@@ -14,6 +14,7 @@
 #include "testutil.h"
 
 #include "grecosim/cmd.h"
+#include "grecosim/driver.h"
 #include "grecosim/render.h"
 #include "grecosim/targets.h"
 

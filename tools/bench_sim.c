@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
 

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "physics.h"
 

@@ -100,6 +100,7 @@ static int vertex(sim *s, geo_box *g, const gs_cmd *cmd)
         gs_hw_transform_colour(&g->st, &cmd->f[0], &cmd->f[3], &v);
         g->unit.cost += (uint64_t)m->geometry.cycles_per_vertex;
     }
+    s->vertices++;
     i = g->nvert++;
     switch (g->prim) {
     case GS_PRIM_TRIANGLES:

@@ -510,6 +510,13 @@ void sim_stats_fill(sim *s, uint64_t t, gs_sim_stats *st)
     }
     st->primitives = s->tris_in + s->lines;
     st->pixels = s->writes;
+    st->counts.cmds = s->ncmd;
+    st->counts.vertices = s->vertices;
+    st->counts.tris_in = s->tris_in;
+    st->counts.tris_setup = s->tris_setup;
+    st->counts.lines = s->lines;
+    st->counts.fragments = s->fragments;
+    st->counts.writes = s->writes;
     if (s->fb && s->fb->z)
         st->fb_bytes = (uint64_t)s->fb->width * (uint64_t)s->fb->height *
                        (uint64_t)((3 * m->colour_bits + 7) / 8 + (m->z_bits + 7) / 8);
@@ -523,7 +530,7 @@ void sim_stats_fill(sim *s, uint64_t t, gs_sim_stats *st)
  *          counts up to the last cycle simulated), GS_ERR_NOMEM.
  */
 gs_status gs_sim_run_opts(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb, gs_sim_stats *stats,
-                          const gs_sim_trace *trace, const sim_opts *opts, gs_render_stats *counts, gs_err *err)
+                          const gs_sim_trace *trace, const sim_opts *opts, gs_err *err)
 {
     sim s;
     gs_err perr;
@@ -564,15 +571,6 @@ gs_status gs_sim_run_opts(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb,
             stats->host_s = now_s() - t0;
             stats->sim_cycles_per_s = stats->host_s > 0 ? (double)stats->cycles / stats->host_s : 0;
         }
-        if (counts) {
-            memset(counts, 0, sizeof *counts);
-            counts->tris_in = s.tris_in;
-            counts->tris_setup = s.tris_setup;
-            counts->fragments = s.fragments;
-            counts->writes = s.writes;
-            counts->sim_cycles = s.end_cycle;
-            counts->sim_frame_s = (double)s.end_cycle / m->clock_hz;
-        }
     }
     sim_free(&s);
     if (first_vp == SIZE_MAX)
@@ -590,23 +588,5 @@ gs_status gs_sim_run_opts(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb,
 gs_status gs_sim_run(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb, gs_sim_stats *stats,
                      const gs_sim_trace *trace, gs_err *err)
 {
-    return gs_sim_run_opts(m, b, fb, stats, trace, NULL, NULL, err);
-}
-
-/*
- * PURPOSE  gs_renderer_fn: the GRECO frame of mesh seen through v, on the cycle-level model.
- * OUTPUT   fb; stats (may be NULL): tris_in faces, tris_setup, fragments, writes as
- *          gs_render_fast counts them, sim_cycles and sim_frame_s.
- */
-gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
-                        gs_render_stats *stats, gs_err *err)
-{
-    gs_cmdbuf b;
-    gs_status rc;
-    gs_cmdbuf_init(&b);
-    rc = gs_driver_encode(mesh, v, &b, err);
-    if (!rc)
-        rc = gs_sim_run_opts(m, &b, fb, NULL, NULL, NULL, stats, err);
-    gs_cmdbuf_release(&b);
-    return rc;
+    return gs_sim_run_opts(m, b, fb, stats, trace, NULL, err);
 }

@@ -39,10 +39,9 @@ typedef struct sim_opts {
     const char *block_fifo; /* name of a FIFO that refuses every push (checks the stall detector) */
 } sim_opts;
 
-/* gs_sim_run with debug options (NULL: none); counts (may be NULL) get the functional counts
- * (tris_in, tris_setup, fragments, writes) and the cycles, as gs_render_sim reports them. */
+/* gs_sim_run with debug options (NULL: none). */
 gs_status gs_sim_run_opts(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb, gs_sim_stats *stats,
-                          const gs_sim_trace *trace, const sim_opts *opts, gs_render_stats *counts, gs_err *err);
+                          const gs_sim_trace *trace, const sim_opts *opts, gs_err *err);
 
 /* ---- units and their activities ---- */
 enum { ACT_IDLE = 0, ACT_BUSY = 1, ACT_STALLED = 2, ACT_STARVED = 3, ACT_N = 4 };
@@ -281,7 +280,7 @@ typedef struct sim {
     int barrier; /* the readback barrier is on */
 
     /* functional counts (gs_exec_stats') */
-    uint64_t tris_in, lines, tris_setup, fragments, writes;
+    uint64_t vertices, tris_in, lines, tris_setup, fragments, writes;
 
     /* errors raised inside a box (allocation at a resize) */
     gs_status st;

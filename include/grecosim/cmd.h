@@ -40,7 +40,6 @@
 #include "grecosim/common.h"
 #include "grecosim/hw.h"
 #include "grecosim/machine.h"
-#include "grecosim/mesh.h"
 
 typedef enum gs_prim {
     GS_PRIM_TRIANGLES = 1,
@@ -98,11 +97,7 @@ void gs_cmdbuf_init(gs_cmdbuf *b);
 void gs_cmdbuf_release(gs_cmdbuf *b);
 gs_status gs_cmdbuf_push(gs_cmdbuf *b, const gs_cmd *c, gs_err *err);
 
-/* Host driver: the GRECO frame of mesh seen through v (gs_view_state, MODE_GRECO, CLEAR, the
- * triangles in mesh order as TRIANGLES with per-corner normals - the face normal for a flat mesh -,
- * READBACK, FINISH) appended to b.  Replaying it gives exactly the buffers of gs_render_fast. */
-struct gs_view;
-gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdbuf *b, gs_err *err);
+/* The host driver that encodes a mesh into a stream lives above the hardware: driver.h. */
 
 /* Functional interpreter: run the stream on the functional units into fb (allocated from the
  * VIEWPORT command and the machine's formats).  Errors for malformed streams (a vertex outside

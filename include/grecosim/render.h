@@ -59,6 +59,11 @@ gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view
 #define GS_RENDER_MAX_THREADS 64
 gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                             gs_render_stats *stats, int threads, gs_err *err);
+/* The cycle-level renderer (src/render/sim_render.c), gs_renderer_fn-compatible: encode the GRECO
+ * frame (gs_driver_encode, driver.h) and simulate it (gs_sim_run, sim.h); stats (if non-NULL) get
+ * the counts as gs_render_fast gives them and the simulated cycles and frame time. */
+gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                        gs_render_stats *stats, gs_err *err);
 
 /* The geometry engine's work for a mesh, shared by the renderers that draw meshes directly:
  * every vertex transformed and lit into cv (mesh->nverts entries, the caller's array; a flat mesh's

@@ -23,7 +23,6 @@
 #include <stdio.h>
 
 #include "grecosim/cmd.h"
-#include "grecosim/render.h"
 
 #define GS_SIM_MAX_STAGES 16
 #define GS_SIM_NAME_MAX 32
@@ -48,6 +47,7 @@ typedef struct gs_sim_stats {
     double sim_cycles_per_s;     /* simulated cycles per host second */
     uint64_t primitives, pixels; /* primitives drawn, fragments written */
     uint64_t fb_bytes;           /* frame-buffer memory: colour + z planes, bytes */
+    gs_exec_stats counts;        /* the functional counts, as gs_hw_execute gives them */
 } gs_sim_stats;
 
 /* Optional outputs while simulating; any field may be NULL / 0. */
@@ -63,10 +63,7 @@ typedef struct gs_sim_trace {
 gs_status gs_sim_run(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb, gs_sim_stats *stats,
                      const gs_sim_trace *trace, gs_err *err);
 
-/* gs_renderer_fn-compatible: encode the GRECO frame (gs_driver_encode) and simulate it; stats
- * (if non-NULL) get the counts and the simulated cycles and frame time. */
-gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
-                        gs_render_stats *stats, gs_err *err);
+/* The renderer that encodes a mesh and simulates it, gs_render_sim, is in render.h. */
 
 /* Profile outputs. */
 gs_status gs_sim_write_json(const char *path, const gs_sim_stats *s, gs_err *err);

@@ -10,6 +10,7 @@
 
 #include "grecosim/nurbs_model.h"
 #include "grecosim/osmesa.h"
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
 

@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "grecosim/io.h"
 #include "grecosim/osmesa.h"
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 
 /* Declared here until cli.h lists them (the lead wires the command into main.c). */

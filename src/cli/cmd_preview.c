@@ -20,6 +20,7 @@
 
 #include "cli.h"
 #include "grecosim/io.h"
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
 

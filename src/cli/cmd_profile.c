@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "grecosim/driver.h"
 #include "grecosim/io.h"
 #include "grecosim/sim.h"
 

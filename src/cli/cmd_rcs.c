@@ -9,6 +9,7 @@
 #include "grecosim/exr.h"
 #include "grecosim/io.h"
 #include "grecosim/sbr.h"
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 
 static cli_opt rcs_opts[] = {

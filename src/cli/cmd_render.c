@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "grecosim/exr.h"
 #include "grecosim/io.h"
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 
 static cli_opt render_opts[] = {

@@ -4,8 +4,7 @@
  * gives bit for bit the buffers of gs_render_fast: the registers are gs_view_state's floats, and
  * each corner carries the float position and normal fast.c gives the geometry engine.
  */
-#include "grecosim/cmd.h"
-#include "grecosim/render.h"
+#include "grecosim/driver.h"
 
 #include <float.h>
 #include <math.h>

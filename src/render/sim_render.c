@@ -1,0 +1,40 @@
+/*
+ * The cycle-level renderer: the host driver's stream of a mesh (driver.c) run on the cycle-level
+ * model of hw/sim, beside the fast renderer (fast.c) and the OpenGL reference (osmesa.c).  It
+ * lives here, above hw/, because it starts from a mesh and a view.
+ */
+#include "grecosim/driver.h"
+#include "grecosim/render.h"
+#include "grecosim/sim.h"
+
+#include <string.h>
+
+/*
+ * PURPOSE  gs_renderer_fn: the GRECO frame of mesh seen through v, on the cycle-level model.
+ * OUTPUT   fb; stats (may be NULL): tris_in faces, tris_setup, fragments, writes as
+ *          gs_render_fast counts them, sim_cycles and sim_frame_s.
+ */
+gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                        gs_render_stats *stats, gs_err *err)
+{
+    gs_cmdbuf b;
+    gs_sim_stats ss;
+    gs_status rc;
+    gs_cmdbuf_init(&b);
+    rc = gs_driver_encode(mesh, v, &b, err);
+    if (rc != GS_OK)
+        goto done;
+    rc = gs_sim_run(m, &b, fb, &ss, NULL, err);
+    if (rc == GS_OK && stats) {
+        memset(stats, 0, sizeof *stats);
+        stats->tris_in = ss.counts.tris_in;
+        stats->tris_setup = ss.counts.tris_setup;
+        stats->fragments = ss.counts.fragments;
+        stats->writes = ss.counts.writes;
+        stats->sim_cycles = ss.cycles;
+        stats->sim_frame_s = ss.frame_s;
+    }
+done:
+    gs_cmdbuf_release(&b);
+    return rc;
+}
