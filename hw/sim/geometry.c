@@ -6,9 +6,9 @@
  * completes a primitive (a triangle of TRIANGLES / TRISTRIP, the two of a QUADS quad, a line),
  * costing cycles_per_vertex (+ lights x cycles_per_light with lighting on) per vertex and per
  * primitive cycles_clip_test (+ cycles_clipped when the clipper actually cuts it).  The unit's
- * arithmetic is done when it is formed, in stream order, with hw/func/exec.c's units and order:
- * gs_hw_transform_light / gs_hw_transform_colour, primitive assembly, gs_hw_clip_triangle and the
- * fan, the line clipper, gs_hw_snap; its outputs (snapped triangles and lines, and the state the
+ * arithmetic is done when it is formed, in stream order, by the command processor that
+ * gs_hw_execute uses too (hw/func/cmdproc.c): gs_hw_transform_light / gs_hw_transform_colour,
+ * primitive assembly, gs_hw_clip_triangle and the fan, the line clipper, gs_hw_snap; its outputs (snapped triangles and lines, and the state the
  * boxes downstream need: VIEWPORT, MODE, CLEAR, READBACK, FINISH) wait in the unit.
  *
  * Engines.  Unit u goes to engine u mod engines, once that engine is free; outputs leave in unit
@@ -27,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ---- the functional part of a unit ---- */
+/* ---- the functional part of a unit: the command processor (hw/func/cmdproc.c) ---- */
 
 static void out_state(geo_unit *u, uint32_t cmd)
 {
@@ -36,175 +36,62 @@ static void out_state(geo_unit *u, uint32_t cmd)
     it->cmd = cmd;
 }
 
-static void draw_triangle(sim *s, geo_box *g, const gs_hw_cvert *a, const gs_hw_cvert *b, const gs_hw_cvert *d)
+/* The processor's outputs, into the unit being formed (ctx). */
+static void emit_tri(void *ctx, const gs_hw_wvert v[3])
 {
-    const gs_machine *m = s->m;
-    gs_hw_cvert tri[3], poly[9];
-    gs_hw_wvert w[9];
-    int np, i;
-    tri[0] = *a;
-    tri[1] = *b;
-    tri[2] = *d;
-    s->tris_in++;
-    g->unit.cost += (uint64_t)m->geometry.cycles_clip_test;
-    np = gs_hw_clip_triangle(&g->st, tri, poly);
-    if (np < 3)
-        return;
-    if (np != 3 || memcmp(poly, tri, sizeof tri) != 0)
-        g->unit.cost += (uint64_t)m->geometry.cycles_clipped;
-    for (i = 0; i < np; i++)
-        gs_hw_snap(m, &poly[i], &w[i]);
-    for (i = 1; i + 1 < np; i++) {
-        geo_item *it = &g->unit.out[g->unit.nout++];
-        it->kind = IT_TRI;
-        it->cmd = 0;
-        it->v[0] = w[0];
-        it->v[1] = w[i];
-        it->v[2] = w[i + 1];
-    }
+    geo_unit *u = ctx;
+    geo_item *it = &u->out[u->nout++];
+    it->kind = IT_TRI;
+    it->cmd = 0;
+    it->v[0] = v[0];
+    it->v[1] = v[1];
+    it->v[2] = v[2];
 }
 
-static void draw_line(sim *s, geo_box *g, const gs_hw_cvert *a, const gs_hw_cvert *b)
+static void emit_line(void *ctx, const gs_hw_wvert v[2])
 {
-    const gs_machine *m = s->m;
-    gs_hw_cvert seg[2], orig[2];
-    geo_item *it;
-    seg[0] = orig[0] = *a;
-    seg[1] = orig[1] = *b;
-    s->lines++;
-    g->unit.cost += (uint64_t)m->geometry.cycles_clip_test;
-    if (!gs_hw_clip_line(seg))
-        return;
-    if (memcmp(seg, orig, sizeof seg) != 0)
-        g->unit.cost += (uint64_t)m->geometry.cycles_clipped;
-    it = &g->unit.out[g->unit.nout++];
+    geo_unit *u = ctx;
+    geo_item *it = &u->out[u->nout++];
     it->kind = IT_LINE;
     it->cmd = 0;
-    gs_hw_snap(m, &seg[0], &it->v[0]);
-    gs_hw_snap(m, &seg[1], &it->v[1]);
-}
-
-/* A vertex: transform, cost, primitive assembly (exec.c's vertex()).  Returns 1 if it completed
- * a primitive (the unit is formed). */
-static int vertex(sim *s, geo_box *g, const gs_cmd *cmd)
-{
-    const gs_machine *m = s->m;
-    gs_hw_cvert v;
-    uint64_t i;
-    int drew = 0;
-    if (g->mode & GS_MODE_LIGHTING) {
-        gs_hw_transform_light(&g->st, &cmd->f[0], &cmd->f[3], &v);
-        g->unit.cost +=
-            (uint64_t)m->geometry.cycles_per_vertex + (uint64_t)g->lights * (uint64_t)m->geometry.cycles_per_light;
-    } else {
-        gs_hw_transform_colour(&g->st, &cmd->f[0], &cmd->f[3], &v);
-        g->unit.cost += (uint64_t)m->geometry.cycles_per_vertex;
-    }
-    s->vertices++;
-    i = g->nvert++;
-    switch (g->prim) {
-    case GS_PRIM_TRIANGLES:
-        g->pend[g->npend++] = v;
-        if (g->npend == 3) {
-            draw_triangle(s, g, &g->pend[0], &g->pend[1], &g->pend[2]);
-            g->npend = 0;
-            drew = 1;
-        }
-        break;
-    case GS_PRIM_QUADS:
-        g->pend[g->npend++] = v;
-        if (g->npend == 4) {
-            draw_triangle(s, g, &g->pend[0], &g->pend[1], &g->pend[2]);
-            draw_triangle(s, g, &g->pend[0], &g->pend[2], &g->pend[3]);
-            g->npend = 0;
-            drew = 1;
-        }
-        break;
-    case GS_PRIM_TRISTRIP:
-        if (i >= 2) {
-            if (((i - 2) & 1) == 0)
-                draw_triangle(s, g, &g->pend[0], &g->pend[1], &v);
-            else
-                draw_triangle(s, g, &g->pend[1], &g->pend[0], &v);
-            drew = 1;
-        }
-        if (i >= 1) {
-            g->pend[0] = g->pend[1];
-            g->pend[1] = v;
-        } else {
-            g->pend[1] = v;
-        }
-        break;
-    case GS_PRIM_LINES:
-        g->pend[g->npend++] = v;
-        if (g->npend == 2) {
-            draw_line(s, g, &g->pend[0], &g->pend[1]);
-            g->npend = 0;
-            drew = 1;
-        }
-        break;
-    default: /* GS_PRIM_LINESTRIP */
-        if (i >= 1) {
-            draw_line(s, g, &g->pend[0], &v);
-            drew = 1;
-        }
-        g->pend[0] = v;
-        break;
-    }
-    return drew;
+    it->v[0] = v[0];
+    it->v[1] = v[1];
 }
 
 /* Apply command idx (all its words read) to the unit being formed; returns 1 if the unit is
- * complete.  The stream was validated by the prepass. */
+ * complete.  The stream was validated by the prepass.  Costs: a state command cycles_per_state;
+ * a vertex cycles_per_vertex (+ lights x cycles_per_light with lighting on), and each primitive
+ * it completes cycles_clip_test (+ cycles_clipped when the clipper cut it and kept some). */
 static int receive(sim *s, geo_box *g, size_t idx)
 {
+    const gs_machine *m = s->m;
     const gs_cmd *c = &s->b->cmd[idx];
-    int r, k;
-    if (c->op == GS_CMD_VERTEX)
-        return vertex(s, g, c);
-    g->unit.cost += (uint64_t)s->m->geometry.cycles_per_state;
+    gs_cmdproc *p = &g->proc;
+    if (c->op == GS_CMD_VERTEX) {
+        const uint64_t tests0 = p->tris_in + p->lines, clipped0 = p->clipped;
+        int drew;
+        g->unit.cost += (uint64_t)m->geometry.cycles_per_vertex;
+        if (p->mode & GS_MODE_LIGHTING)
+            g->unit.cost += (uint64_t)p->lights * (uint64_t)m->geometry.cycles_per_light;
+        drew = gs_cmdproc_apply(p, c);
+        g->unit.cost += (p->tris_in + p->lines - tests0) * (uint64_t)m->geometry.cycles_clip_test +
+                        (p->clipped - clipped0) * (uint64_t)m->geometry.cycles_clipped;
+        return drew;
+    }
+    g->unit.cost += (uint64_t)m->geometry.cycles_per_state;
+    gs_cmdproc_apply(p, c);
     switch (c->op) {
-    case GS_CMD_XFORM:
-        for (r = 0; r < 3; r++)
-            for (k = 0; k < 4; k++)
-                g->st.xform[r][k] = c->f[4 * r + k];
-        break;
-    case GS_CMD_NXFORM:
-        for (r = 0; r < 3; r++)
-            for (k = 0; k < 3; k++)
-                g->st.nxform[r][k] = c->f[3 * r + k];
-        break;
     case GS_CMD_VIEWPORT:
-        g->st.width = c->i[0];
-        g->st.height = c->i[1];
-        for (k = 0; k < 3; k++) {
-            g->st.vp_scale[k] = c->f[k];
-            g->st.vp_off[k] = c->f[3 + k];
-        }
-        out_state(&g->unit, (uint32_t)idx);
-        break;
     case GS_CMD_MODE:
-        g->mode = (unsigned)c->i[0];
-        g->lights = c->i[1];
-        g->st.two_sided = (g->mode & GS_MODE_TWO_SIDED) != 0;
+    case GS_CMD_CLEAR:
+    case GS_CMD_READBACK:
         out_state(&g->unit, (uint32_t)idx);
-        break;
-    case GS_CMD_BEGIN:
-        g->in_prim = 1;
-        g->prim = c->i[0];
-        g->nvert = 0;
-        g->npend = 0;
-        break;
-    case GS_CMD_END:
-        g->in_prim = 0;
-        g->npend = 0;
         break;
     case GS_CMD_FINISH:
         g->end_sent = 1;
         out_state(&g->unit, (uint32_t)idx);
         break;
-    default: /* CLEAR, READBACK */
-        out_state(&g->unit, (uint32_t)idx);
+    default: /* XFORM, NXFORM, BEGIN, END: registers only */
         break;
     }
     return 1;
@@ -212,11 +99,13 @@ static int receive(sim *s, geo_box *g, size_t idx)
 
 gs_status sim_geo_init(sim *s)
 {
+    static const gs_cmdproc_emit emit = {emit_tri, emit_line};
     geo_box *g = &s->geo;
     g->ci = 0;
     g->have = 0;
     g->cw = s->ncmd ? gs_cmd_words(&s->b->cmd[0]) : 0;
     g->front_next = 0;
+    gs_cmdproc_init(&g->proc, s->m, &emit, &g->unit);
     return GS_OK;
 }
 

@@ -205,19 +205,12 @@ static void engine_clear(sim *s, int e)
     }
 }
 
-/* The last engine reached a VIEWPORT of another size: the new frame buffer (exec.c's viewport()). */
+/* The last engine reached a VIEWPORT of another size: the new frame buffer (gs_cmdproc_frame, as
+ * gs_hw_execute gets it). */
 static void resize(sim *s, const gs_cmd *c, size_t idx, uint64_t t)
 {
-    gs_status rc;
     int e;
-    gs_frame_release(s->fb);
-    rc = gs_frame_alloc(s->fb, c->i[0], c->i[1], s->m);
-    if (rc == GS_ERR_RANGE)
-        s->st = gs_err_set(s->err, rc, "stream: command %zu: machine formats out of range (z %d bits, colour %d bits)",
-                           idx, s->m->z_bits, s->m->colour_bits);
-    else if (rc != GS_OK)
-        s->st =
-            gs_err_set(s->err, rc, "stream: command %zu: cannot allocate a %dx%d frame buffer", idx, c->i[0], c->i[1]);
+    s->st = gs_cmdproc_frame(s->m, s->fb, 1, c->i[0], c->i[1], idx, s->err);
     s->rb.barrier_tokens = 0;
     for (e = 0; e < s->E; e++) {
         s->img[e].at_barrier = 0;

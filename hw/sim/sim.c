@@ -16,9 +16,6 @@ __extension__ typedef unsigned __int128 u128;
 #include <string.h>
 #include <time.h>
 
-#define EXEC_MAX_LIGHTS 8
-#define EXEC_MODE_BITS (GS_MODE_TWO_SIDED | GS_MODE_DEPTH_TEST | GS_MODE_LIGHTING)
-
 static double now_s(void)
 {
     struct timespec ts;
@@ -31,110 +28,25 @@ static double now_s(void)
  * INPUT    b: the stream.
  * OUTPUT   *nok: commands to simulate (all, or those before the bad one); *first_vp: index of
  *          the first VIEWPORT among them (SIZE_MAX: none).  Returns GS_OK or the error (message in
- *          err), exactly as hw/func/exec.c words it.
+ *          err): the command processor's checks (hw/func/cmdproc.c), as gs_hw_execute makes them.
  */
 static gs_status prepass(const gs_cmdbuf *b, size_t *nok, size_t *first_vp, gs_err *err)
 {
-    int in_prim = 0, have_fb = 0, finished = 0;
+    gs_cmdcheck k;
+    gs_status rc;
     size_t i;
+    gs_cmdcheck_init(&k);
     *first_vp = SIZE_MAX;
     for (i = 0; i < b->n; i++) {
-        const gs_cmd *c = &b->cmd[i];
         *nok = i;
-        if (finished)
-            return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: %s after FINISH", i, gs_cmd_name(c->op));
-        if (in_prim && c->op != GS_CMD_VERTEX && c->op != GS_CMD_END) {
-            if (c->op == GS_CMD_BEGIN)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: nested BEGIN", i);
-            if (c->op < 1 || c->op > GS_CMD_FINISH)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: unknown opcode %u", i, (unsigned)c->op);
-            return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: %s inside BEGIN/END", i, gs_cmd_name(c->op));
-        }
-        switch (c->op) {
-        case GS_CMD_XFORM:
-            if (!gs_cmd_finite(c))
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: XFORM: non-finite matrix entry", i);
-            break;
-        case GS_CMD_NXFORM:
-            if (!gs_cmd_finite(c))
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: NXFORM: non-finite matrix entry", i);
-            break;
-        case GS_CMD_VIEWPORT:
-            if (c->i[0] < 1 || c->i[1] < 1 || c->i[0] > GS_HW_MAX_VIEWPORT || c->i[1] > GS_HW_MAX_VIEWPORT)
-                return gs_err_set(err, GS_ERR_ARG,
-                                  "stream: command %zu: VIEWPORT: size %dx%d out of range (1..%d a side)", i,
-                                  (int)c->i[0], (int)c->i[1], GS_HW_MAX_VIEWPORT);
-            if (!gs_cmd_finite(c))
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: VIEWPORT: non-finite scale or offset", i);
-            if (!have_fb)
-                *first_vp = i;
-            have_fb = 1;
-            break;
-        case GS_CMD_MODE:
-            if ((uint32_t)c->i[0] & ~(uint32_t)EXEC_MODE_BITS)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: MODE: unknown flag bits 0x%x", i,
-                                  (unsigned)((uint32_t)c->i[0] & ~(uint32_t)EXEC_MODE_BITS));
-            if (c->i[1] < 0 || c->i[1] > EXEC_MAX_LIGHTS)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: MODE: %d lights (0..%d)", i, (int)c->i[1],
-                                  EXEC_MAX_LIGHTS);
-            break;
-        case GS_CMD_CLEAR:
-            if (!have_fb)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: CLEAR before any VIEWPORT", i);
-            break;
-        case GS_CMD_BEGIN:
-            if (c->i[0] < GS_PRIM_TRIANGLES || c->i[0] > GS_PRIM_LINESTRIP)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: BEGIN: unknown primitive %d", i, (int)c->i[0]);
-            if (!have_fb)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: BEGIN before any VIEWPORT", i);
-            in_prim = 1;
-            break;
-        case GS_CMD_VERTEX:
-            if (!in_prim)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: VERTEX outside BEGIN/END", i);
-            if (!gs_cmd_finite(c))
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: VERTEX: non-finite position, normal or colour",
-                                  i);
-            break;
-        case GS_CMD_END:
-            if (!in_prim)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: END outside BEGIN/END", i);
-            in_prim = 0;
-            break;
-        case GS_CMD_READBACK:
-            if (!have_fb)
-                return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: READBACK before any VIEWPORT", i);
-            break;
-        case GS_CMD_FINISH:
-            finished = 1;
-            break;
-        default:
-            return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: unknown opcode %u", i, (unsigned)c->op);
-        }
+        rc = gs_cmdcheck_step(&k, &b->cmd[i], i, err);
+        if (rc != GS_OK)
+            return rc;
+        if (b->cmd[i].op == GS_CMD_VIEWPORT && *first_vp == SIZE_MAX)
+            *first_vp = i;
     }
     *nok = b->n;
-    if (in_prim)
-        return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: the stream ends inside BEGIN/END", b->n);
-    return GS_OK;
-}
-
-/* The frame buffer of the first VIEWPORT, as hw/func/exec.c's viewport() gives it. */
-static gs_status first_frame(const gs_machine *m, gs_frame *fb, int w, int h, size_t idx, gs_err *err)
-{
-    gs_status rc;
-    if (fb->z && fb->rgb && fb->width == w && fb->height == h && fb->z_bits == m->z_bits &&
-        fb->colour_bits == m->colour_bits) {
-        gs_frame_clear(fb);
-        return GS_OK;
-    }
-    gs_frame_release(fb);
-    rc = gs_frame_alloc(fb, w, h, m);
-    if (rc == GS_ERR_RANGE)
-        return gs_err_set(err, rc, "stream: command %zu: machine formats out of range (z %d bits, colour %d bits)", idx,
-                          m->z_bits, m->colour_bits);
-    if (rc != GS_OK)
-        return gs_err_set(err, rc, "stream: command %zu: cannot allocate a %dx%d frame buffer", idx, w, h);
-    return GS_OK;
+    return gs_cmdcheck_end(&k, b->n, err);
 }
 
 static uint32_t pow2_at_least(uint32_t n)
@@ -508,13 +420,13 @@ void sim_stats_fill(sim *s, uint64_t t, gs_sim_stats *st)
         st->stage[ST_VIDEO].items_out = lines;
         st->stage[ST_VIDEO].items_in = lines;
     }
-    st->primitives = s->tris_in + s->lines;
+    st->primitives = s->geo.proc.tris_in + s->geo.proc.lines;
     st->pixels = s->writes;
     st->counts.cmds = s->ncmd;
-    st->counts.vertices = s->vertices;
-    st->counts.tris_in = s->tris_in;
+    st->counts.vertices = s->geo.proc.vertices;
+    st->counts.tris_in = s->geo.proc.tris_in;
     st->counts.tris_setup = s->tris_setup;
-    st->counts.lines = s->lines;
+    st->counts.lines = s->geo.proc.lines;
     st->counts.fragments = s->fragments;
     st->counts.writes = s->writes;
     if (s->fb && s->fb->z)
@@ -548,7 +460,7 @@ gs_status gs_sim_run_opts(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb,
     s.err = err;
     pre = prepass(b, &s.ncmd, &first_vp, &perr);
     if (first_vp != SIZE_MAX) {
-        rc = first_frame(m, fb, b->cmd[first_vp].i[0], b->cmd[first_vp].i[1], first_vp, err);
+        rc = gs_cmdproc_frame(m, fb, 0, b->cmd[first_vp].i[0], b->cmd[first_vp].i[1], first_vp, err);
         if (rc)
             return rc;
     }

@@ -29,6 +29,8 @@
 
 #include "grecosim/sim.h"
 
+#include "../func/cmdproc.h"
+
 #define SIM_NEVER UINT64_MAX
 #define SIM_CMD_END UINT32_MAX /* state item for the end of a stream without FINISH */
 
@@ -172,14 +174,9 @@ typedef struct geo_box {
     uint64_t front_next;  /* front end: next cycle a word becomes readable (SIM_NEVER: none queued) */
     uint64_t disp, emit;  /* units dispatched / emitted (slot = count mod engines) */
     geo_slot *slot;
-    /* functional registers (hw/func/exec.c's) */
-    gs_hw_state st;
-    unsigned mode;
-    int lights;
-    int in_prim, prim;
-    uint64_t nvert;
-    gs_hw_cvert pend[4];
-    int npend;
+    /* the command processor (hw/func/cmdproc.c, as gs_hw_execute's): registers, assembly and
+     * the fan; it emits into `unit` */
+    gs_cmdproc proc;
 } geo_box;
 
 typedef struct setup_box {
@@ -279,8 +276,8 @@ typedef struct sim {
     int finished;
     int barrier; /* the readback barrier is on */
 
-    /* functional counts (gs_exec_stats') */
-    uint64_t vertices, tris_in, lines, tris_setup, fragments, writes;
+    /* functional counts (gs_exec_stats'; vertices, triangles and lines: geo.proc's) */
+    uint64_t tris_setup, fragments, writes;
 
     /* errors raised inside a box (allocation at a resize) */
     gs_status st;
