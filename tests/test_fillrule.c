@@ -1,5 +1,5 @@
 /*
- * Fill rule: polygon setup + edge processor (gs_hw_setup, gs_hw_span) against
+ * Fill rule: polygon setup + edge processor (gs_hw_setup, gs_hw_edge_span) against
  *  1. an independent brute-force Direct3D top-left rule, written in D3D's own y-down screen
  *     space (our window mirrored in y), on random triangles at several subpixel_bits;
  *  2. a hand-worked rectangle (which pixel rows and columns an edge through centres keeps);
@@ -107,7 +107,7 @@ static long raster(const pt t[3], int *count)
     if (!gs_hw_setup(&mach, &state, v, &tri))
         return 0;
     for (y = tri.ymin; y <= tri.ymax; y++) {
-        if (!gs_hw_span(&tri, y, &x0, &x1))
+        if (!gs_hw_edge_span(&tri, y, &x0, &x1))
             continue;
         if (x0 < tri.xmin || x1 > tri.xmax || x0 > x1 || y < 0 || y >= H || x0 < 0 || x1 >= W)
             return -1;

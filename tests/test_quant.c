@@ -77,7 +77,7 @@ static double depth_plane(const gs_machine *m, int W, int H, const double vx[3],
     {
         int ic = (t.xmin + t.xmax) / 2, jc = (t.ymin + t.ymax) / 2;
         for (yy = t.ymin; yy <= t.ymax; yy++) {
-            if (!gs_hw_span(&t, yy, &x0, &x1))
+            if (!gs_hw_edge_span(&t, yy, &x0, &x1))
                 continue;
             for (xx = x0; xx <= x1; xx++) {
                 uint32_t code;
@@ -194,7 +194,7 @@ static void test_normals(void)
                 gs_hw_transform_light(&st, px[k], nf, &cv[k]);
                 gs_hw_snap(&m, &cv[k], &wv[k]);
             }
-            if (!gs_hw_setup(&m, &st, wv, &t) || !gs_hw_span(&t, 1, &x0, &x1) || x0 > 1 || x1 < 1) {
+            if (!gs_hw_setup(&m, &st, wv, &t) || !gs_hw_edge_span(&t, 1, &x0, &x1) || x0 > 1 || x1 < 1) {
                 miss++;
                 continue;
             }

@@ -54,7 +54,7 @@ static void raster_tri(const gs_machine *m, const gs_hw_tri *t, gs_frame *a, gs_
 {
     int y, x, x0, x1;
     for (y = t->ymin; y <= t->ymax; y++) {
-        if (!gs_hw_span(t, y, &x0, &x1))
+        if (!gs_hw_edge_span(t, y, &x0, &x1))
             continue;
         if (a)
             *wa += gs_hw_raster_span(m, t, y, x0, x1, a);
@@ -474,7 +474,7 @@ static void test_sliver(void)
         gs_frame_alloc(&b, 64, 64, &m);
         raster_tri(&m, &t, &a, &b, NULL, 64, &wa, &wb);
         ok &= frames_equal(&a, &b) && wa == wb;
-        if (gs_hw_span(&t, 30, &x0, &x1) && x0 <= 20 && 20 <= x1) {
+        if (gs_hw_edge_span(&t, 30, &x0, &x1) && x0 <= 20 && 20 <= x1) {
             double code = (double)a.z[30 * 64 + 20], want = (double)((za + zb) / 2) / 65536.0;
             covered++;
             worst = fmax(worst, fabs(code - want));

@@ -20,8 +20,8 @@
  *   READBACK   no effect on the buffers (the host reads them; the cycle model times it).
  *   FINISH     the end of the frame: nothing may follow it.  A stream may also simply end.
  * Triangles: gs_hw_clip_triangle, then the clipped polygon's fan (p0, pi, pi+1), each through
- * gs_hw_snap, gs_hw_setup (two-sided from MODE) and per row gs_hw_span and, with the depth test
- * on, gs_hw_raster_span (z test LESS and write); with it off the colour is written to every
+ * gs_hw_snap, gs_hw_setup (two-sided from MODE) and per row gs_hw_edge_span and, with the depth
+ * test on, gs_hw_raster_span (z test LESS and write); with it off the colour is written to every
  * covered pixel and z is left alone.  This is the order of src/render/fast.c.
  * Lines: both ends clipped to depth [0,1] and the x/y guard band (parametrically in float,
  * from the inside end towards the outside one, the clipped coordinate set exactly to the plane),
@@ -103,7 +103,7 @@ static void emit_tri(void *ctx, const gs_hw_wvert v[3])
         return;
     c->tris_setup++;
     for (y = t.ymin; y <= t.ymax; y++) {
-        if (!gs_hw_span(&t, y, &x0, &x1))
+        if (!gs_hw_edge_span(&t, y, &x0, &x1))
             continue;
         c->fragments += (uint64_t)(x1 - x0 + 1);
         if (c->p.mode & GS_MODE_DEPTH_TEST)

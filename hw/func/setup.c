@@ -11,7 +11,7 @@
  * E(X,Y) = (Py - Qy) X + (Qx - Px) Y + (Px Qy - Qx Py).  gs_hw_tri stores it indexed by pixel:
  *     ea i + eb j + ec = 2 E(Xs/2, Ys/2)      (twice E at the sample of pixel (i,j)),
  *     ea = 2^(s+1) (Py - Qy), eb = 2^(s+1) (Qx - Px), ec = 2^s (Py - Qy + Qx - Px) + 2 (Px Qy - Qx Py),
- * an integer for every s, and the edge processor needs no machine (gs_hw_span takes none, and
+ * an integer for every s, and the edge processor needs no machine (gs_hw_edge_span takes none, and
  * gs_hw_tri has no sub-pixel field).  NOTE: hw.h's comment reads "X,Y in sub-pixel units"; the
  * pixel-indexed form is the one the span processor steps in, and has the same signs and fill
  * rule (2E > 0 <=> 2E - 1 >= 0 for integer 2E, so ebias = -1 still marks strict edges).

@@ -1,5 +1,5 @@
 /*
- * Edge processor: walks each set-up triangle row by row (gs_hw_span) and puts one span per
+ * Edge processor: walks each set-up triangle row by row (gs_hw_edge_span) and puts one span per
  * covered row on the span bus, which every span processor reads.  A triangle costs
  * cycles_per_triangle to start and cycles_per_span per span; a line or a state item is one item
  * on the bus (cycles_per_span, resp. 1 cycle).  Items in = primitives and state items from setup;
@@ -107,7 +107,7 @@ void sim_edge_tick(sim *s, uint64_t t)
             const gs_hw_tri *tri = &s->pool[b->cur.ref].u.tri;
             if (!b->have_pend) {
                 int x0 = 0, x1 = -1;
-                while (b->y <= tri->ymax && !gs_hw_span(tri, b->y, &x0, &x1))
+                while (b->y <= tri->ymax && !gs_hw_edge_span(tri, b->y, &x0, &x1))
                     b->y++;
                 if (b->y > tri->ymax) {
                     pool_unref(s, b->cur.ref, 1);

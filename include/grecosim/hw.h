@@ -8,7 +8,7 @@
  *   gs_hw_cvert (window coords, float)        -> gs_hw_clip_triangle    -> polygon of gs_hw_cvert
  *   gs_hw_cvert                               -> gs_hw_snap             -> gs_hw_wvert (fixed point)
  *   3 x gs_hw_wvert                           -> gs_hw_setup            -> gs_hw_tri (edge + plane eqs)
- *   gs_hw_tri, row y                          -> gs_hw_span             -> covered x range of the row
+ *   gs_hw_tri, row y                          -> gs_hw_edge_span        -> covered x range of the row
  *   gs_hw_tri, pixel (x,y)                    -> gs_hw_frag             -> depth code, colour codes
  *   fragment                                  -> gs_hw_zwrite           -> frame buffer / z-buffer
  *
@@ -107,8 +107,9 @@ void gs_hw_snap(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
  * normal) when st->two_sided. */
 int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[3], gs_hw_tri *t);
 
-/* Edge processor: the covered pixels of row y are x0..x1 inclusive; returns 0 if none. */
-int gs_hw_span(const gs_hw_tri *t, int y, int *x0, int *x1);
+/* Edge processor (edge.c): walks the triangle's edges at row y; the covered pixels of the row are
+ * x0..x1 inclusive; returns 0 if none. */
+int gs_hw_edge_span(const gs_hw_tri *t, int y, int *x0, int *x1);
 
 /* Span processor: depth code and colour codes of pixel (x,y) (which must be covered). */
 void gs_hw_frag(const gs_machine *m, const gs_hw_tri *t, int x, int y, uint32_t *z, uint16_t rgb[3]);

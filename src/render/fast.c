@@ -68,7 +68,7 @@ static void raster_polygon(const gs_machine *m, const gs_hw_state *st, const gs_
             continue;
         s->tris_setup++;
         for (y = t.ymin; y <= t.ymax; y++) {
-            if (!gs_hw_span(&t, y, &x0, &x1))
+            if (!gs_hw_edge_span(&t, y, &x0, &x1))
                 continue;
             s->fragments += (uint64_t)(x1 - x0 + 1);
             s->writes += (uint64_t)gs_hw_raster_span(m, &t, y, x0, x1, fb);
@@ -248,7 +248,7 @@ static void *mt_raster(void *arg)
             const gs_hw_tri *t = &o->tris[i];
             int ya = t->ymin > sh->y0 ? t->ymin : sh->y0, yb = t->ymax < sh->y1 - 1 ? t->ymax : sh->y1 - 1;
             for (y = ya; y <= yb; y++) {
-                if (!gs_hw_span(t, y, &x0, &x1))
+                if (!gs_hw_edge_span(t, y, &x0, &x1))
                     continue;
                 sh->s.fragments += (uint64_t)(x1 - x0 + 1);
                 sh->s.writes += (uint64_t)gs_hw_raster_span(sh->m, t, y, x0, x1, sh->fb);
@@ -267,7 +267,7 @@ static void mt_run(mt_share *sh, int n, void *(*fn)(void *)) { gs_run_parallel(n
  *          exact 128-bit plane equations) into its own list; then each thread rasterises a band
  *          of rows from all the lists in face order, so every pixel sees its fragments in the
  *          order of the one-thread renderer (the covered span of a row is computed from the
- *          row itself, gs_hw_span).  A face index out of range is reported for the first such
+ *          row itself, gs_hw_edge_span).  A face index out of range is reported for the first such
  *          face, before anything is drawn.
  */
 gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
