@@ -8,8 +8,9 @@
  * primitive cycles_clip_test (+ cycles_clipped when the clipper actually cuts it).  The unit's
  * arithmetic is done when it is formed, in stream order, by the command processor that
  * gs_hw_execute uses too (hw/func/cmdproc.c): gs_hw_transform_light / gs_hw_transform_colour,
- * primitive assembly, gs_hw_clip_triangle and the fan, the line clipper, gs_hw_snap; its outputs (snapped triangles and lines, and the state the
- * boxes downstream need: VIEWPORT, MODE, CLEAR, READBACK, FINISH) wait in the unit.
+ * primitive assembly, gs_hw_clip_triangle and the fan, the line clipper, gs_hw_snap; its outputs
+ * (snapped triangles and lines, and the state the boxes downstream need: VIEWPORT, MODE, CLEAR,
+ * READBACK, FINISH) wait in the unit.
  *
  * Engines.  Unit u goes to engine u mod engines, once that engine is free; outputs leave in unit
  * order (an engine that finishes early holds its result: stalled).

@@ -35,7 +35,6 @@ int gs_parse_int(const char *s, long *out)
     return 0;
 }
 
-
 char *gs_str_trim(char *s)
 {
     char *e;
