@@ -129,7 +129,14 @@ test: deps
 	@$(MAKE) --no-print-directory NODEPS=1 all tests
 	@sh tests/run.sh $(BUILD)
 
-tests: $(TESTS)
+tests: $(TESTS) $(BUILD)/tests/test_layers
+
+# The layer check (tools/check-layers.sh: nm over $(BUILD)/obj), run by tests/run.sh with the
+# test programs; it reads the objects of the library and the CLI, so it comes after them.
+$(BUILD)/tests/test_layers: tools/check-layers.sh $(LIB) $(CLI)
+	@mkdir -p $(dir $@)
+	cp $< $@
+	chmod +x $@
 
 run: deps
 	@$(MAKE) --no-print-directory NODEPS=1 all
