@@ -3,9 +3,10 @@
  * detector and the statistics.  The boxes live one per file (host.c, geometry.c, setup.c, edge.c,
  * span.c, image.c); sim_internal.h explains time, skipping and accounting.
  *
- * Stream semantics are hw/func/exec.c's (gs_hw_execute): the same errors, detected by a first
- * pass over the stream (prepass); the commands before a bad one are simulated and then the error
- * is returned, so the frame holds what gs_hw_execute leaves in it.
+ * Stream semantics are gs_hw_execute's, through the same command processor (hw/func/cmdproc.c):
+ * the same errors, detected by a first pass over the stream (prepass, gs_cmdcheck_step); the
+ * commands before a bad one are simulated and then the error is returned, so the frame holds
+ * what gs_hw_execute leaves in it.
  */
 #include "sim_internal.h"
 

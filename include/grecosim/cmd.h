@@ -20,7 +20,8 @@
  * A vertex carries its object position (metres) and either its normal (MODE lighting on: the
  * geometry engine encodes it, gs_hw_transform_light) or its colour in [0,1] (lighting off).
  *
- * Further rules (gs_hw_execute; the cycle-level model copies them):
+ * Further rules (checked by the command processor, hw/func/cmdproc.c, for both gs_hw_execute and
+ * the cycle-level model):
  *   - every register starts at zero (mode 0, lights 0) and there is no frame buffer;
  *   - the first VIEWPORT gives a cleared buffer of its size (reusing the caller's arrays when they
  *     match); a later VIEWPORT of another size gives a new cleared buffer, of the same size keeps
