@@ -29,6 +29,8 @@
 
 #include "grecosim/sim.h"
 
+#include "../func/cmdproc.h"
+
 #define SIM_NEVER UINT64_MAX
 #define SIM_CMD_END UINT32_MAX /* state item for the end of a stream without FINISH */
 
@@ -39,10 +41,9 @@ typedef struct sim_opts {
     const char *block_fifo; /* name of a FIFO that refuses every push (checks the stall detector) */
 } sim_opts;
 
-/* gs_sim_run with debug options (NULL: none); counts (may be NULL) get the functional counts
- * (tris_in, tris_setup, fragments, writes) and the cycles, as gs_render_sim reports them. */
+/* gs_sim_run with debug options (NULL: none). */
 gs_status gs_sim_run_opts(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb, gs_sim_stats *stats,
-                          const gs_sim_trace *trace, const sim_opts *opts, gs_render_stats *counts, gs_err *err);
+                          const gs_sim_trace *trace, const sim_opts *opts, gs_err *err);
 
 /* ---- units and their activities ---- */
 enum { ACT_IDLE = 0, ACT_BUSY = 1, ACT_STALLED = 2, ACT_STARVED = 3, ACT_N = 4 };
@@ -173,14 +174,9 @@ typedef struct geo_box {
     uint64_t front_next;  /* front end: next cycle a word becomes readable (SIM_NEVER: none queued) */
     uint64_t disp, emit;  /* units dispatched / emitted (slot = count mod engines) */
     geo_slot *slot;
-    /* functional registers (hw/func/exec.c's) */
-    gs_hw_state st;
-    unsigned mode;
-    int lights;
-    int in_prim, prim;
-    uint64_t nvert;
-    gs_hw_cvert pend[4];
-    int npend;
+    /* the command processor (hw/func/cmdproc.c, as gs_hw_execute's): registers, assembly and
+     * the fan; it emits into `unit` */
+    gs_cmdproc proc;
 } geo_box;
 
 typedef struct setup_box {
@@ -280,8 +276,8 @@ typedef struct sim {
     int finished;
     int barrier; /* the readback barrier is on */
 
-    /* functional counts (gs_exec_stats') */
-    uint64_t tris_in, lines, tris_setup, fragments, writes;
+    /* functional counts (gs_exec_stats'; vertices, triangles and lines: geo.proc's) */
+    uint64_t tris_setup, fragments, writes;
 
     /* errors raised inside a box (allocation at a resize) */
     gs_status st;

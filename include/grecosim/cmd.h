@@ -20,7 +20,8 @@
  * A vertex carries its object position (metres) and either its normal (MODE lighting on: the
  * geometry engine encodes it, gs_hw_transform_light) or its colour in [0,1] (lighting off).
  *
- * Further rules (gs_hw_execute; the cycle-level model copies them):
+ * Further rules (checked by the command processor, hw/func/cmdproc.c, for both gs_hw_execute and
+ * the cycle-level model):
  *   - every register starts at zero (mode 0, lights 0) and there is no frame buffer;
  *   - the first VIEWPORT gives a cleared buffer of its size (reusing the caller's arrays when they
  *     match); a later VIEWPORT of another size gives a new cleared buffer, of the same size keeps
@@ -40,7 +41,6 @@
 #include "grecosim/common.h"
 #include "grecosim/hw.h"
 #include "grecosim/machine.h"
-#include "grecosim/mesh.h"
 
 typedef enum gs_prim {
     GS_PRIM_TRIANGLES = 1,
@@ -98,11 +98,7 @@ void gs_cmdbuf_init(gs_cmdbuf *b);
 void gs_cmdbuf_release(gs_cmdbuf *b);
 gs_status gs_cmdbuf_push(gs_cmdbuf *b, const gs_cmd *c, gs_err *err);
 
-/* Host driver: the GRECO frame of mesh seen through v (gs_view_state, MODE_GRECO, CLEAR, the
- * triangles in mesh order as TRIANGLES with per-corner normals - the face normal for a flat mesh -,
- * READBACK, FINISH) appended to b.  Replaying it gives exactly the buffers of gs_render_fast. */
-struct gs_view;
-gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdbuf *b, gs_err *err);
+/* The host driver that encodes a mesh into a stream lives above the hardware: driver.h. */
 
 /* Functional interpreter: run the stream on the functional units into fb (allocated from the
  * VIEWPORT command and the machine's formats).  Errors for malformed streams (a vertex outside

@@ -21,6 +21,7 @@
 #include "grecosim/run.h"
 #include "cli.h"
 #include "grecosim/io.h"
+#include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
 
