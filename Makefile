@@ -112,6 +112,11 @@ TEST_COMMON := tests/testutil.c
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+# docs/library.md's example programs, built against the headers as installed (a copy under
+# $(BUILD)/include, nothing else of the source tree) and run by tests/test_commands_agree.c
+EXAMPLE_SRC := $(sort $(wildcard docs/examples/*.c))
+EXAMPLES := $(EXAMPLE_SRC:docs/examples/%.c=$(BUILD)/examples/%)
+HEADERS  := $(wildcard include/grecosim/*.h)
 BENCHES  := $(BENCH_SRC:tools/%.c=$(BUILD)/%)
 LIB      := $(BUILD)/libgrecosim.a
 CLI      := $(BUILD)/grecosim
@@ -129,7 +134,7 @@ test: deps
 	@$(MAKE) --no-print-directory NODEPS=1 all tests
 	@sh tests/run.sh $(BUILD)
 
-tests: $(TESTS) $(BUILD)/tests/test_layers
+tests: $(TESTS) $(BUILD)/tests/test_layers $(EXAMPLES)
 
 # The layer check (tools/check-layers.sh: nm over $(BUILD)/obj), run by tests/run.sh with the
 # test programs; it reads the objects of the library and the CLI, so it comes after them.
@@ -178,6 +183,15 @@ $(CLI): $(CLI_OBJ) $(LIB)
 $(BUILD)/tests/%: tests/%.c $(BUILD)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/obj/tests/testutil.o $(LIB) $(LDLIBS)
+
+$(BUILD)/include/.stamp: $(HEADERS)
+	@mkdir -p $(BUILD)/include/grecosim
+	cp $(HEADERS) $(BUILD)/include/grecosim/
+	@touch $@
+
+$(BUILD)/examples/%: docs/examples/%.c $(BUILD)/include/.stamp $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 -pthread $(WARN) $(CFLAGS) -I$(BUILD)/include $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
 $(BUILD)/bench%: tools/bench%.c $(LIB)
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
