@@ -121,7 +121,7 @@ BENCHES  := $(BENCH_SRC:tools/%.c=$(BUILD)/%)
 LIB      := $(BUILD)/libgrecosim.a
 CLI      := $(BUILD)/grecosim
 
-.PHONY: all test run bench validate precision clean deps tests
+.PHONY: all test run bench validate precision clean deps tests print-libs
 all: $(CLI) $(LIB) $(BUILD)/features
 
 deps:
@@ -183,6 +183,10 @@ $(CLI): $(CLI_OBJ) $(LIB)
 $(BUILD)/tests/%: tests/%.c $(BUILD)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/obj/tests/testutil.o $(LIB) $(LDLIBS)
+
+# The libraries a program linking build/libgrecosim.a needs (docs/library.md).
+print-libs:
+	@echo $(LDLIBS)
 
 $(BUILD)/include/.stamp: $(HEADERS)
 	@mkdir -p $(BUILD)/include/grecosim
