@@ -120,7 +120,8 @@ void gs_aspect_opts_init(gs_aspect_opts *o);
 #define GS_WARN_PO_PPW 2u           /* pixel sum below GS_PO_MIN_PPW pixels per wavelength */
 #define GS_WARN_SILHOUETTE_KR 4u    /* silhouette term faded (k R below GS_SIL_KR1 on some segment) */
 #define GS_WARN_SUBPIX_PPW 8u       /* sub-pixel edges dropped (below GS_SUBPIX_MIN_PPW) */
-#define GS_WARN_COUNT 4
+#define GS_WARN_PO_RES 16u         /* frame under GS_PO_MIN_RES pixels across: drawn again finer */
+#define GS_WARN_COUNT 5
 /* Name of warning bit i (0..GS_WARN_COUNT-1) as written in the CSV's warnings column. */
 const char *gs_warn_name(int i);
 /* "what was measured against which limit" for bit i, e.g. "silhouette term: k R down to 1.12
@@ -133,6 +134,7 @@ typedef struct gs_aspect_measures {
     double size_wavelengths;   /* smallest target size seen, wavelengths (GS_WARN_PO_SIZE) */
     double ppw;                /* fewest pixels per wavelength seen (GS_WARN_PO_PPW, _SUBPIX_PPW) */
     double sil_kr;             /* smallest k R of a faded silhouette segment (GS_WARN_SILHOUETTE_KR) */
+    double px;                 /* fewest pixels across a first frame (GS_WARN_PO_RES) */
 } gs_aspect_measures;
 void gs_aspect_measures_init(gs_aspect_measures *m);
 void gs_aspect_measures_merge(gs_aspect_measures *into, const gs_aspect_measures *from);

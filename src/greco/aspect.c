@@ -56,7 +56,7 @@ const char *const *gs_aspect_term_names(void)
 
 /* ---- warnings ---- */
 
-static const char *const warn_names[GS_WARN_COUNT] = {"po_size", "po_ppw", "silhouette_kr", "subpixel_ppw"};
+static const char *const warn_names[GS_WARN_COUNT] = {"po_size", "po_ppw", "silhouette_kr", "subpixel_ppw", "po_res"};
 
 const char *gs_warn_name(int i) { return i >= 0 && i < GS_WARN_COUNT ? warn_names[i] : "?"; }
 
@@ -77,6 +77,10 @@ void gs_warn_describe(int i, double x, char *buf, size_t n)
     case 3:
         snprintf(buf, n, "sub-pixel edges: %.3g pixels per wavelength (hold from %g): dropped", x, GS_SUBPIX_MIN_PPW);
         break;
+    case 4:
+        snprintf(buf, n, "PO pixel sum: the frame is %.3g pixels across (under %d): drawn again at %d", x,
+                 GS_PO_MIN_RES, GS_ASPECT_FINE_RES);
+        break;
     default:
         snprintf(buf, n, "unknown warning %d", i);
         break;
@@ -86,7 +90,7 @@ void gs_warn_describe(int i, double x, char *buf, size_t n)
 void gs_aspect_measures_init(gs_aspect_measures *m)
 {
     m->warnings = 0;
-    m->size_wavelengths = m->ppw = m->sil_kr = INFINITY;
+    m->size_wavelengths = m->ppw = m->sil_kr = m->px = INFINITY;
 }
 
 void gs_aspect_measures_merge(gs_aspect_measures *into, const gs_aspect_measures *from)
@@ -95,6 +99,7 @@ void gs_aspect_measures_merge(gs_aspect_measures *into, const gs_aspect_measures
     into->size_wavelengths = fmin(into->size_wavelengths, from->size_wavelengths);
     into->ppw = fmin(into->ppw, from->ppw);
     into->sil_kr = fmin(into->sil_kr, from->sil_kr);
+    into->px = fmin(into->px, from->px);
 }
 
 double gs_aspect_measures_value(const gs_aspect_measures *m, int i)
@@ -104,6 +109,7 @@ double gs_aspect_measures_value(const gs_aspect_measures *m, int i)
     case 1:
     case 3: return m->ppw;
     case 2: return m->sil_kr;
+    case 4: return m->px;
     default: return NAN;
     }
 }

@@ -42,8 +42,15 @@ static gs_status po_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     if ((st = gs_po_frame_decode_mt(&c->pf, in->fb, in->v, window, in->threads, err)))
         return st;
     /* a handful of pixels cannot sum the target's area and phase: ask for a finer frame */
-    if ((in->v->width > in->v->height ? in->v->width : in->v->height) < GS_PO_MIN_RES)
-        c->out->want_res = GS_ASPECT_FINE_RES;
+    {
+        int across = in->v->width > in->v->height ? in->v->width : in->v->height;
+        if (across < GS_PO_MIN_RES) {
+            c->out->want_res = GS_ASPECT_FINE_RES;
+            c->out->meas.px = fmin(c->out->meas.px, (double)across);
+            for (f = 0; f < in->nfreq; f++)
+                c->rows[f].warnings |= GS_WARN_PO_RES;
+        }
+    }
     for (f = 0; f < in->nfreq; f++) {
         double ppw = GS_C0 / in->freq_hz[f] / in->v->pixel_m;
         if (ppw < GS_PO_MIN_PPW) {

@@ -258,10 +258,15 @@ static gs_status eval_one(gs_eval *e, double th, double ph, const gs_view_req *r
         return st;
     across = (e->v.width > e->v.height ? e->v.width : e->v.height) - 2 * margin;
     if (out.want_res > across && !(req.max_res > 0 && across >= req.max_res - 2 * margin)) {
+        size_t f;
+        unsigned carry = out.meas.warnings & GS_WARN_PO_RES; /* the first frame's cause stays on the rows */
+        gs_aspect_measures_merge(&tm->meas, &out.meas);
         req.res = out.want_res;
         tm->rerendered++;
         if ((st = eval_frames(e, th, ph, &req, rows, tm, &out, err)))
             return st;
+        for (f = 0; f < e->in.nfreq; f++)
+            rows[f].warnings |= carry;
     }
     gs_aspect_measures_merge(&tm->meas, &out.meas);
     return GS_OK;
