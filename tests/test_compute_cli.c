@@ -15,11 +15,27 @@ int main(void)
     int rc, rows = 0, bad = 0;
     double worst = 0;
     char *pa, *pb, *sa, *sb;
-    snprintf(cmd, sizeof cmd, "%s rcs --target trihedral:a=0.2 --freq 6e9:12e9:2e9 --theta 40:70:15 --phi 30:60:15 --compute opencl", cli);
+    char errpath[1024], errtext[4096] = "";
+    FILE *ef;
+    /* the CSV alone on stdout: a cold kernel build (no PoCL cache) prints the compiler's warnings
+     * on stderr, which is read only to tell a missing platform */
+    snprintf(errpath, sizeof errpath, "%s/opencl.err", gt_tmpdir());
+    snprintf(cmd, sizeof cmd,
+             "{ %s rcs --target trihedral:a=0.2 --freq 6e9:12e9:2e9 --theta 40:70:15 --phi 30:60:15 --compute opencl 2>%s; }",
+             cli, errpath);
     rc = gt_run(cmd, a, sizeof a);
-    if (rc != 0 && (strstr(a, "no OpenCL") || strstr(a, "no platform") || strstr(a, "no device")))
-        return gt_skip(a);
-    snprintf(cmd, sizeof cmd, "%s rcs --target trihedral:a=0.2 --freq 6e9:12e9:2e9 --theta 40:70:15 --phi 30:60:15 --compute c", cli);
+    if ((ef = fopen(errpath, "r"))) {
+        size_t k = fread(errtext, 1, sizeof errtext - 1, ef);
+        errtext[k] = 0;
+        fclose(ef);
+    }
+    if (rc != 0 && (strstr(errtext, "no OpenCL") || strstr(errtext, "no platform") || strstr(errtext, "no device")))
+        return gt_skip(errtext);
+    if (rc != 0)
+        printf("--compute opencl: %s", errtext);
+    snprintf(cmd, sizeof cmd,
+             "{ %s rcs --target trihedral:a=0.2 --freq 6e9:12e9:2e9 --theta 40:70:15 --phi 30:60:15 --compute c 2>/dev/null; }",
+             cli);
     if (!gt_check(rc == 0 && gt_run(cmd, b, sizeof b) == 0, "both runs succeed"))
         return gt_finish("test_compute_cli");
     pa = strtok_r(a, "\n", &sa);

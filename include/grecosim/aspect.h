@@ -124,6 +124,8 @@ void gs_aspect_opts_init(gs_aspect_opts *o);
 #define GS_WARN_COUNT 5
 /* Name of warning bit i (0..GS_WARN_COUNT-1) as written in the CSV's warnings column. */
 const char *gs_warn_name(int i);
+/* The names of the bits set in w, joined by sep, into buf (empty for none). */
+void gs_warn_join(unsigned w, const char *sep, char *buf, size_t n);
 /* "what was measured against which limit" for bit i, e.g. "silhouette term: k R down to 1.12
  * (holds from 15): faded" */
 void gs_warn_describe(int i, double measured, char *buf, size_t n);
@@ -174,7 +176,6 @@ typedef struct gs_aspect_out {
                                   many pixels across its larger extent (a faded silhouette term) */
     gs_aspect_measures meas;   /* this aspect's measures */
     gs_aspect_times times;
-    gs_render_stats id_stats;  /* unused by the chain; the caller's place for the ID pass's counts */
 } gs_aspect_out;
 
 /* One evaluator: the chain's term states and buffers, for one thread.  gs_aspect_open gives it

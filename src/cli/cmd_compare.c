@@ -177,7 +177,11 @@ int cmd_compare(cli_cmd *cmd)
         fprintf(o.f, "  \"colour_mean\": [%.6g, %.6g, %.6g],\n", d.colour_mean[0], d.colour_mean[1], d.colour_mean[2]);
         json_num(o.f, "psnr_db", d.psnr_db, 0);
         json_num(o.f, "freq_hz", freq, 0);
-        fprintf(o.f, "  \"warnings\": %u,\n", ta.meas.warnings);
+        {
+            char w[256];
+            gs_warn_join(ta.meas.warnings, "\", \"", w, sizeof w);
+            fprintf(o.f, "  \"warnings\": [%s%s%s],\n", w[0] ? "\"" : "", w, w[0] ? "\"" : "");
+        }
         json_num(o.f, "rcs_a_dbsm", da, 0);
         json_num(o.f, "rcs_b_dbsm", db, 0);
         json_num(o.f, "rcs_diff_db", ddb, 1);

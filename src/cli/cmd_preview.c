@@ -401,6 +401,7 @@ static gs_status write_json(const preview *p, const char *path, gs_err *err)
 {
     gs_outfile o;
     gs_status st;
+    char w[256];
     int q;
     if ((st = gs_outfile_open(&o, path, err)))
         return st;
@@ -414,11 +415,8 @@ static gs_status write_json(const preview *p, const char *path, gs_err *err)
         else
             fprintf(o.f, "%s\"%s\": null", q ? ", " : "", q ? "HH" : "VV");
     }
-    fprintf(o.f, "}, \"warnings\": [");
-    for (q = 0; q < GS_WARN_COUNT; q++)
-        if (p->row.warnings & (1u << q))
-            fprintf(o.f, "%s\"%s\"", (p->row.warnings & ((1u << q) - 1)) ? ", " : "", gs_warn_name(q));
-    fprintf(o.f, "]}\n");
+    gs_warn_join(p->row.warnings, "\", \"", w, sizeof w);
+    fprintf(o.f, "}, \"warnings\": [%s%s%s]}\n", w[0] ? "\"" : "", w, w[0] ? "\"" : "");
     return gs_outfile_commit(&o, err);
 }
 

@@ -108,17 +108,6 @@ static void fmt_go(char *buf, size_t n, const gs_rcs_row *r)
         snprintf(buf, n, "%.4f", gs_dbsm(r->go_m2));
 }
 
-/* The warnings column: the names of the row's GS_WARN_* bits joined by ';' (empty: none). */
-static void write_warnings(FILE *f, unsigned w)
-{
-    int i, first = 1;
-    for (i = 0; i < GS_WARN_COUNT; i++)
-        if (w & (1u << i)) {
-            fprintf(f, "%s%s", first ? "" : ";", gs_warn_name(i));
-            first = 0;
-        }
-}
-
 static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t r;
@@ -142,9 +131,11 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
                 else
                     fprintf(f, ",nan,nan,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
             }
-            fputc(',', f);
-            write_warnings(f, rows[r].warnings);
-            fputc('\n', f);
+            {
+                char w[128];
+                gs_warn_join(rows[r].warnings, ";", w, sizeof w);
+                fprintf(f, ",%s\n", w);
+            }
         }
 }
 

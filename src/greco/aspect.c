@@ -21,6 +21,7 @@ static const gs_term *const chain[] = {
 
 struct gs_aspect {
     const gs_mesh *mesh;
+    double size_m;             /* the target's largest bounding-box side, m (PO's size check) */
     gs_aspect_opts o;
     int on[NTERM];             /* the term is active */
     void *state[NTERM];
@@ -59,6 +60,17 @@ const char *const *gs_aspect_term_names(void)
 static const char *const warn_names[GS_WARN_COUNT] = {"po_size", "po_ppw", "silhouette_kr", "subpixel_ppw", "po_res"};
 
 const char *gs_warn_name(int i) { return i >= 0 && i < GS_WARN_COUNT ? warn_names[i] : "?"; }
+
+void gs_warn_join(unsigned w, const char *sep, char *buf, size_t n)
+{
+    size_t len = 0;
+    int i;
+    if (n)
+        buf[0] = 0;
+    for (i = 0; i < GS_WARN_COUNT && len < n; i++)
+        if (w & (1u << i))
+            len += (size_t)snprintf(buf + len, n - len, "%s%s", len ? sep : "", warn_names[i]);
+}
 
 void gs_warn_describe(int i, double x, char *buf, size_t n)
 {
@@ -139,6 +151,11 @@ gs_status gs_aspect_open(gs_aspect **out, const gs_mesh *mesh, const gs_aspect_o
     if (!a)
         return gs_err_set(err, GS_ERR_NOMEM, "aspect: out of memory");
     a->mesh = mesh;
+    {
+        gs_vec3 lo, hi;
+        gs_mesh_bounds(mesh, &lo, &hi);
+        a->size_m = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
+    }
     a->o = *o;
     a->ctx.mesh = mesh;
     a->ctx.o = &a->o;
@@ -209,14 +226,10 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Per-row validity of the chain as a whole: the target's size against the wavelength. */
-static void po_size_check(gs_aspect_ctx *c)
+/* Per-row validity of the chain as a whole: the target's size L (m) against the wavelength. */
+static void po_size_check(gs_aspect_ctx *c, double L)
 {
-    gs_vec3 lo, hi;
-    double L;
     size_t f;
-    gs_mesh_bounds(c->mesh, &lo, &hi);
-    L = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
     for (f = 0; f < c->in->nfreq; f++) {
         double size = L * c->in->freq_hz[f] / GS_C0;
         if (size < GS_PO_MIN_SIZE_WAVELENGTHS) {
@@ -281,7 +294,7 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
         rows[f].go_m2 = NAN;
         rows[f].go_kind = 0;
     }
-    po_size_check(c);
+    po_size_check(c, a->size_m);
     /* every term prepares before any adds */
     for (i = 0; i < NTERM; i++) {
         if (!a->on[i] || !chain[i]->prepare)
