@@ -4,10 +4,12 @@
 # is optional, and what needs a missing library is left out (its tests are skipped).
 # libpng: PNG images; OSMesa: the OpenGL reference renderer; OpenEXR: float images (OpenEXRCore);
 # GLFW + GL + Xvfb: the preview window and its tests without a display; Embree: the ray tracer of
-# the multiple reflections (the own BVH is used without it).
+# the multiple reflections (the own BVH is used without it); FFTW: the ISAR and range-profile
+# transforms; HDF5 (+ h5dump): signature databases; Open MPI: sweeps across ranks; NLopt: the
+# optimiser's library methods; numpy: the Python module's arrays and the facet-sum baseline.
 # Not installed here (not needed by the build or `make test`): openems python3-openems, the FDTD
 # solver of the full-wave validation runs in docs/validation.md (tools/fullwave/).
-PKGS="pkg-config libpng-dev libosmesa6-dev libopenexr-dev libglfw3-dev libgl-dev libgl1-mesa-dri xvfb xauth ocl-icd-opencl-dev opencl-headers pocl-opencl-icd libembree-dev"
+PKGS="pkg-config libpng-dev libosmesa6-dev libopenexr-dev libglfw3-dev libgl-dev libgl1-mesa-dri xvfb xauth ocl-icd-opencl-dev opencl-headers pocl-opencl-icd libembree-dev libfftw3-dev libhdf5-dev hdf5-tools libopenmpi-dev openmpi-bin libnlopt-dev python3-numpy"
 
 missing=""
 for p in $PKGS; do
