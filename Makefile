@@ -1,7 +1,8 @@
 # grecosim build.  `make` builds build/grecosim and build/libgrecosim.a; `make test` runs every
 # test; `make run` runs the default job; `make bench` the benchmarks.
 #
-# Knobs:  WITH_PNG, WITH_OSMESA, WITH_OPENEXR, WITH_GLFW, WITH_OPENCL, WITH_EMBREE = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)
+# Knobs:  WITH_PNG, WITH_OSMESA, WITH_OPENEXR, WITH_GLFW, WITH_OPENCL, WITH_EMBREE,
+#         WITH_FFTW, WITH_HDF5, WITH_NLOPT = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)
 #         SANITIZE=address,undefined (separate build tree build/san-*)   DEVELOPER=1 or CI set: -Werror
 
 CC      ?= gcc
@@ -101,7 +102,38 @@ ALL_CFLAGS += -DGS_HAVE_EMBREE=1 $(shell $(PKG_CONFIG) --cflags embree3 2>/dev/n
 LDLIBS     += $(shell $(PKG_CONFIG) --libs embree3 2>/dev/null || echo -lembree3)
 endif
 # ---- end Embree ----
-FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE)
+# ---- FFTW 3 (ISAR and range profiles), HDF5 (signature databases), NLopt (optimiser methods) ----
+WITH_FFTW ?= auto
+ifeq ($(WITH_FFTW),auto)
+HAVE_FFTW := $(shell $(PKG_CONFIG) --exists fftw3 2>/dev/null && echo yes || echo no)
+else
+HAVE_FFTW := $(WITH_FFTW)
+endif
+ifeq ($(HAVE_FFTW),yes)
+ALL_CFLAGS += -DGS_HAVE_FFTW=1 $(shell $(PKG_CONFIG) --cflags fftw3 2>/dev/null)
+LDLIBS     += $(shell $(PKG_CONFIG) --libs fftw3 2>/dev/null || echo -lfftw3)
+endif
+WITH_HDF5 ?= auto
+ifeq ($(WITH_HDF5),auto)
+HAVE_HDF5 := $(shell $(PKG_CONFIG) --exists hdf5 2>/dev/null && echo yes || echo no)
+else
+HAVE_HDF5 := $(WITH_HDF5)
+endif
+ifeq ($(HAVE_HDF5),yes)
+ALL_CFLAGS += -DGS_HAVE_HDF5=1 $(shell $(PKG_CONFIG) --cflags hdf5 2>/dev/null)
+LDLIBS     += $(shell $(PKG_CONFIG) --libs hdf5 2>/dev/null || echo -lhdf5)
+endif
+WITH_NLOPT ?= auto
+ifeq ($(WITH_NLOPT),auto)
+HAVE_NLOPT := $(shell $(PKG_CONFIG) --exists nlopt 2>/dev/null && echo yes || echo no)
+else
+HAVE_NLOPT := $(WITH_NLOPT)
+endif
+ifeq ($(HAVE_NLOPT),yes)
+ALL_CFLAGS += -DGS_HAVE_NLOPT=1 $(shell $(PKG_CONFIG) --cflags nlopt 2>/dev/null)
+LDLIBS     += $(shell $(PKG_CONFIG) --libs nlopt 2>/dev/null || echo -lnlopt)
+endif
+FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE) fftw=$(HAVE_FFTW) hdf5=$(HAVE_HDF5) nlopt=$(HAVE_NLOPT)
 
 LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/run/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))
