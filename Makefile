@@ -2,7 +2,7 @@
 # test; `make run` runs the default job; `make bench` the benchmarks.
 #
 # Knobs:  WITH_PNG, WITH_OSMESA, WITH_OPENEXR, WITH_GLFW, WITH_OPENCL, WITH_EMBREE,
-#         WITH_FFTW, WITH_HDF5, WITH_NLOPT = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)
+#         WITH_FFTW, WITH_HDF5, WITH_NLOPT, WITH_MPI = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)
 #         SANITIZE=address,undefined (separate build tree build/san-*)   DEVELOPER=1 or CI set: -Werror
 
 CC      ?= gcc
@@ -133,9 +133,24 @@ ifeq ($(HAVE_NLOPT),yes)
 ALL_CFLAGS += -DGS_HAVE_NLOPT=1 $(shell $(PKG_CONFIG) --cflags nlopt 2>/dev/null)
 LDLIBS     += $(shell $(PKG_CONFIG) --libs nlopt 2>/dev/null || echo -lnlopt)
 endif
-FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE) fftw=$(HAVE_FFTW) hdf5=$(HAVE_HDF5) nlopt=$(HAVE_NLOPT)
+# ---- Open MPI (sweeps across ranks: src/run/mpi.c, the one file that uses MPI) ----
+WITH_MPI ?= auto
+ifeq ($(WITH_MPI),auto)
+HAVE_MPI := $(shell $(PKG_CONFIG) --exists ompi-c 2>/dev/null && echo yes || echo no)
+else
+HAVE_MPI := $(WITH_MPI)
+endif
+ifeq ($(HAVE_MPI),yes)
+ALL_CFLAGS += -DGS_HAVE_MPI=1 $(shell $(PKG_CONFIG) --cflags ompi-c 2>/dev/null || mpicc --showme:compile)
+LDLIBS     += $(shell $(PKG_CONFIG) --libs ompi-c 2>/dev/null || mpicc --showme:link)
+endif
+# ---- end Open MPI ----
+FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE) fftw=$(HAVE_FFTW) hdf5=$(HAVE_HDF5) nlopt=$(HAVE_NLOPT) mpi=$(HAVE_MPI)
 
 LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/run/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
+ifneq ($(HAVE_MPI),yes)
+LIB_SRC  := $(filter-out src/run/mpi.c,$(LIB_SRC))
+endif
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 BENCH_SRC:= $(sort $(wildcard tools/bench*.c))

@@ -24,6 +24,12 @@ gs_status gs_outfile_commit(gs_outfile *o, gs_err *err);
 /* Close and remove the temporary (safe to call on a committed or never-opened outfile). */
 void gs_outfile_abort(gs_outfile *o);
 
+/* For libraries that write a file by name (HDF5): gs_outfile_open, then the stream closed, so
+ * o->tmp names the empty temporary to write; gs_outfile_commit_named renames it onto o->path (and
+ * removes it on failure); gs_outfile_abort removes it. */
+gs_status gs_outfile_open_named(gs_outfile *o, const char *path, gs_err *err);
+gs_status gs_outfile_commit_named(gs_outfile *o, gs_err *err);
+
 /* 1 if the path ends with ext (case-insensitive, ext includes the dot). */
 int gs_path_has_ext(const char *path, const char *ext);
 

@@ -47,6 +47,19 @@ typedef struct gs_rcs_job {
      * threads, one at a time); may be NULL (default). */
     void (*progress)(size_t done, size_t total, void *ud);
     void *progress_ud;
+    /* ---- which aspects, and their rows as they finish (resume, ranks: gs_rcs_run_ranks) ----
+     * Aspect index a = itheta * phi_deg.n + iphi.  The run evaluates the aspects a >= aspect_first
+     * whose chunk (a - aspect_first) / part_chunk equals part_index modulo part_count
+     * (gs_rcs_job_init: every aspect; 0, part 0 of 1, chunk 1). */
+    size_t aspect_first;
+    int part_index, part_count;
+    size_t part_chunk;
+    /* Called with each evaluated aspect's rows (freq_hz.n of them) in increasing aspect order, as
+     * soon as that aspect and every one evaluated before it are done (from the worker threads, one
+     * at a time, so rows are written in order whatever the thread count); a return other than
+     * GS_OK stops the run with that status and err.  May be NULL (default). */
+    gs_status (*emit)(size_t aspect, const gs_rcs_row *rows, size_t nrows, void *ud, gs_err *err);
+    void *emit_ud;
 } gs_rcs_job;
 #define GS_RCS_JOB_MAGIC 0x6a6f6231u
 
@@ -72,9 +85,34 @@ typedef struct gs_rcs_times {
 int gs_default_threads(void);
 
 /* Run the job; *rows (malloc'd, caller frees) receives theta-major, then phi, then frequency
- * rows, *nrows their count. */
+ * rows of the aspects evaluated (all of them unless aspect_first or part_* say otherwise), *nrows
+ * their count. */
 gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs_rcs_times *times,
                      gs_err *err);
+/* Add the times and measures of t into into (the times of several runs or ranks as one). */
+void gs_rcs_times_add(gs_rcs_times *into, const gs_rcs_times *t);
+
+/* ---- the job across processes (src/run/ranks.c; MPI in src/run/mpi.c, built WITH_MPI) ----
+ *
+ * gs_ranks_init starts MPI when the process was launched by mpirun (Open MPI's or PMIx's
+ * environment) in a WITH_MPI build; otherwise, and always in a build without MPI, the job has one
+ * rank.  gs_rcs_run_ranks runs the job's aspects split across the ranks in chunks (round robin),
+ * each rank's share on its job->threads threads; rank 0 receives every row in aspect order, calls
+ * job->emit and job->progress with them and returns them all; the other ranks return no rows.
+ * The rows equal gs_rcs_run's bit for bit for any number of ranks.  An error on any rank comes
+ * back from rank 0's call as "rank K: message" (the caller then ends the job, gs_ranks_abort). */
+int gs_ranks_init(int *argc, char ***argv);   /* returns the number of ranks */
+int gs_rank(void);                             /* 0 .. gs_nranks() - 1 */
+int gs_nranks(void);
+/* Every rank calls this once after setting up its job and before gs_rcs_run_ranks, with its own
+ * status and message: if any rank failed, every rank gets back the lowest failing rank's status,
+ * and rank 0 its message in err ("rank K: ..." for K > 0).  One rank: returns st. */
+gs_status gs_ranks_start(gs_status st, const char *msg, gs_err *err);
+int gs_ranks_started(void);                    /* 1 once gs_ranks_start was called */
+gs_status gs_rcs_run_ranks(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs_rcs_times *times,
+                           gs_err *err);
+void gs_ranks_abort(int code);                 /* stop every rank with exit status code */
+void gs_ranks_finish(void);                    /* MPI_Finalize where gs_ranks_init started it */
 
 /* ---- one aspect at a time ----
  *

@@ -2,33 +2,47 @@
 #include "grecosim/run.h"
 #include "cli.h"
 
+#include <ctype.h>
 #include <math.h>
+#include <stdlib.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "grecosim/file.h"
+#include "grecosim/journal.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/osmesa.h"
 #include "grecosim/render.h"
 #include "grecosim/sim.h"
 #include "grecosim/targets.h"
 
+/* ---- ranks other than 0 (mpirun): messages kept, not printed (rank 0 speaks for the job) ---- */
+int cli_quiet_rank;
+char cli_last_error[GS_ERR_MSG_MAX];
+
 int cli_usage_error(const char *fmt, ...)
 {
     va_list ap;
-    fputs("grecosim: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    if (cli_quiet_rank)
+        vsnprintf(cli_last_error, sizeof cli_last_error, fmt, ap);
+    else {
+        fputs("grecosim: ", stderr);
+        vfprintf(stderr, fmt, ap);
+        fputc('\n', stderr);
+    }
     va_end(ap);
-    fputc('\n', stderr);
     return CLI_EXIT_USAGE;
 }
 
 void cli_warn(const char *fmt, ...)
 {
     va_list ap;
+    if (cli_quiet_rank)
+        return;
     fputs("grecosim: warning: ", stderr);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
@@ -38,7 +52,11 @@ void cli_warn(const char *fmt, ...)
 
 int cli_fail(gs_status st, const gs_err *err)
 {
-    fprintf(stderr, "grecosim: %s\n", err && err->msg[0] ? err->msg : "unknown error");
+    const char *msg = err && err->msg[0] ? err->msg : "unknown error";
+    if (cli_quiet_rank)
+        snprintf(cli_last_error, sizeof cli_last_error, "%s", msg);
+    else
+        fprintf(stderr, "grecosim: %s\n", msg);
     switch (st) {
     case GS_ERR_ARG:
     case GS_ERR_PARSE:
@@ -396,7 +414,7 @@ void cli_progress_start(cli_progress *p, const char *what)
     p->t0 = cli_now();
     p->last = 0;
     p->shown = 0;
-    p->tty = isatty(2);
+    p->tty = isatty(2) && !cli_quiet_rank;
 }
 
 void cli_progress_cb(size_t done, size_t total, void *ud)
@@ -416,4 +434,124 @@ void cli_progress_end(cli_progress *p)
 {
     if (p->shown)
         fputc('\n', stderr);
+}
+
+/* ---- the command line and the settings of a job (resume, HDF5 attributes) ---- */
+static int cli_argc_saved;
+static char **cli_argv_saved;
+
+void cli_set_argv(int argc, char **argv)
+{
+    cli_argc_saved = argc;
+    cli_argv_saved = argv;
+}
+
+char *cli_command_line(void)
+{
+    size_t n = 1, k = 0;
+    int i;
+    char *s;
+    for (i = 0; i < cli_argc_saved; i++)
+        n += strlen(cli_argv_saved[i]) * 4 + 3;
+    if (!(s = malloc(n)))
+        return NULL;
+    for (i = 0; i < cli_argc_saved; i++) {
+        const char *a = cli_argv_saved[i];
+        int plain = *a != 0;
+        const char *c;
+        for (c = a; *c; c++)
+            if (!(isalnum((unsigned char)*c) || strchr("-_.,:=/+@%", *c)))
+                plain = 0;
+        if (i)
+            s[k++] = ' ';
+        if (plain) {
+            strcpy(s + k, a);
+            k += strlen(a);
+        } else { /* single-quoted for a shell */
+            s[k++] = '\'';
+            for (c = a; *c; c++) {
+                if (*c == '\'') {
+                    memcpy(s + k, "'\\''", 4);
+                    k += 4;
+                } else
+                    s[k++] = *c;
+            }
+            s[k++] = '\'';
+        }
+    }
+    s[k] = 0;
+    return s;
+}
+
+gs_status cli_settings(const cli_cmd *cmd, const char *const *skip, const char *const *files, char **out,
+                       gs_err *err)
+{
+    const cli_opt *o;
+    size_t cap = 4096, len = 0;
+    char *s = malloc(cap);
+    gs_status st = GS_OK;
+    *out = NULL;
+    if (!s)
+        return gs_err_set(err, GS_ERR_NOMEM, "settings: out of memory");
+    len = (size_t)snprintf(s, cap, "grecosim %s %s\n", cli_version(), cmd->name);
+    for (o = cmd->opts; o->name; o++) {
+        const char *const *k;
+        const char *vals[CLI_REPEAT_MAX];
+        char line[1024];
+        int nv, v, isfile = 0;
+        for (k = skip; k && *k; k++)
+            if (strcmp(*k, o->name) == 0)
+                break;
+        if (k && *k)
+            continue;
+        for (k = files; k && *k; k++)
+            if (strcmp(*k, o->name) == 0)
+                isfile = 1;
+        nv = 0;
+        if (o->value && o->arg && strstr(o->arg, "..."))
+            nv = cli_get_all(cmd, o->name, vals, CLI_REPEAT_MAX);
+        else if (o->value)
+            vals[nv++] = o->value;
+        if (nv > CLI_REPEAT_MAX)
+            nv = CLI_REPEAT_MAX;
+        for (v = 0; v < nv; v++) {
+            int n;
+            if (isfile) {
+                /* a file by its contents: FNV-1a 64 of its bytes (unreadable: the loader says why) */
+                char *data = NULL;
+                size_t size = 0;
+                gs_err e2 = {{0}};
+                uint64_t h = 0;
+                if (gs_read_file(vals[v], &data, &size, &e2) == GS_OK)
+                    h = gs_fnv64(GS_FNV64_INIT, data, size);
+                free(data);
+                n = snprintf(line, sizeof line, "%s=%s fnv64=%016llx bytes=%zu\n", o->name, vals[v], (unsigned long long)h,
+                             size);
+            } else
+                n = snprintf(line, sizeof line, "%s=%s%s%s\n", o->name, vals[v], o->value2 ? " " : "",
+                             o->value2 ? o->value2 : "");
+            if (n < 0 || (size_t)n >= sizeof line) {
+                st = gs_err_set(err, GS_ERR_ARG, "--%s: value too long", o->name);
+                goto done;
+            }
+            if (len + (size_t)n + 1 > cap) {
+                char *t;
+                cap = 2 * (len + (size_t)n + 1);
+                if (!(t = realloc(s, cap))) {
+                    st = gs_err_set(err, GS_ERR_NOMEM, "settings: out of memory");
+                    goto done;
+                }
+                s = t;
+            }
+            memcpy(s + len, line, (size_t)n + 1);
+            len += (size_t)n;
+        }
+    }
+done:
+    if (st) {
+        free(s);
+        return st;
+    }
+    *out = s;
+    return GS_OK;
 }

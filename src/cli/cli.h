@@ -102,6 +102,21 @@ int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o);
          "the model has boundary or crease edges), on edges found in the image (bitmap), or none (plain PO)",          \
          NULL, NULL}
 
+/* Ranks other than 0 under mpirun: no warnings, progress or errors printed; the last error's
+ * text kept in cli_last_error (rank 0 reports it: gs_ranks_start). */
+extern int cli_quiet_rank;
+extern char cli_last_error[GS_ERR_MSG_MAX];
+/* The process's argv (main), and it as one shell-quoted line (malloc'd; NULL if out of memory). */
+void cli_set_argv(int argc, char **argv);
+char *cli_command_line(void);
+const char *cli_version(void);
+/* The settings of a command that decide its results, one "name=value" line per flag given, in the
+ * command's table order (so the order on the command line does not matter), after a first line
+ * "grecosim VERSION COMMAND": flags named in skip (NULL-terminated) left out, flags named in files
+ * given with the FNV-1a 64 hash and size of the file's contents.  *out malloc'd. */
+gs_status cli_settings(const cli_cmd *cmd, const char *const *skip, const char *const *files, char **out,
+                       gs_err *err);
+
 /* Progress on stderr when it is a terminal and the job has run over a second. */
 typedef struct cli_progress {
     const char *what;

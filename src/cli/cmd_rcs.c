@@ -8,6 +8,8 @@
 #include "cli.h"
 #include "grecosim/curvature.h"
 #include "grecosim/exr.h"
+#include "grecosim/h5.h"
+#include "grecosim/journal.h"
 #include "grecosim/io.h"
 #include "grecosim/sbr.h"
 #include "grecosim/render.h"
@@ -35,7 +37,8 @@ static cli_opt rcs_opts[] = {
     {"tracer", "T", "ray tracer for --bounces >= 2: auto (Embree where the build has it, default), bvh (the own BVH) or embree", NULL, NULL},
     {"ray-density", "R", "with --bounces >= 2: rays per wavelength along each screen axis at the highest frequency (default 10; each pixel launches ceil(R D/lambda)^2 rays, at most 16 x 16)", NULL, NULL},
     /* ---- end multiple reflections ---- */
-    {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
+    {"out", "FILE.csv|FILE.h5", "write the table here (default standard output): CSV, or HDF5 (.h5, .hdf5; docs/formats.md); the finished aspects are kept in FILE.part as the sweep runs", NULL, NULL},
+    {"resume", NULL, "with --out: continue from the aspects already in FILE.part (a killed run's), refused when the settings differ (the job hash in its first line)", NULL, NULL},
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
     {"quiet", NULL, "with --out: print nothing but errors and warnings", NULL, NULL},
@@ -267,6 +270,109 @@ done:
     return st;
 }
 
+/* ---- the signature database: HDF5 output, the journal (--resume) ---- */
+static gs_status journal_emit(size_t aspect, const gs_rcs_row *rows, size_t n, void *ud, gs_err *err)
+{
+    return gs_journal_append(ud, aspect, rows, n, err);
+}
+
+/* The flags that do not change the rows: left out of the job's settings (and its hash). */
+static const char *const rcs_not_settings[] = {"out", "plot", "exr", "quiet", "resume", "threads", "pol", NULL};
+static const char *const rcs_files[] = {"model", "materials", "machine", NULL};
+
+static gs_status write_h5(const char *path, const gs_rcs_job *job, const gs_rcs_row *rows, size_t nrows,
+                          const int sel[GS_NPOL], const char *settings, const char *target, gs_err *err)
+{
+    size_t nf = job->freq_hz.n, na = nrows / nf, a, k;
+    double *th = malloc(na * sizeof *th), *ph = malloc(na * sizeof *ph), *fr = malloc(nf * sizeof *fr);
+    char *cmdline = cli_command_line(), bits[256] = "", kinds[128] = "", hash[32];
+    gs_h5_attr at[8];
+    gs_h5_rcs d;
+    gs_status st;
+    int p, i;
+    memset(&d, 0, sizeof d);
+    if (!th || !ph || !fr || !cmdline) {
+        st = gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
+        goto done;
+    }
+    for (a = 0; a < na; a++) {
+        th[a] = rows[a * nf].theta_deg;
+        ph[a] = rows[a * nf].phi_deg;
+    }
+    for (k = 0; k < nf; k++)
+        fr[k] = rows[k].freq_hz;
+    for (p = 0; p < GS_NPOL; p++)
+        if (sel[p]) {
+            d.pol[d.npol] = p;
+            d.pol_name[d.npol++] = gs_pol_name((gs_pol)p);
+        }
+    for (i = 0; i < GS_WARN_COUNT; i++) {
+        size_t l = strlen(bits);
+        snprintf(bits + l, sizeof bits - l, "%s%u=%s", i ? "," : "", 1u << i, gs_warn_name(i));
+    }
+    for (i = 0; i <= GS_GO_FLAT; i++) {
+        size_t l = strlen(kinds);
+        snprintf(kinds + l, sizeof kinds - l, "%s%d=%s", i ? "," : "", i, gs_go_kind_name((gs_go_kind)i));
+    }
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)gs_fnv64(GS_FNV64_INIT, settings, strlen(settings)));
+    at[0].name = "grecosim_version";
+    at[0].value = cli_version();
+    at[1].name = "command_line";
+    at[1].value = cmdline;
+    at[2].name = "settings";
+    at[2].value = settings;
+    at[3].name = "job_hash";
+    at[3].value = hash;
+    at[4].name = "units";
+    at[4].value = "theta_deg, phi_deg: degrees; freq_hz: Hz; S: metres (sigma = |S|^2 in m^2)";
+    at[5].name = "conventions";
+    at[5].value = "monostatic; (theta, phi) the direction from the target to the radar; V = theta-hat, "
+                  "H = phi-hat; S_pq p receive, q transmit; time e^{+j w t}; docs/conventions.md";
+    at[6].name = "row_order";
+    at[6].value = "aspects theta-major, then phi; grid_ntheta x grid_nphi";
+    at[7].name = "target";
+    at[7].value = target;
+    d.naspect = na;
+    d.nfreq = nf;
+    d.theta_deg = th;
+    d.phi_deg = ph;
+    d.ntheta = job->theta_deg.n;
+    d.nphi = job->phi_deg.n;
+    d.freq_hz = fr;
+    d.rows = rows;
+    d.warning_bits = bits;
+    d.go = job->terms.go_check.on;
+    d.go_kinds = kinds;
+    d.attrs = at;
+    d.nattrs = 8;
+    st = gs_h5_write_rcs(path, &d, err);
+done:
+    free(th);
+    free(ph);
+    free(fr);
+    free(cmdline);
+    return st;
+}
+/* The target attribute: the spec, or the model file with the hash of its contents. */
+static const char *target_attr(const cli_cmd *cmd, char *buf, size_t n)
+{
+    const char *spec = cli_get(cmd, "target"), *model = cli_get(cmd, "model");
+    char *data = NULL;
+    size_t size = 0;
+    gs_err e = {{0}};
+    if (spec)
+        snprintf(buf, n, "%s", spec);
+    else {
+        unsigned long long h = 0;
+        if (gs_read_file(model, &data, &size, &e) == GS_OK)
+            h = (unsigned long long)gs_fnv64(GS_FNV64_INIT, data, size);
+        free(data);
+        snprintf(buf, n, "model %s (fnv64 %016llx, %zu bytes)", model, h, size);
+    }
+    return buf;
+}
+/* ---- end signature database ---- */
+
 static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t step = nrows > 12 ? (nrows + 11) / 12 : 1, r;
@@ -364,6 +470,8 @@ int cmd_rcs(cli_cmd *cmd)
     cli_progress prog;
     gs_outfile of;
     gs_material *mats = NULL;
+    gs_journal jn = {-1, "", 0, 0, 0, 0, 0}; /* --out: the finished aspects (rank 0) */
+    char *settings = NULL, target_buf[4200];
 
     gs_mesh_init(&mesh);
     gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
@@ -387,8 +495,12 @@ int cmd_rcs(cli_cmd *cmd)
         return cli_usage_error("rcs: give --ppw or --res, not both");
     if ((rc = cli_terms(cmd, &job.terms)))
         return rc;
-    if (out && !gs_path_has_ext(out, ".csv"))
-        return cli_usage_error("--out: '%s' must end in .csv", out);
+    if (out && !gs_path_has_ext(out, ".csv") && !gs_path_has_ext(out, ".h5") && !gs_path_has_ext(out, ".hdf5"))
+        return cli_usage_error("--out: '%s' must end in .csv, .h5 or .hdf5", out);
+    if (out && !gs_path_has_ext(out, ".csv") && !gs_h5_available())
+        return cli_usage_error("--out: '%s': this build has no HDF5 (install libhdf5-dev and rebuild)", out);
+    if (cli_get(cmd, "resume") && !out)
+        return cli_usage_error("--resume: needs --out FILE (the rows so far are in FILE.part)");
     if (plot && !gs_path_has_ext(plot, ".svg"))
         return cli_usage_error("--plot: '%s' must end in .svg", plot);
     if (exr && !gs_path_has_ext(exr, ".exr"))
@@ -480,16 +592,54 @@ int cmd_rcs(cli_cmd *cmd)
     job.req.res = (int)res;
     job.req.max_res = (int)maxres;
     job.req.margin_px = 2;
-    cli_progress_start(&prog, "rcs");
-    job.progress = cli_progress_cb;
-    job.progress_ud = &prog;
-    st = gs_rcs_run(&job, &rows, &nrows, &tm, &err);
-    cli_progress_end(&prog);
-    if (st) {
+    /* ---- signature database: the journal of the finished aspects (rank 0 writes) ---- */
+    if (out && (st = cli_settings(cmd, rcs_not_settings, rcs_files, &settings, &err))) {
         free(mats);
         gs_mesh_release(&mesh);
         return cli_fail(st, &err);
     }
+    if (out && gs_rank() == 0) {
+        st = gs_journal_open(&jn, out, settings, job.theta_deg.n * job.phi_deg.n, job.freq_hz.n,
+                             cli_get(cmd, "resume") != NULL, &err);
+        if (st) {
+            rc = cli_fail(st, &err);
+            gs_ranks_start(st, err.msg, &err);
+            goto done;
+        }
+        job.aspect_first = jn.done;
+        job.emit = journal_emit;
+        job.emit_ud = &jn;
+    }
+    if ((st = gs_ranks_start(GS_OK, NULL, &err))) { /* another rank failed in its set-up */
+        rc = gs_rank() == 0 ? cli_fail(st, &err) : CLI_EXIT_USAGE;
+        goto done;
+    }
+    cli_progress_start(&prog, "rcs");
+    job.progress = cli_progress_cb;
+    job.progress_ud = &prog;
+    st = gs_rcs_run_ranks(&job, &rows, &nrows, &tm, &err);
+    cli_progress_end(&prog);
+    if (st) {
+        rc = cli_fail(st, &err);
+        if (gs_nranks() > 1 && gs_rank() == 0) {
+            gs_journal_close(&jn); /* the finished aspects stay there for --resume */
+            gs_ranks_abort(rc);
+        }
+        goto done;
+    }
+    if (gs_rank() != 0) { /* rank 0 has the rows */
+        rc = CLI_EXIT_OK;
+        goto done;
+    }
+    if (out && job.aspect_first > 0) { /* a resumed run: every row from the journal */
+        free(rows);
+        rows = NULL;
+        if ((st = gs_journal_read(&jn, &rows, &nrows, &err))) {
+            rc = cli_fail(st, &err);
+            goto done;
+        }
+    }
+    /* ---- end signature database ---- */
     gs_rcs_warnings(&tm.meas, say_warning, NULL);
     if (tm.capped)
         cli_warn("image capped at %ld pixels (--max-res): %.2f pixels per wavelength instead of %g; "
@@ -508,6 +658,15 @@ int cmd_rcs(cli_cmd *cmd)
         goto done;
     }
     if (out) {
+        if (!gs_path_has_ext(out, ".csv")) {
+            if ((st = write_h5(out, &job, rows, nrows, sel, settings, target_attr(cmd, target_buf, sizeof target_buf),
+                               &err))) {
+                if (plot)
+                    remove(plot);
+                rc = cli_fail(st, &err);
+                goto done;
+            }
+        } else {
         if ((st = gs_outfile_open(&of, out, &err))) {
             if (plot)
                 remove(plot);
@@ -521,6 +680,8 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
+        }
+        gs_journal_remove(&jn); /* the output is complete: the journal has done its work */
         if (!cli_get(cmd, "quiet")) {
             print_summary(rows, nrows, sel, job.terms.go_check.on);
             printf("%zu aspects x %zu frequencies; image up to %d x %d px; %zu triangles\n",
@@ -547,6 +708,8 @@ int cmd_rcs(cli_cmd *cmd)
 done:
     if (rc != CLI_EXIT_OK && wrote_exr)
         remove(exr);
+    gs_journal_close(&jn);
+    free(settings);
     free(rows);
     free(mats);
     gs_mesh_release(&mesh);

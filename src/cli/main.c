@@ -22,7 +22,37 @@ static void usage(FILE *f)
     fprintf(f, "\n  --help     this text\n  --version  print the version\n");
 }
 
+const char *cli_version(void) { return GRECOSIM_VERSION; }
+
+static int run_command(int argc, char **argv);
+
+/* Under mpirun (a WITH_MPI build): rcs runs on every rank, split across them; other commands on
+ * rank 0 alone.  Ranks other than 0 print nothing; a rank that fails before the sweep reports to
+ * rank 0 through gs_ranks_start. */
 int main(int argc, char **argv)
+{
+    int nranks = gs_ranks_init(&argc, &argv), rc;
+    cli_set_argv(argc, argv);
+    if (nranks > 1 && gs_rank() != 0) {
+        cli_quiet_rank = 1;
+        if (argc < 2 || strcmp(argv[1], "rcs") != 0) {
+            gs_ranks_finish();
+            return 0;
+        }
+    }
+    rc = run_command(argc, argv);
+    if (nranks > 1 && argc >= 2 && strcmp(argv[1], "rcs") == 0 && !gs_ranks_started()) {
+        /* this rank stopped before the sweep: tell the others (rank 0 prints a rank's message) */
+        gs_err err = {{0}};
+        gs_status st = gs_ranks_start(rc == 0 ? GS_OK : rc == CLI_EXIT_USAGE ? GS_ERR_ARG : GS_ERR_INTERNAL,
+                                      gs_rank() == 0 ? "" : cli_last_error, &err);
+        (void)st;
+    }
+    gs_ranks_finish();
+    return rc;
+}
+
+static int run_command(int argc, char **argv)
 {
     size_t i;
     if (argc < 2) {

@@ -114,6 +114,8 @@ void gs_rcs_job_init(gs_rcs_job *job, const gs_mesh *mesh, const gs_machine *mac
     job->req.margin_px = 2;
     gs_aspect_opts_init(&job->terms);
     job->threads = gs_default_threads();
+    job->part_count = 1;
+    job->part_chunk = 1;
 }
 
 int gs_default_threads(void)
@@ -279,7 +281,7 @@ static void times_init(gs_rcs_times *tm)
     gs_aspect_measures_init(&tm->meas);
 }
 
-static void times_add(gs_rcs_times *into, const gs_rcs_times *t)
+void gs_rcs_times_add(gs_rcs_times *into, const gs_rcs_times *t)
 {
     into->render_s += t->render_s;
     into->decode_s += t->decode_s;
@@ -325,6 +327,26 @@ static gs_status job_check(const gs_rcs_job *job, double **freqs, gs_err *err)
     return GS_OK;
 }
 
+/* The aspects the job selects (aspect_first, part_*), increasing, into *list (malloc'd). */
+static gs_status job_aspects(const gs_rcs_job *job, size_t **list, size_t *n, gs_err *err)
+{
+    size_t all = job->theta_deg.n * job->phi_deg.n, chunk = job->part_chunk ? job->part_chunk : 1, a, k = 0;
+    size_t parts = job->part_count > 0 ? (size_t)job->part_count : 1;
+    *list = NULL;
+    *n = 0;
+    if (job->part_index < 0 || (size_t)job->part_index >= parts)
+        return gs_err_set(err, GS_ERR_ARG, "rcs job: part %d of %zu", job->part_index, parts);
+    if (job->aspect_first > all)
+        return gs_err_set(err, GS_ERR_ARG, "rcs job: first aspect %zu of %zu", job->aspect_first, all);
+    if (!(*list = malloc((all - job->aspect_first + 1) * sizeof **list)))
+        return gs_err_set(err, GS_ERR_NOMEM, "sweep: out of memory");
+    for (a = job->aspect_first; a < all; a++)
+        if (((a - job->aspect_first) / chunk) % parts == (size_t)job->part_index)
+            (*list)[k++] = a;
+    *n = k;
+    return GS_OK;
+}
+
 /* ---- the sweep: workers take aspects in turn from a shared counter, and each aspect's rows go
  * to their own place, so any number of workers gives the rows of one ---- */
 
@@ -340,11 +362,15 @@ typedef struct rcs_worker {
 
 struct rcs_shared {
     const gs_rcs_job *job;
-    size_t nf, naspect;
+    size_t nf, naspect;        /* naspect: the aspects this run evaluates, aspect[0 .. naspect-1] */
+    size_t *aspect;            /* their indices, increasing */
+    unsigned char *ready;      /* per evaluated aspect: done, not yet emitted */
     gs_rcs_row *rows;
-    pthread_mutex_t lock;      /* guards next, done, stop and the progress callback */
-    size_t next, done;
+    pthread_mutex_t lock;      /* guards next, done, stop, ready, emitted and the callbacks */
+    size_t next, done, emitted;
     int stop;
+    gs_status emit_st;         /* the emit callback's failure */
+    gs_err emit_err;
 };
 
 static void *rcs_work(void *arg)
@@ -353,21 +379,31 @@ static void *rcs_work(void *arg)
     rcs_shared *sh = w->sh;
     const gs_rcs_job *job = sh->job;
     for (;;) {
-        size_t a, np = job->phi_deg.n;
+        size_t a, k, np = job->phi_deg.n;
         pthread_mutex_lock(&sh->lock);
         if (sh->stop || sh->next >= sh->naspect) {
             pthread_mutex_unlock(&sh->lock);
             break;
         }
-        a = sh->next++;
+        k = sh->next++;
         pthread_mutex_unlock(&sh->lock);
+        a = sh->aspect[k];
         w->st = eval_one(&w->e, gs_sweep_value(&job->theta_deg, a / np), gs_sweep_value(&job->phi_deg, a % np),
-                         &job->req, sh->rows + a * sh->nf, &w->tm, &w->err);
+                         &job->req, sh->rows + k * sh->nf, &w->tm, &w->err);
         pthread_mutex_lock(&sh->lock);
         if (w->st)
             sh->stop = 1;
-        else if (job->progress)
-            job->progress(++sh->done, sh->naspect, job->progress_ud);
+        else {
+            if (job->progress)
+                job->progress(++sh->done, sh->naspect, job->progress_ud);
+            /* rows leave in aspect order: this one and those after it that are done */
+            sh->ready[k] = 1;
+            while (job->emit && !sh->stop && sh->emitted < sh->naspect && sh->ready[sh->emitted]) {
+                size_t e = sh->emitted++;
+                if ((sh->emit_st = job->emit(sh->aspect[e], sh->rows + e * sh->nf, sh->nf, job->emit_ud, &sh->emit_err)))
+                    sh->stop = 1;
+            }
+        }
         pthread_mutex_unlock(&sh->lock);
         if (w->st)
             break;
@@ -395,7 +431,13 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         goto done;
     sh.job = job;
     sh.nf = job->freq_hz.n;
-    sh.naspect = job->theta_deg.n * job->phi_deg.n;
+    if ((st = job_aspects(job, &sh.aspect, &sh.naspect, err)))
+        goto done;
+    if (sh.naspect == 0) { /* nothing left for this run (a finished resume, an idle rank) */
+        if (!(*rows_out = malloc(sizeof **rows_out)))
+            st = gs_err_set(err, GS_ERR_NOMEM, "sweep: out of memory");
+        goto done;
+    }
     nthr = job->threads > 0 ? job->threads : 1;
     if (nthr > GS_MAX_THREADS)
         nthr = GS_MAX_THREADS;
@@ -414,8 +456,9 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         (st = gs_tracer_open(&tracer, job->mesh, (gs_tracer_kind)job->terms.sbr.tracer, err)))
         goto done;
     sh.rows = malloc(sh.naspect * sh.nf * sizeof *sh.rows);
+    sh.ready = calloc(sh.naspect, 1);
     w = calloc((size_t)nthr, sizeof *w);
-    if (!sh.rows || !w) {
+    if (!sh.rows || !sh.ready || !w) {
         st = gs_err_set(err, GS_ERR_NOMEM, "sweep: out of memory");
         goto done;
     }
@@ -445,7 +488,11 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
             st = w[t].st;
             gs_err_set(err, st, "%s", w[t].err.msg);
         }
-        times_add(&tm, &w[t].tm);
+        gs_rcs_times_add(&tm, &w[t].tm);
+    }
+    if (!st && sh.emit_st) {
+        st = sh.emit_st;
+        gs_err_set(err, st, "%s", sh.emit_err.msg);
     }
     if (!st) {
         *rows_out = sh.rows;
@@ -464,6 +511,8 @@ done:
     free(w);
     gs_tracer_close(tracer);
     free(sh.rows);
+    free(sh.ready);
+    free(sh.aspect);
     free(freqs);
     return st;
 }

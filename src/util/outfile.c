@@ -83,3 +83,32 @@ int gs_path_has_ext(const char *path, const char *ext)
             return 0;
     return 1;
 }
+
+gs_status gs_outfile_open_named(gs_outfile *o, const char *path, gs_err *err)
+{
+    gs_status st = gs_outfile_open(o, path, err);
+    if (st)
+        return st;
+    if (fclose(o->f) != 0) {
+        int e = errno;
+        o->f = NULL;
+        gs_outfile_abort(o);
+        return gs_err_set(err, GS_ERR_IO, "%s: %s", path, strerror(e));
+    }
+    o->f = NULL;
+    return GS_OK;
+}
+
+gs_status gs_outfile_commit_named(gs_outfile *o, gs_err *err)
+{
+    if (o->f || !o->tmp[0])
+        return gs_err_set(err, GS_ERR_INTERNAL, "%s: not open by name", o->path);
+    if (rename(o->tmp, o->path) != 0) {
+        int e = errno;
+        unlink(o->tmp);
+        o->tmp[0] = 0;
+        return gs_err_set(err, GS_ERR_IO, "%s: %s", o->path, strerror(e));
+    }
+    o->tmp[0] = 0;
+    return GS_OK;
+}
