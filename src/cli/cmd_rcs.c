@@ -612,6 +612,8 @@ int cmd_rcs(cli_cmd *cmd)
     }
     if ((st = gs_ranks_start(GS_OK, NULL, &err))) { /* another rank failed in its set-up */
         rc = gs_rank() == 0 ? cli_fail(st, &err) : CLI_EXIT_USAGE;
+        if (job.aspect_first == 0)
+            gs_journal_remove(&jn); /* nothing in it yet */
         goto done;
     }
     cli_progress_start(&prog, "rcs");

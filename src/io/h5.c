@@ -71,7 +71,7 @@ static hid_t chunked(int rank, const hsize_t *c)
     hid_t p = H5Pcreate(H5P_DATASET_CREATE);
     if (p < 0)
         return -1;
-    if (H5Pset_chunk(p, rank, c) < 0 || H5Pset_shuffle(p) < 0 ||
+    if (H5Pset_chunk(p, rank, c) < 0 || H5Pset_shuffle(p) < 0 || H5Pset_obj_track_times(p, 0) < 0 ||
         (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0 && H5Pset_deflate(p, 4) < 0)) {
         H5Pclose(p);
         return -1;
