@@ -61,7 +61,10 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "also go_m2,go_dbsm,go_kind: the GO estimate pi |R1 R2| summed over the aspect's\n"
                        "specular points, and point, none (no specular point resolved), singly (one radius\n"
                        "beyond the image's resolution: a cylinder's line) or flat (a plate); go_m2 and\n"
-                       "go_dbsm are nan unless point.",
+                       "go_dbsm are nan unless point.  --out FILE.h5 writes the table as HDF5 (S[aspect][freq][pol]\n"
+                       "[re, im], docs/formats.md); with --out the finished aspects are kept in FILE.part, which\n"
+                       "--resume continues from.  Under mpirun (a WITH_MPI build) the aspects are split across\n"
+                       "the ranks, --threads within each, rank 0 writing (docs/scaling.md).",
                        rcs_opts,
                        cmd_rcs};
 
