@@ -30,5 +30,5 @@ echo "equal (re, im to 10 digits): $same"
 echo "CSV:  $csv bytes, written in $(echo "$t1 - $t0" | bc) s (the sweep included)"
 echo "HDF5: $h5 bytes, written in $(echo "$t2 - $t1" | bc) s (the sweep included); h5dump read-back $(echo "$t3 - $t2" | bc) s"
 echo "HDF5 / CSV size: $(echo "scale=3; $h5 / $csv" | bc)"
-h5dump -p -H -d /S "$d/s.h5" | grep -E "CHUNKED|SIZE [0-9]" | sed 's/^ */\/S: /'
+h5dump -p -H -d /S "$d/s.h5" | grep -E "CHUNKED|^ *SIZE [0-9]" | sed 's/^ */\/S: /'
 [ "$same" = yes ]
