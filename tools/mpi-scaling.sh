@@ -1,13 +1,13 @@
 #!/bin/sh
 # Wall time of one rcs sweep against the number of MPI ranks (docs/scaling.md): np = 1, 2, 3 with
-# T threads per rank (default 1), each the median of R runs (default 3), and the same sweep as a
+# T threads per rank (default 1), each the median of R runs (default 5), and the same sweep as a
 # plain process with T and 2T threads; every CSV compared with the plain run's (they must be
 # identical).  Needs a WITH_MPI build and Open MPI's mpirun.
 #   sh tools/mpi-scaling.sh [BUILD] [T] [R]
 set -e
 build=${1:-build}
 T=${2:-1}
-R=${3:-3}
+R=${3:-5}
 G=$build/grecosim
 d=$(mktemp -d)
 trap 'rm -rf "$d"' EXIT
@@ -31,6 +31,6 @@ echo "sweep: rcs $args ($(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
 run "plain process, --threads $T" $G rcs $args --threads "$T" --out "$d/ref.csv"
 run "plain process, --threads $((2 * T))" $G rcs $args --threads $((2 * T)) --out "$d/ref2.csv"
 for np in 1 2 3; do
-    run "mpirun -np $np, --threads $T per rank" mpirun --oversubscribe -np $np $G rcs $args --threads "$T" --out "$d/np$np.csv"
+    run "mpirun -np $np, --threads $T per rank" mpirun --oversubscribe --bind-to none -np $np $G rcs $args --threads "$T" --out "$d/np$np.csv"
     cmp -s "$d/np$np.csv" "$d/ref.csv" && echo "  rows identical to the plain run's" || { echo "  ROWS DIFFER"; exit 1; }
 done

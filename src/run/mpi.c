@@ -34,6 +34,25 @@
 
 static int mpi_on, mpi_rank, mpi_size = 1, ranks_started;
 
+static void nap(void)
+{
+    struct timespec ts = {0, 200000};
+    nanosleep(&ts, NULL);
+}
+
+/* Wait for a request without spinning: Open MPI's blocking calls poll at full speed, which on a
+ * node whose cores the rank's own threads use takes a core from them. */
+static void wait_idle(MPI_Request *req)
+{
+    int flag = 0;
+    for (;;) {
+        MPI_Test(req, &flag, MPI_STATUS_IGNORE);
+        if (flag)
+            return;
+        nap();
+    }
+}
+
 int gs_ranks_init(int *argc, char ***argv)
 {
     int prov = 0;
@@ -61,6 +80,11 @@ void gs_ranks_abort(int code)
 
 void gs_ranks_finish(void)
 {
+    if (mpi_on && mpi_size > 1) { /* wait for rank 0's writing without spinning, then finalise */
+        MPI_Request req;
+        MPI_Ibarrier(MPI_COMM_WORLD, &req);
+        wait_idle(&req);
+    }
     if (mpi_on)
         MPI_Finalize();
     mpi_on = 0;
@@ -76,7 +100,11 @@ gs_status gs_ranks_start(gs_status st, const char *msg, gs_err *err)
         return st;
     }
     mine = st ? mpi_rank : mpi_size;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    {
+        MPI_Request req;
+        MPI_Iallreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &req);
+        wait_idle(&req);
+    }
     if (first == mpi_size)
         return GS_OK;
     MPI_Bcast(&code, 1, MPI_INT, first, MPI_COMM_WORLD);
@@ -197,11 +225,6 @@ static int remote_error(gs_err *err, gs_status *st)
     return 1;
 }
 
-static void nap(void)
-{
-    struct timespec ts = {0, 200000};
-    nanosleep(&ts, NULL);
-}
 
 gs_status gs_rcs_run_ranks(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows_out, gs_rcs_times *times,
                            gs_err *err)
@@ -222,7 +245,11 @@ gs_status gs_rcs_run_ranks(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t 
         return gs_err_set(err, GS_ERR_ARG, "rcs job: already a part of a split job");
     /* rank 0 alone knows where a resumed run starts */
     first64 = job->aspect_first;
-    MPI_Bcast(&first64, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    {
+        MPI_Request req;
+        MPI_Ibcast(&first64, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD, &req);
+        wait_idle(&req);
+    }
     all = job->theta_deg.n * job->phi_deg.n;
     first = (size_t)first64;
     if (nf == 0 || first > all)
@@ -274,8 +301,12 @@ gs_status gs_rcs_run_ranks(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t 
                 break;
             if (mpi_rank == 0)
                 memcpy(out + (a0 - first) * nf, L.rows + have * nf, na * nf * sizeof *out);
-            else
-                MPI_Send(L.rows + have * nf, (int)(na * nf * sizeof *L.rows), MPI_BYTE, 0, TAG_DATA, MPI_COMM_WORLD);
+            else {
+                MPI_Request req;
+                MPI_Isend(L.rows + have * nf, (int)(na * nf * sizeof *L.rows), MPI_BYTE, 0, TAG_DATA, MPI_COMM_WORLD,
+                          &req);
+                wait_idle(&req);
+            }
             have += na;
         } else { /* rank 0: another rank's chunk */
             MPI_Request req;
@@ -324,7 +355,9 @@ gs_status gs_rcs_run_ranks(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t 
             int k;
             for (k = 1; k < mpi_size; k++) {
                 gs_rcs_times t;
-                MPI_Recv(&t, (int)sizeof t, MPI_BYTE, k, TAG_TIMES, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+                MPI_Request req;
+                MPI_Irecv(&t, (int)sizeof t, MPI_BYTE, k, TAG_TIMES, MPI_COMM_WORLD, &req);
+                wait_idle(&req);
                 gs_rcs_times_add(&L.tm, &t);
             }
         }
