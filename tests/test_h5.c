@@ -121,20 +121,20 @@ int main(void)
     printf("  first row: h5 %.17g %.17g, CSV %s %s\n", v[0], v[1], re[0], im[0]);
 
     /* the aspects' directions and the frequencies */
-    snprintf(cmd, sizeof cmd, "h5dump -y -w 0 -m %%.17g -d /theta_deg %s", h5);
-    gt_run(cmd, out, sizeof out);
-    i = dump_values(out, v, 64);
-    bad = i != 12;
-    for (i = 0; !bad && i < 12; i++)
-        bad = v[i] != th[i * 12];
-    gt_check(!bad, "/theta_deg: 12 aspects, each the CSV's theta of its rows (%g .. %g)", v[0], v[11]);
-    snprintf(cmd, sizeof cmd, "h5dump -y -w 0 -m %%.17g -d /phi_deg %s", h5);
-    gt_run(cmd, out, sizeof out);
-    i = dump_values(out, v, 64);
-    bad = i != 12;
-    for (i = 0; !bad && i < 12; i++)
-        bad = v[i] != ph[i * 12];
-    gt_check(!bad, "/phi_deg: 12 aspects, each the CSV's phi of its rows");
+    {
+        static const char *name[2] = {"theta_deg", "phi_deg"};
+        const double *col[2] = {th, ph};
+        int d;
+        for (d = 0; d < 2; d++) {
+            snprintf(cmd, sizeof cmd, "h5dump -y -w 0 -m %%.17g -d /%s %s", name[d], h5);
+            gt_run(cmd, out, sizeof out);
+            i = dump_values(out, v, 64);
+            bad = i != 12;
+            for (i = 0; !bad && i < 12; i++)
+                bad = v[i] != col[d][i * 12];
+            gt_check(!bad, "/%s: 12 aspects, each the CSV's value on its rows (%g .. %g)", name[d], v[0], v[11]);
+        }
+    }
     snprintf(cmd, sizeof cmd, "h5dump -y -w 0 -m %%.17g -d /freq_hz %s", h5);
     gt_run(cmd, out, sizeof out);
     i = dump_values(out, v, 64);

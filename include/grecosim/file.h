@@ -33,6 +33,11 @@ gs_status gs_outfile_commit_named(gs_outfile *o, gs_err *err);
 /* 1 if the path ends with ext (case-insensitive, ext includes the dot). */
 int gs_path_has_ext(const char *path, const char *ext);
 
+/* FNV-1a, 64 bits, of n bytes, continuing from h (start with GS_FNV64_INIT): job hashes, the
+ * hashes of model files, the OpenCL kernel cache's keys. */
+#define GS_FNV64_INIT 0xcbf29ce484222325ull
+uint64_t gs_fnv64(uint64_t h, const void *data, size_t n);
+
 /*
  * PURPOSE  Read the file at path into memory.
  * OUTPUT   *data: malloc'd copy of the file's bytes with a NUL after the last one (the caller

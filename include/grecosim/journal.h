@@ -15,6 +15,7 @@
 #ifndef GRECOSIM_JOURNAL_H
 #define GRECOSIM_JOURNAL_H
 
+#include "grecosim/file.h"
 #include "grecosim/greco.h"
 
 #define GS_JOURNAL_RECORD 112
@@ -27,10 +28,6 @@ typedef struct gs_journal {
     size_t done;              /* whole aspects in the journal: 0 .. done-1 */
     long long data_off;       /* where the records start, bytes */
 } gs_journal;
-
-/* FNV-1a, 64 bits, of n bytes, continuing from h (start with GS_FNV64_INIT). */
-#define GS_FNV64_INIT 0xcbf29ce484222325ull
-uint64_t gs_fnv64(uint64_t h, const void *data, size_t n);
 
 /*
  * PURPOSE  Open the journal of the output out (out + ".part") for a job of naspect aspects of

@@ -626,10 +626,11 @@ int cmd_rcs(cli_cmd *cmd)
     cli_progress_end(&prog);
     if (st) {
         rc = cli_fail(st, &err);
-        if (gs_nranks() > 1 && gs_rank() == 0) {
-            gs_journal_close(&jn); /* the finished aspects stay there for --resume */
+        if (jn.fd >= 0 && jn.done == 0)
+            gs_journal_remove(&jn); /* nothing finished: nothing to resume */
+        gs_journal_close(&jn);      /* else the finished aspects stay there for --resume */
+        if (gs_nranks() > 1 && gs_rank() == 0)
             gs_ranks_abort(rc);
-        }
         goto done;
     }
     if (gs_rank() != 0) { /* rank 0 has the rows */

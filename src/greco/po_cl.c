@@ -3,6 +3,7 @@
  * docs/performance.md).
  */
 #include "grecosim/po_cl.h"
+#include "grecosim/file.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -116,16 +117,6 @@ static gs_status cl_fail(gs_err *err, const char *what, cl_int rc)
     return gs_err_set(err, GS_ERR_INTERNAL, "OpenCL: %s failed (error %d)", what, (int)rc);
 }
 
-static unsigned long long fnv1a(unsigned long long h, const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
 
 static char *read_text(const char *path, size_t *len)
 {
@@ -253,7 +244,7 @@ static gs_status build_program(gs_cl *c, gs_err *err)
     snprintf(key, keylen + 1, "%s\n%s\n%s\n%s\n", c->name, drv, ver, opts);
     memcpy(key + (keylen - srclen), src, srclen);
     key[keylen] = 0;
-    h = fnv1a(1469598103934665603ull, key, keylen);
+    h = gs_fnv64(1469598103934665603ull, key, keylen);
     snprintf(dir, sizeof dir, "%s", cenv && *cenv ? cenv : GS_CL_CACHE_DIR);
     snprintf(path, sizeof path, "%s/po-%016llx.bin", dir, h);
 

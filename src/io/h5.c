@@ -79,6 +79,19 @@ static hid_t chunked(int rank, const hsize_t *c)
     return p;
 }
 
+/* The hyperslab start, count (the first rank dimensions) of dataset ds from buf. */
+static int put_block(hid_t ds, int rank, const hsize_t *start, const hsize_t *count, hid_t memtype, const void *buf)
+{
+    hid_t ms = H5Screate_simple(rank, count, NULL), fs = H5Dget_space(ds);
+    int bad = ms < 0 || fs < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+              H5Dwrite(ds, memtype, ms, fs, H5P_DEFAULT, buf) < 0;
+    if (ms >= 0)
+        H5Sclose(ms);
+    if (fs >= 0)
+        H5Sclose(fs);
+    return bad ? -1 : 0;
+}
+
 /* /S and /warnings, written a block of whole chunks of aspects at a time. */
 static int put_s(hid_t f, const gs_h5_rcs *d)
 {
@@ -112,8 +125,6 @@ static int put_s(hid_t f, const gs_h5_rcs *d)
     for (a0 = 0; a0 < d->naspect; a0 += ca) {
         size_t na = d->naspect - a0 < ca ? d->naspect - a0 : ca;
         hsize_t start[4] = {a0, 0, 0, 0}, count[4] = {na, d->nfreq, (hsize_t)d->npol, 2};
-        hid_t ms, fs;
-        int wbad;
         for (a = 0; a < na; a++)
             for (k = 0; k < d->nfreq; k++) {
                 const gs_rcs_row *r = &d->rows[(a0 + a) * d->nfreq + k];
@@ -123,25 +134,8 @@ static int put_s(hid_t f, const gs_h5_rcs *d)
                 }
                 wbuf[a * d->nfreq + k] = r->warnings;
             }
-        ms = H5Screate_simple(4, count, NULL);
-        fs = H5Dget_space(ds);
-        wbad = ms < 0 || fs < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
-               H5Dwrite(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, buf) < 0;
-        if (ms >= 0)
-            H5Sclose(ms);
-        if (fs >= 0)
-            H5Sclose(fs);
-        if (wbad)
-            goto done;
-        ms = H5Screate_simple(2, count, NULL);
-        fs = H5Dget_space(wds);
-        wbad = ms < 0 || fs < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
-               H5Dwrite(wds, H5T_NATIVE_UINT32, ms, fs, H5P_DEFAULT, wbuf) < 0;
-        if (ms >= 0)
-            H5Sclose(ms);
-        if (fs >= 0)
-            H5Sclose(fs);
-        if (wbad)
+        if (put_block(ds, 4, start, count, H5T_NATIVE_DOUBLE, buf) ||
+            put_block(wds, 2, start, count, H5T_NATIVE_UINT32, wbuf))
             goto done;
     }
     {

@@ -3,6 +3,7 @@
  * back to the last whole aspect on resume, read back for the output at the end.
  */
 #include "grecosim/journal.h"
+#include "grecosim/file.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -16,17 +17,7 @@
 
 #define JOURNAL_HEAD_MAX 256 /* the first line, bytes, at most */
 #define JOURNAL_SETTINGS_MAX (1u << 20)
-
-uint64_t gs_fnv64(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
+#define JOURNAL_BLOCK 8192 /* records encoded and written at a time */
 
 static const char *host_order(void)
 {
@@ -233,16 +224,20 @@ fail:
 gs_status gs_journal_append(gs_journal *j, size_t aspect, const gs_rcs_row *rows, size_t n, gs_err *err)
 {
     unsigned char *buf;
-    size_t i;
-    gs_status st;
+    size_t i, blk = n < JOURNAL_BLOCK ? n : JOURNAL_BLOCK;
+    gs_status st = GS_OK;
     if (j->fd < 0 || aspect != j->done || n != j->nfreq || aspect >= j->naspect)
         return gs_err_set(err, GS_ERR_INTERNAL, "%s: aspect %zu appended after %zu", j->path, aspect, j->done);
-    if (!(buf = malloc(n * GS_JOURNAL_RECORD)))
+    if (!(buf = malloc(blk * GS_JOURNAL_RECORD)))
         return gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", j->path);
-    for (i = 0; i < n; i++)
-        encode(buf + i * GS_JOURNAL_RECORD, aspect, &rows[i]);
-    /* one write per aspect: a kill leaves at most this aspect cut short, dropped on resume */
-    st = write_all(j->fd, buf, n * GS_JOURNAL_RECORD, j->path, err);
+    /* one write per aspect (per JOURNAL_BLOCK records of a long one): a kill leaves at most this
+     * aspect cut short, and resume drops it */
+    for (i = 0; i < n && !st; i += blk) {
+        size_t k, m = n - i < blk ? n - i : blk;
+        for (k = 0; k < m; k++)
+            encode(buf + k * GS_JOURNAL_RECORD, aspect, &rows[i + k]);
+        st = write_all(j->fd, buf, m * GS_JOURNAL_RECORD, j->path, err);
+    }
     free(buf);
     if (!st)
         j->done++;

@@ -103,12 +103,11 @@ gs_status gs_outfile_commit_named(gs_outfile *o, gs_err *err)
 {
     if (o->f || !o->tmp[0])
         return gs_err_set(err, GS_ERR_INTERNAL, "%s: not open by name", o->path);
-    if (rename(o->tmp, o->path) != 0) {
+    /* through gs_outfile_commit, so that both commit alike (the stream writes nothing) */
+    if (!(o->f = fopen(o->tmp, "ab"))) {
         int e = errno;
-        unlink(o->tmp);
-        o->tmp[0] = 0;
+        gs_outfile_abort(o);
         return gs_err_set(err, GS_ERR_IO, "%s: %s", o->path, strerror(e));
     }
-    o->tmp[0] = 0;
-    return GS_OK;
+    return gs_outfile_commit(o, err);
 }

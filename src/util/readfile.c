@@ -54,3 +54,14 @@ gs_status gs_read_file(const char *path, char **data, size_t *size, gs_err *err)
     *size = len;
     return GS_OK;
 }
+
+uint64_t gs_fnv64(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
