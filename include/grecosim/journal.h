@@ -10,7 +10,8 @@
  * then fixed records of 112 bytes in the host's byte order (stated by order=): uint64 aspect index,
  * float64 theta_deg, phi_deg, freq_hz, re/im of S_VV, S_HH, S_HV, S_VH (m), go_m2, uint32 go_kind,
  * uint32 warnings.  A record cut short by a kill is dropped, and so is an aspect with fewer than
- * F records.
+ * F records.  (Version 1 is monostatic: a bistatic sweep needs a version 2 record with the
+ * receiver's direction, which the header's version and record= fields let resume tell apart.)
  */
 #ifndef GRECOSIM_JOURNAL_H
 #define GRECOSIM_JOURNAL_H
