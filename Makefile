@@ -134,8 +134,13 @@ ALL_CFLAGS += -DGS_HAVE_NLOPT=1 $(shell $(PKG_CONFIG) --cflags nlopt 2>/dev/null
 LDLIBS     += $(shell $(PKG_CONFIG) --libs nlopt 2>/dev/null || echo -lnlopt)
 endif
 # ---- Open MPI (sweeps across ranks: src/run/mpi.c, the one file that uses MPI) ----
+# Sanitizer builds leave it out unless WITH_MPI=yes: with Open MPI's libraries loaded (even with
+# MPI never started) AddressSanitizer fails to unmap a thread's signal stack when PoCL's threads
+# end (test_compute_cli), so those builds would fail for a reason not in grecosim.
 WITH_MPI ?= auto
-ifeq ($(WITH_MPI),auto)
+ifeq ($(WITH_MPI)$(if $(SANITIZE),san),autosan)
+HAVE_MPI := no
+else ifeq ($(WITH_MPI),auto)
 HAVE_MPI := $(shell $(PKG_CONFIG) --exists ompi-c 2>/dev/null && echo yes || echo no)
 else
 HAVE_MPI := $(WITH_MPI)
