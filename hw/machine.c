@@ -131,6 +131,11 @@ static const mkey machine_keys[] = {
     MK_DBL("readback", readback.bus_clock_hz, "bus_clock_hz", 0, 1e10, 10e6, "Hz",
            "readback transfers per second (0: readback takes no time)"),
 
+    MK_SUB("colourindex", colourindex, index_bits, 8, 24, 24, "bits",
+           "bits of the colour index in colour-index mode (the frame keeps at most 3 colour_bits), low bits in R"),
+    MK_SUB("colourindex", colourindex, setup_cycles_per_triangle, 1, 1000000, 24, "cycles",
+           "polygon setup per triangle in colour-index mode (flat: the depth plane only)"),
+
     MK_SUB("colourtable", colourtable, entries, 2, GS_COLOURTABLE_MAX, 4096, "entries",
            "colour table entries the frame-buffer codes index"),
     MK_SUB("colourtable", colourtable, gamma, 100, 10000, 1000, "gamma x 1000",

@@ -36,7 +36,8 @@ static int machines_equal(const gs_machine *a, const gs_machine *b)
            EQ(image.cycles_colour_write) && EQ(image.mem_bits) && EQ(image.page_pixels) && EQ(image.cycles_page_miss) &&
            EQ(image.banks) && EQ(image.clear_pixels_per_cycle) && EQ(video.pixel_clock_hz) && EQ(video.h_total) &&
            EQ(video.v_total) && EQ(video.v_active) && EQ(video.refresh_cycles_per_line) && EQ(readback.bus_bytes) &&
-           EQ(readback.bus_clock_hz) && EQ(colourtable.entries) && EQ(colourtable.gamma);
+           EQ(readback.bus_clock_hz) && EQ(colourindex.index_bits) &&
+           EQ(colourindex.setup_cycles_per_triangle) && EQ(colourtable.entries) && EQ(colourtable.gamma);
 #undef EQ
 }
 
@@ -110,6 +111,8 @@ static const struct {
     {"video", "refresh_cycles_per_line", "0"},
     {"readback", "bus_bytes", "8"},
     {"readback", "bus_clock_hz", "0"},
+    {"colourindex", "index_bits", "16"},
+    {"colourindex", "setup_cycles_per_triangle", "30"},
     {"colourtable", "entries", "256"},
     {"colourtable", "gamma", "1700"},
 };

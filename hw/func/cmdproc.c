@@ -10,7 +10,7 @@
 
 /* Lights the lighting unit may be told to run (VGX: up to 8, REFERENCES section 5): cmd.h. */
 #define CMD_MAX_LIGHTS GS_MAX_LIGHTS
-#define CMD_MODE_BITS (GS_MODE_TWO_SIDED | GS_MODE_DEPTH_TEST | GS_MODE_LIGHTING)
+#define CMD_MODE_BITS (GS_MODE_TWO_SIDED | GS_MODE_DEPTH_TEST | GS_MODE_LIGHTING | GS_MODE_COLOUR_INDEX)
 
 /* ---- checking ---- */
 
@@ -56,6 +56,8 @@ gs_status gs_cmdcheck_step(gs_cmdcheck *k, const gs_cmd *c, size_t idx, gs_err *
         if ((uint32_t)c->i[0] & ~(uint32_t)CMD_MODE_BITS)
             return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: MODE: unknown flag bits 0x%x", idx,
                               (unsigned)((uint32_t)c->i[0] & ~(uint32_t)CMD_MODE_BITS));
+        if (((uint32_t)c->i[0] & GS_MODE_LIGHTING) && ((uint32_t)c->i[0] & GS_MODE_COLOUR_INDEX))
+            return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: MODE: lighting and colour index together", idx);
         if (c->i[1] < 0 || c->i[1] > CMD_MAX_LIGHTS)
             return gs_err_set(err, GS_ERR_ARG, "stream: command %zu: MODE: %d lights (0..%d)", idx, (int)c->i[1],
                               CMD_MAX_LIGHTS);
@@ -143,7 +145,10 @@ static void triangle(gs_cmdproc *p, const gs_hw_cvert *a, const gs_hw_cvert *b, 
     if (np != 3 || memcmp(poly, tri, sizeof tri) != 0)
         p->clipped++;
     for (i = 0; i < np; i++)
-        gs_hw_snap(p->m, &poly[i], &w[i]);
+        if (p->st.colour_index)
+            gs_hw_snap_index(p->m, &poly[i], &w[i]);
+        else
+            gs_hw_snap(p->m, &poly[i], &w[i]);
     fan[0] = w[0];
     for (i = 1; i + 1 < np; i++) {
         fan[1] = w[i];
@@ -157,6 +162,7 @@ static void line(gs_cmdproc *p, const gs_hw_cvert *a, const gs_hw_cvert *b)
 {
     gs_hw_cvert seg[2], orig[2];
     gs_hw_wvert w[2];
+    int i;
     seg[0] = orig[0] = *a;
     seg[1] = orig[1] = *b;
     p->lines++;
@@ -164,8 +170,11 @@ static void line(gs_cmdproc *p, const gs_hw_cvert *a, const gs_hw_cvert *b)
         return;
     if (memcmp(seg, orig, sizeof seg) != 0)
         p->clipped++;
-    gs_hw_snap(p->m, &seg[0], &w[0]);
-    gs_hw_snap(p->m, &seg[1], &w[1]);
+    for (i = 0; i < 2; i++)
+        if (p->st.colour_index)
+            gs_hw_snap_index(p->m, &seg[i], &w[i]);
+        else
+            gs_hw_snap(p->m, &seg[i], &w[i]);
     p->emit.line(p->ctx, w);
 }
 
@@ -180,6 +189,8 @@ static int vertex(gs_cmdproc *p, const gs_cmd *c)
     int drew = 0;
     if (p->mode & GS_MODE_LIGHTING)
         gs_hw_transform_light(&p->st, &c->f[0], &c->f[3], &v);
+    else if (p->mode & GS_MODE_COLOUR_INDEX)
+        gs_hw_transform_index(&p->st, &c->f[0], c->f[3], &v);
     else
         gs_hw_transform_colour(&p->st, &c->f[0], &c->f[3], &v);
     p->vertices++;
@@ -274,6 +285,7 @@ int gs_cmdproc_apply(gs_cmdproc *p, const gs_cmd *c)
         p->mode = (unsigned)c->i[0];
         p->lights = c->i[1];
         p->st.two_sided = (p->mode & GS_MODE_TWO_SIDED) != 0;
+        p->st.colour_index = (p->mode & GS_MODE_COLOUR_INDEX) != 0;
         return 0;
     case GS_CMD_BEGIN:
         p->prim = c->i[0];

@@ -75,3 +75,29 @@ void gs_hw_transform_colour(const gs_hw_state *st, const float pos[3], const flo
     for (r = 0; r < 3; r++)
         out->col[r] = clamp01(col[r]);
 }
+
+/*
+ * PURPOSE  Geometry engine in colour-index mode: transform one host vertex to window coordinates
+ *          and carry its colour index.
+ * INPUT    st: register state; pos: object position, metres; index: the vertex's index, an
+ *          integer 0 .. 2^24 - 1 (every such integer is exact in float).
+ * OUTPUT   out->win as gs_hw_transform_light gives it for the same position (the same float
+ *          expression in the same order); out->col[0] = index clamped to [0, 2^24 - 1] (NaN to 0),
+ *          col[1] = col[2] = 0.  No lighting: the index is not a colour.
+ */
+void gs_hw_transform_index(const gs_hw_state *st, const float pos[3], float index, gs_hw_cvert *out)
+{
+    int r;
+
+    for (r = 0; r < 3; r++) {
+        float s = st->xform[r][0] * pos[0] + st->xform[r][1] * pos[1] + st->xform[r][2] * pos[2] +
+                  st->xform[r][3];
+        out->win[r] = st->vp_scale[r] * s + st->vp_off[r];
+    }
+    if (!(index >= 0.0f))
+        index = 0.0f;
+    if (index > 16777215.0f)
+        index = 16777215.0f;
+    out->col[0] = index;
+    out->col[1] = out->col[2] = 0.0f;
+}

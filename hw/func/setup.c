@@ -142,6 +142,42 @@ void gs_hw_snap(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out)
         out->c[k] = (int32_t)snap_unit(in->col[k], cmax, m->colour_frac_bits);
 }
 
+int gs_hw_index_bits(const gs_machine *m)
+{
+    int n = 3 * m->colour_bits;
+    return m->colourindex.index_bits < n ? m->colourindex.index_bits : n;
+}
+
+/*
+ * PURPOSE  Snap a window vertex in colour-index mode.
+ * INPUT    m: formats; in: window x, y, z as for gs_hw_snap; in->col[0] the index (an integer
+ *          in float; clipped vertices interpolate between equal indices, a + t (a - a) = a
+ *          exactly, so a clipped polygon keeps its index).
+ * OUTPUT   out: x, y, z as gs_hw_snap; c[k] the k-th colour_bits-bit digit of the index,
+ *          low digit in R, times 2^colour_frac_bits.
+ */
+void gs_hw_snap_index(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out)
+{
+    const int b = m->colour_bits, nb = gs_hw_index_bits(m);
+    const uint32_t imax = (uint32_t)(((uint64_t)1 << nb) - 1), cmax = ((uint32_t)1 << b) - 1;
+    float f = in->col[0];
+    uint32_t ix;
+    int k;
+    gs_hw_snap(m, in, out);
+    if (!(f >= 0.0f))
+        f = 0.0f;
+    ix = f >= (float)imax ? imax : (uint32_t)f;
+    for (k = 0; k < 3; k++)
+        out->c[k] = (int32_t)((k * b < 32 ? (ix >> (k * b)) & cmax : 0u) << m->colour_frac_bits);
+}
+
+uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3])
+{
+    const int b = m->colour_bits, nb = gs_hw_index_bits(m);
+    uint64_t ix = (uint64_t)rgb[0] | ((uint64_t)rgb[1] << b) | ((uint64_t)rgb[2] << (2 * b));
+    return (uint32_t)(ix & (((uint64_t)1 << nb) - 1));
+}
+
 /* Plane coefficients of one attribute (see the file comment).
  * X, Y: vertex positions (sub-pixel units); V: vertex values (fixed point); area2 > 0: twice the
  * signed area; s: subpixel bits; (ic, jc) the anchor pixel. */
@@ -251,6 +287,14 @@ int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[
         for (k = 0; k < 3; k++)
             V[k] = p[k]->z;
         plane_eq(X, Y, V, area2, s, ic, jc, &t->z0, &t->dzdx, &t->dzdy);
+        if (st->colour_index) {
+            /* flat: v[0]'s index at every sample, no colour planes to set up */
+            for (ch = 0; ch < 3; ch++) {
+                t->c0[ch] = v[0].c[ch];
+                t->dcdx[ch] = t->dcdy[ch] = 0;
+            }
+            return 1;
+        }
         for (ch = 0; ch < 3; ch++) {
             for (k = 0; k < 3; k++) {
                 int64_t c = p[k]->c[ch];

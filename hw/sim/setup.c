@@ -3,7 +3,8 @@
  * the viewport and two-sidedness of the VIEWPORT and MODE items that reached it), line setup
  * (gs_hw_line_setup).  A kept primitive goes to the pool of set-up primitives and its slot to the
  * edge processor; a rejected one (degenerate, off the viewport) costs its setup time and goes no
- * further.  Costs: cycles_per_triangle, cycles_per_line, 1 per state item.  Items in = triangles,
+ * further.  Costs: cycles_per_triangle ([colourindex] setup_cycles_per_triangle in colour-index
+ * mode), cycles_per_line, 1 per state item.  Items in = triangles,
  * lines and state items; out = those kept.
  */
 #include "sim_internal.h"
@@ -29,7 +30,7 @@ static uint64_t setup_item(sim *s, setup_box *b, const geo_item *it)
         } else {
             pool_unref(s, k, 1);
         }
-        return (uint64_t)m->setup.cycles_per_triangle;
+        return (uint64_t)(b->st.colour_index ? m->colourindex.setup_cycles_per_triangle : m->setup.cycles_per_triangle);
     case IT_LINE:
         k = pool_get(s);
         if (k == UINT32_MAX) {
@@ -53,6 +54,7 @@ static uint64_t setup_item(sim *s, setup_box *b, const geo_item *it)
                 b->st.height = c->i[1];
             } else if (c->op == GS_CMD_MODE) {
                 b->st.two_sided = ((unsigned)c->i[0] & GS_MODE_TWO_SIDED) != 0;
+                b->st.colour_index = ((unsigned)c->i[0] & GS_MODE_COLOUR_INDEX) != 0;
             }
         }
         b->out.kind = IT_STATE;

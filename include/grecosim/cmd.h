@@ -18,7 +18,8 @@
  *   READBACK                        the host reads the colour and z buffers (timed by the cycle model)
  *   FINISH                          end of the frame
  * A vertex carries its object position (metres) and either its normal (MODE lighting on: the
- * geometry engine encodes it, gs_hw_transform_light) or its colour in [0,1] (lighting off).
+ * geometry engine encodes it, gs_hw_transform_light), its colour index (MODE colour index:
+ * gs_hw_transform_index) or its colour in [0,1] (otherwise).
  *
  * Further rules (checked by the command processor, hw/func/cmdproc.c, for both gs_hw_execute and
  * the cycle-level model):
@@ -57,7 +58,8 @@ typedef enum gs_cmd_op {
     GS_CMD_MODE = 4,     /* i[0] GS_MODE_* flags; i[1] number of lights the lighting unit runs */
     GS_CMD_CLEAR = 5,
     GS_CMD_BEGIN = 6,    /* i[0] gs_prim */
-    GS_CMD_VERTEX = 7,   /* f[0..2] position, m; f[3..5] normal (lighting on) or colour (off) */
+    GS_CMD_VERTEX = 7,   /* f[0..2] position, m; f[3..5] normal (lighting on) or colour (off);
+                            colour-index mode: f[3] the index */
     GS_CMD_END = 8,
     GS_CMD_READBACK = 9,
     GS_CMD_FINISH = 10
@@ -66,6 +68,11 @@ typedef enum gs_cmd_op {
 #define GS_MODE_TWO_SIDED 1u  /* back-facing triangles show the negated normal */
 #define GS_MODE_DEPTH_TEST 2u /* z test LESS and z write; off: colour written unconditionally */
 #define GS_MODE_LIGHTING 4u   /* vertices carry normals, encoded by the lighting unit */
+/* Colour-index mode: a vertex carries an integer index in f[3] (0 .. 2^24 - 1, exact in float);
+ * triangles are drawn flat in their first vertex's index, packed into the colour planes low bits
+ * first (gs_hw_snap_index), with no lighting and no two-sided complement.  Not with LIGHTING.
+ * The cycle-level model costs setup at [colourindex] setup_cycles_per_triangle. */
+#define GS_MODE_COLOUR_INDEX 8u
 /* The GRECO frame: two-sided, depth-tested, normal-encoding lighting with one signed light per
  * axis (3 lights). */
 #define GS_MODE_GRECO (GS_MODE_TWO_SIDED | GS_MODE_DEPTH_TEST | GS_MODE_LIGHTING)

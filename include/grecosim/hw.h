@@ -38,6 +38,8 @@ typedef struct gs_hw_state {
     float vp_scale[3];       /* screen metres -> window: x,y in pixels, z in window depth */
     float vp_off[3];         /*   win = vp_scale * screen + vp_off, per axis */
     int two_sided;           /* 1: back-facing triangles show the negated normal */
+    int colour_index;        /* 1: colour-index mode (MODE GS_MODE_COLOUR_INDEX): a vertex's col[0]
+                                is an integer index, snapped by gs_hw_snap_index and drawn flat */
 } gs_hw_state;
 
 /* Vertex after transform and lighting, in window coordinates (orthographic: w = 1). */
@@ -90,6 +92,11 @@ void gs_hw_transform_light(const gs_hw_state *st, const float pos[3], const floa
  * the host's colour (clamped to [0,1]). */
 void gs_hw_transform_colour(const gs_hw_state *st, const float pos[3], const float col[3], gs_hw_cvert *out);
 
+/* Geometry engine in colour-index mode: transform the position as gs_hw_transform_light does
+ * (the same bits), carry the index (an integer 0 .. 2^24 - 1, exact in float) in col[0], and 0 in
+ * col[1], col[2].  A value outside that range or not finite is clamped (NaN to 0). */
+void gs_hw_transform_index(const gs_hw_state *st, const float pos[3], float index, gs_hw_cvert *out);
+
 /* Clipper: clip triangle v[0..2] to the window guard band and depth [0,1]; writes a convex
  * polygon of 0..9 vertices into out (fan order), returns the count. */
 int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cvert out[9]);
@@ -102,9 +109,19 @@ int gs_hw_clip_line(gs_hw_cvert v[2]);
 /* Viewport snap: float window vertex to fixed point (round to nearest). */
 void gs_hw_snap(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
 
+/* Index bits a frame of machine m holds in colour-index mode: min(index_bits, 3 colour_bits). */
+int gs_hw_index_bits(const gs_machine *m);
+/* Viewport snap in colour-index mode: x, y, z as gs_hw_snap; the index i = col[0] (truncated,
+ * clamped to 0 .. 2^gs_hw_index_bits - 1) packed into the colour codes, low bits first:
+ * c[k] = ((i >> (k colour_bits)) & (2^colour_bits - 1)) 2^colour_frac_bits. */
+void gs_hw_snap_index(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
+/* The index packed in colour codes rgb (gs_hw_snap_index's packing), as the host decodes it. */
+uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3]);
+
 /* Polygon setup.  Returns 1 if the triangle may cover pixels, 0 if it is degenerate or outside
  * the viewport.  Two-sided: a back-facing triangle's colours are complemented (the negated
- * normal) when st->two_sided. */
+ * normal) when st->two_sided.  Colour-index mode (st->colour_index): flat, the colour planes
+ * constant at v[0]'s codes (zero slopes, no complement), so every fragment shows v[0]'s index. */
 int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[3], gs_hw_tri *t);
 
 /* Edge processor (edge.c): walks the triangle's edges at row y; the covered pixels of the row are

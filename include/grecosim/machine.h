@@ -97,6 +97,13 @@ typedef struct gs_machine {
         double bus_clock_hz; /* transfers per second; 0: readback takes no time */
     } readback;
     struct {
+        int index_bits;                /* bits of the colour index the colour-index mode writes, 8..24; a
+                                          frame holds min(index_bits, 3 colour_bits) of them
+                                          (gs_hw_index_bits), packed low bits first into R, G, B */
+        int setup_cycles_per_triangle; /* polygon setup of one triangle in colour-index mode (flat: the
+                                          depth plane only, no colour planes) */
+    } colourindex;
+    struct {
         int entries; /* colour table entries (RAMDAC look-up), 2..4096 */
         int gamma;   /* gamma x 1000 of the 8 -> 8 bit map per channel (1000: linear) */
     } colourtable;
