@@ -29,6 +29,11 @@ typedef struct gs_idpass {
     int (*code)[2];        /* nclass grid points (a, b) */
     int nclass;
     gs_render_stats stats; /* the renderer's counts for the last ID frame */
+    /* ---- the face-ID frame (colour-index mode, render.h) ---- */
+    gs_frame ffb;          /* the last face-ID frame */
+    int32_t *face;         /* per pixel of ffb: the face it shows, or -1 (gs_idpass_render_faces) */
+    size_t face_cap;       /* allocated entries of face */
+    gs_render_stats fstats;/* the renderer's counts for the last face-ID frame */
 } gs_idpass;
 
 void gs_idpass_init(gs_idpass *ip);
@@ -49,5 +54,20 @@ gs_status gs_idpass_render(gs_idpass *ip, const gs_machine *m, const gs_mesh *me
 int gs_idpass_class(const gs_idpass *ip, size_t pix);
 /* gs_idpass_class of every pixel of ip->fb into cls (width * height entries). */
 void gs_idpass_classes(const gs_idpass *ip, int16_t *cls);
+
+/*
+ * PURPOSE  The face-ID frame of mesh for view v: the face shown at each pixel, from the machine's
+ *          colour-index mode (render.h: gs_render_fast_faces, gs_render_sim_faces), into ip->face.
+ * INPUT    m, mesh, v: as the GRECO frame; render: a face-ID renderer (gs_renderer_fn); threads:
+ *          > 1 with gs_render_fast_faces draws it in bands (gs_render_fast_faces_mt, the same frame).
+ * OUTPUT   ip->ffb, ip->fstats, ip->face[width * height]: 0 .. nfaces - 1, or -1 where no face (or a
+ *          code beyond the mesh, which a correct frame never has).  The renderer's errors
+ *          (GS_ERR_RANGE past gs_render_face_capacity), GS_ERR_NOMEM.
+ */
+gs_status gs_idpass_render_faces(gs_idpass *ip, const gs_machine *m, const gs_mesh *mesh, const gs_view *v,
+                                 gs_renderer_fn render, int threads, gs_err *err);
+/* The face-ID renderer that goes with a GRECO renderer: gs_render_fast -> gs_render_fast_faces,
+ * gs_render_sim -> gs_render_sim_faces; NULL for a renderer without a colour-index mode (OSMesa). */
+gs_renderer_fn gs_idpass_face_renderer(gs_renderer_fn render);
 
 #endif

@@ -69,6 +69,22 @@ gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_v
 gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                         gs_render_stats *stats, gs_err *err);
 
+/* ---- the face-ID frame: face indices through the colour path in colour-index mode ----
+ * The same coverage and depth codes as the GRECO frame (the positions go through the same float
+ * transform, snap and setup), each covered pixel's colour codes the index f + 1 of the face it
+ * shows (0: none), packed low bits first into R, G, B (gs_hw_snap_index), decoded by
+ * gs_hw_decode_index.  A machine names gs_render_face_capacity faces: 2^index_bits - 1 with
+ * index_bits = min([colourindex] index_bits, 3 colour_bits), 16,777,215 at 24 bits (and never
+ * more: the index travels as a float, exact to 2^24).  A mesh with more faces is GS_ERR_RANGE. */
+#define GS_FACE_ID_MAX 16777215u
+uint32_t gs_render_face_capacity(const gs_machine *m);
+gs_status gs_render_fast_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                               gs_render_stats *stats, gs_err *err);
+gs_status gs_render_fast_faces_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                  gs_render_stats *stats, int threads, gs_err *err);
+gs_status gs_render_sim_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                              gs_render_stats *stats, gs_err *err);
+
 /* The geometry engine's work for a mesh, shared by the renderers that draw meshes directly:
  * every vertex transformed and lit into cv (mesh->nverts entries, the caller's array; a flat mesh's
  * vertices get the default normal, their colour is replaced per face), and face f's three corners

@@ -53,7 +53,7 @@ static gs_status push_op(gs_cmdbuf *b, gs_cmd_op op, int32_t i0, int32_t i1, gs_
  *          window position on the normal, so lighting each corner with the face normal gives
  *          the same bits.
  */
-gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdbuf *b, gs_err *err)
+static gs_status encode(const gs_mesh *mesh, const struct gs_view *v, int faces, gs_cmdbuf *b, gs_err *err)
 {
     const size_t n0 = b->n;
     gs_hw_state st;
@@ -91,7 +91,11 @@ gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdb
             c.f[3 * r + k] = st.nxform[r][k];
     if ((rc = push(b, &c, err)) != GS_OK)
         goto fail;
-    if ((rc = push_op(b, GS_CMD_MODE, (int32_t)GS_MODE_GRECO, GS_GRECO_LIGHTS, err)) != GS_OK ||
+    if (faces && mesh->nfaces > GS_FACE_ID_MAX)
+        return gs_err_set(err, GS_ERR_RANGE, "driver: %zu faces, but a colour index names at most %lu", mesh->nfaces,
+                          (unsigned long)GS_FACE_ID_MAX);
+    if ((rc = push_op(b, GS_CMD_MODE, faces ? (int32_t)(GS_MODE_COLOUR_INDEX | GS_MODE_DEPTH_TEST) : (int32_t)GS_MODE_GRECO,
+                      faces ? 0 : GS_GRECO_LIGHTS, err)) != GS_OK ||
         (rc = push_op(b, GS_CMD_CLEAR, 0, 0, err)) != GS_OK ||
         (rc = push_op(b, GS_CMD_BEGIN, GS_PRIM_TRIANGLES, 0, err)) != GS_OK)
         goto fail;
@@ -103,19 +107,22 @@ gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdb
             rc = gs_err_set(err, GS_ERR_ARG, "driver: face %zu has a vertex index out of range", f);
             goto fail;
         }
-        if (!mesh->nrm && !to_float(gs_mesh_face_normal(mesh, f), fn)) {
+        if (!faces && !mesh->nrm && !to_float(gs_mesh_face_normal(mesh, f), fn)) {
             rc = gs_err_set(err, GS_ERR_RANGE, "driver: face %zu: normal not finite", f);
             goto fail;
         }
         for (k = 0; k < 3; k++) {
             memset(&c, 0, sizeof c);
             c.op = GS_CMD_VERTEX;
-            if (!to_float(mesh->pos[ix[k]], &c.f[0]) || (mesh->nrm && !to_float(mesh->nrm[ix[k]], &c.f[3]))) {
+            if (!to_float(mesh->pos[ix[k]], &c.f[0]) ||
+                (!faces && mesh->nrm && !to_float(mesh->nrm[ix[k]], &c.f[3]))) {
                 rc = gs_err_set(err, GS_ERR_RANGE, "driver: vertex %u: position or normal beyond float range",
                                 (unsigned)ix[k]);
                 goto fail;
             }
-            if (!mesh->nrm)
+            if (faces)
+                c.f[3] = (float)(f + 1); /* exact: f + 1 <= GS_FACE_ID_MAX < 2^24 */
+            else if (!mesh->nrm)
                 memcpy(&c.f[3], fn, sizeof fn);
             if ((rc = push(b, &c, err)) != GS_OK)
                 goto fail;
@@ -129,4 +136,20 @@ gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdb
 fail:
     b->n = n0;
     return rc;
+}
+
+gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdbuf *b, gs_err *err)
+{
+    return encode(mesh, v, 0, b, err);
+}
+
+/*
+ * PURPOSE  Append the face-ID frame of mesh seen through v to b.
+ * OUTPUT   As gs_driver_encode, but MODE GS_MODE_COLOUR_INDEX | GS_MODE_DEPTH_TEST (no lighting,
+ *          one-sided: no complement) and each corner of face f carries the index f + 1 (0 is the
+ *          clear colour: no face).  GS_ERR_RANGE for more than GS_FACE_ID_MAX faces.
+ */
+gs_status gs_driver_encode_faces(const gs_mesh *mesh, const struct gs_view *v, gs_cmdbuf *b, gs_err *err)
+{
+    return encode(mesh, v, 1, b, err);
 }

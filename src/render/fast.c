@@ -59,7 +59,10 @@ static void raster_polygon(const gs_machine *m, const gs_hw_state *st, const gs_
     int i, y, x0, x1;
 
     for (i = 0; i < n; i++)
-        gs_hw_snap(m, &poly[i], &w[i]);
+        if (st->colour_index)
+            gs_hw_snap_index(m, &poly[i], &w[i]);
+        else
+            gs_hw_snap(m, &poly[i], &w[i]);
     tri[0] = w[0];
     for (i = 1; i + 1 < n; i++) {
         tri[1] = w[i];
@@ -123,6 +126,41 @@ int gs_render_face_corners(const gs_hw_state *st, const gs_mesh *mesh, const gs_
     return 1;
 }
 
+/* Face f's corners for the frame being drawn: lit (gs_render_face_corners), or in colour-index
+ * mode (st->colour_index) carrying the index f + 1, their window positions the same bits
+ * (gs_hw_transform_index computes them as gs_hw_transform_light does). */
+static int frame_corners(const gs_hw_state *st, const gs_mesh *mesh, const gs_hw_cvert *cv, size_t f,
+                         gs_hw_cvert tri[3])
+{
+    const uint32_t *ix = mesh->tri[f];
+    int k;
+    if (!st->colour_index)
+        return gs_render_face_corners(st, mesh, cv, f, tri);
+    if (ix[0] >= mesh->nverts || ix[1] >= mesh->nverts || ix[2] >= mesh->nverts)
+        return 0;
+    for (k = 0; k < 3; k++) {
+        tri[k] = cv[ix[k]];
+        tri[k].col[0] = (float)(f + 1);
+        tri[k].col[1] = tri[k].col[2] = 0.0f;
+    }
+    return 1;
+}
+
+uint32_t gs_render_face_capacity(const gs_machine *m)
+{
+    uint32_t n = (uint32_t)(((uint64_t)1 << gs_hw_index_bits(m)) - 1);
+    return n < GS_FACE_ID_MAX ? n : GS_FACE_ID_MAX;
+}
+
+/* The face-ID frame's checks: the mesh's faces against the machine's index. */
+static gs_status faces_check(const gs_machine *m, const gs_mesh *mesh, gs_err *err)
+{
+    if (mesh->nfaces > gs_render_face_capacity(m))
+        return gs_err_set(err, GS_ERR_RANGE, "face-ID frame: %zu faces, but %d index bits name at most %lu",
+                          mesh->nfaces, gs_hw_index_bits(m), (unsigned long)gs_render_face_capacity(m));
+    return GS_OK;
+}
+
 /*
  * PURPOSE  Render a mesh as the radar sees it into fb: depth codes and normal colours.
  * INPUT    m: machine formats; mesh: triangles (smooth if mesh->nrm, else flat); v: the view
@@ -137,8 +175,8 @@ int gs_render_face_corners(const gs_hw_state *st, const gs_mesh *mesh, const gs_
  *          their window positions do not depend on the normal), then per face: clip, snap,
  *          setup, span and raster, as the hardware does.
  */
-gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
-                         gs_render_stats *stats, gs_err *err)
+static gs_status render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, int faces, gs_frame *fb,
+                             gs_render_stats *stats, gs_err *err)
 {
     gs_render_stats s;
     gs_hw_state st;
@@ -148,13 +186,16 @@ gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view
     size_t f;
 
     memset(&s, 0, sizeof s);
+    if (faces && (rc = faces_check(m, mesh, err)) != GS_OK)
+        return rc;
     if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
         return rc;
     gs_render_transform_mesh(&st, mesh, cv);
+    st.colour_index = faces;
 
     for (f = 0; f < mesh->nfaces; f++) {
         int np;
-        if (!gs_render_face_corners(&st, mesh, cv, f, tri)) {
+        if (!frame_corners(&st, mesh, cv, f, tri)) {
             rc = gs_err_set(err, GS_ERR_ARG, "render: face %zu has a vertex index out of range", f);
             goto done;
         }
@@ -169,6 +210,25 @@ done:
     if (stats)
         *stats = s;
     return rc;
+}
+
+gs_status gs_render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                         gs_render_stats *stats, gs_err *err)
+{
+    return render_fast(m, mesh, v, 0, fb, stats, err);
+}
+
+/*
+ * PURPOSE  The face-ID frame of a mesh: the same coverage and depth codes as gs_render_fast, each
+ *          covered pixel's colour codes the index f + 1 of the face it shows (colour-index mode,
+ *          gs_hw_snap_index's packing; 0 where none), decoded by gs_hw_decode_index.
+ * OUTPUT   fb, stats as gs_render_fast.  GS_ERR_RANGE for more faces than
+ *          gs_render_face_capacity(m).
+ */
+gs_status gs_render_fast_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                               gs_render_stats *stats, gs_err *err)
+{
+    return render_fast(m, mesh, v, 1, fb, stats, err);
 }
 
 /* ---- gs_render_fast_mt: the same frame on several threads ---- */
@@ -207,7 +267,7 @@ static void *mt_triangles(void *arg)
     gs_hw_cvert tri[3], poly[9];
     gs_hw_wvert w[9], t3[3];
     for (f = sh->f0; f < sh->f1; f++) {
-        if (!gs_render_face_corners(sh->st, sh->mesh, sh->cv, f, tri)) {
+        if (!frame_corners(sh->st, sh->mesh, sh->cv, f, tri)) {
             sh->bad_face = f;
             return NULL;
         }
@@ -215,7 +275,10 @@ static void *mt_triangles(void *arg)
         if (np < 3)
             continue;
         for (i = 0; i < np; i++)
-            gs_hw_snap(sh->m, &poly[i], &w[i]);
+            if (sh->st->colour_index)
+                gs_hw_snap_index(sh->m, &poly[i], &w[i]);
+            else
+                gs_hw_snap(sh->m, &poly[i], &w[i]);
         t3[0] = w[0];
         for (i = 1; i + 1 < np; i++) {
             t3[1] = w[i];
@@ -270,8 +333,8 @@ static void mt_run(mt_share *sh, int n, void *(*fn)(void *)) { gs_run_parallel(n
  *          row itself, gs_hw_edge_span).  A face index out of range is reported for the first such
  *          face, before anything is drawn.
  */
-gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
-                            gs_render_stats *stats, int threads, gs_err *err)
+static gs_status render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, int faces, gs_frame *fb,
+                                gs_render_stats *stats, int threads, gs_err *err)
 {
     mt_share sh[GS_RENDER_MAX_THREADS];
     gs_hw_state st;
@@ -281,8 +344,10 @@ gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_v
     int n = threads > GS_RENDER_MAX_THREADS ? GS_RENDER_MAX_THREADS : threads, k;
     size_t bad = SIZE_MAX;
     if (n <= 1 || mesh->nfaces < 1024 || v->height < 2 * n)
-        return gs_render_fast(m, mesh, v, fb, stats, err);
+        return render_fast(m, mesh, v, faces, fb, stats, err);
     memset(&s, 0, sizeof s);
+    if (faces && (rc = faces_check(m, mesh, err)) != GS_OK)
+        return rc;
     if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
         return rc;
     memset(sh, 0, sizeof sh);
@@ -303,6 +368,7 @@ gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_v
         sh[k].fb = fb;
     }
     mt_run(sh, n, mt_transform);
+    st.colour_index = faces; /* after the transform: the positions are the same bits either way */
     mt_run(sh, n, mt_triangles);
     for (k = 0; k < n; k++) {
         if (sh[k].bad_face < bad)
@@ -330,4 +396,16 @@ gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_v
     if (stats)
         *stats = s;
     return rc;
+}
+
+gs_status gs_render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                            gs_render_stats *stats, int threads, gs_err *err)
+{
+    return render_fast_mt(m, mesh, v, 0, fb, stats, threads, err);
+}
+
+gs_status gs_render_fast_faces_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                  gs_render_stats *stats, int threads, gs_err *err)
+{
+    return render_fast_mt(m, mesh, v, 1, fb, stats, threads, err);
 }

@@ -42,6 +42,8 @@ void gs_idpass_release(gs_idpass *ip)
 {
     gs_mesh_release(&ip->mesh);
     gs_frame_release(&ip->fb);
+    gs_frame_release(&ip->ffb);
+    free(ip->face);
     free(ip->cell);
     free(ip->code);
     gs_idpass_init(ip);
@@ -180,4 +182,41 @@ void gs_idpass_classes(const gs_idpass *ip, int16_t *cls)
     size_t i, n = (size_t)ip->fb.width * (size_t)ip->fb.height;
     for (i = 0; i < n; i++)
         cls[i] = (int16_t)gs_idpass_class(ip, i);
+}
+
+/* ---- the face-ID frame ---- */
+
+gs_renderer_fn gs_idpass_face_renderer(gs_renderer_fn render)
+{
+    if (render == gs_render_fast)
+        return gs_render_fast_faces;
+    if (render == gs_render_sim)
+        return gs_render_sim_faces;
+    return NULL;
+}
+
+gs_status gs_idpass_render_faces(gs_idpass *ip, const gs_machine *m, const gs_mesh *mesh, const gs_view *v,
+                                 gs_renderer_fn render, int threads, gs_err *err)
+{
+    gs_status st;
+    size_t n, i;
+    memset(&ip->fstats, 0, sizeof ip->fstats);
+    st = render == gs_render_fast_faces && threads > 1
+             ? gs_render_fast_faces_mt(m, mesh, v, &ip->ffb, &ip->fstats, threads, err)
+             : render(m, mesh, v, &ip->ffb, &ip->fstats, err);
+    if (st)
+        return st;
+    n = (size_t)ip->ffb.width * (size_t)ip->ffb.height;
+    if (n > ip->face_cap) {
+        int32_t *p = realloc(ip->face, n * sizeof *p);
+        if (!p)
+            return gs_err_set(err, GS_ERR_NOMEM, "face-ID frame: out of memory");
+        ip->face = p;
+        ip->face_cap = n;
+    }
+    for (i = 0; i < n; i++) {
+        uint32_t id = gs_frame_covered(&ip->ffb, i) ? gs_hw_decode_index(m, ip->ffb.rgb + 3 * i) : 0;
+        ip->face[i] = id >= 1 && id <= mesh->nfaces ? (int32_t)(id - 1) : -1;
+    }
+    return GS_OK;
 }

@@ -14,14 +14,17 @@
  * OUTPUT   fb; stats (may be NULL): tris_in faces, tris_setup, fragments, writes as
  *          gs_render_fast counts them, sim_cycles and sim_frame_s.
  */
-gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
-                        gs_render_stats *stats, gs_err *err)
+static gs_status render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, int faces, gs_frame *fb,
+                            gs_render_stats *stats, gs_err *err)
 {
     gs_cmdbuf b;
     gs_sim_stats ss;
     gs_status rc;
+    if (faces && mesh->nfaces > gs_render_face_capacity(m))
+        return gs_err_set(err, GS_ERR_RANGE, "face-ID frame: %zu faces, but %d index bits name at most %lu",
+                          mesh->nfaces, gs_hw_index_bits(m), (unsigned long)gs_render_face_capacity(m));
     gs_cmdbuf_init(&b);
-    rc = gs_driver_encode(mesh, v, &b, err);
+    rc = faces ? gs_driver_encode_faces(mesh, v, &b, err) : gs_driver_encode(mesh, v, &b, err);
     if (rc != GS_OK)
         goto done;
     rc = gs_sim_run(m, &b, fb, &ss, NULL, err);
@@ -37,4 +40,18 @@ gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view 
 done:
     gs_cmdbuf_release(&b);
     return rc;
+}
+
+gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                        gs_render_stats *stats, gs_err *err)
+{
+    return render_sim(m, mesh, v, 0, fb, stats, err);
+}
+
+/* gs_renderer_fn: the face-ID frame (gs_render_fast_faces) on the cycle-level model, from the
+ * colour-index stream of gs_driver_encode_faces; the same buffers as gs_render_fast_faces. */
+gs_status gs_render_sim_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                              gs_render_stats *stats, gs_err *err)
+{
+    return render_sim(m, mesh, v, 1, fb, stats, err);
 }

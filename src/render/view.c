@@ -116,6 +116,7 @@ void gs_view_state(const gs_view *v, gs_hw_state *st)
     st->vp_scale[2] = (float)(-1.0 / range);
     st->vp_off[2] = 0.5f;
     st->two_sided = 1;
+    st->colour_index = 0;
 }
 
 double gs_view_height(const gs_view *v, const gs_frame *fb, uint32_t code)
