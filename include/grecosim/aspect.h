@@ -4,6 +4,9 @@
  * An aspect is evaluated by a chain of terms (src/greco/aspect.c), each in its own file with its
  * own options struct and its own prepare / add / release, in this order:
  *
+ *   facets          flat faces: the exact PO integral over each face's visible polygon (visibility
+ *                   from the face-ID frame, occluders clipped in screen space): adds to I, and
+ *                   takes those faces' pixels out of the pixel sum
  *   po              the PO pixel sum over the decoded frame (back ends: C direct, C recurrence
  *                   over a uniform sweep, OpenCL): adds to the PEC surface integral I (m^2)
  *   silhouette      the shadow-boundary term from the model's contour generator: adds to I
@@ -51,6 +54,13 @@
 
 /* ---- each term's options ---- */
 
+#define GS_FACETS_AUTO 0   /* flat faces exact, curved faces by pixels (default) */
+#define GS_FACETS_EXACT 1  /* as auto, but an error where the facet path cannot run (no face-ID frame) */
+#define GS_FACETS_PIXELS 2 /* every face by the pixel sum (flat faces still never tapered) */
+typedef struct gs_facet_opts {
+    int mode;                  /* GS_FACETS_AUTO (default), GS_FACETS_EXACT or GS_FACETS_PIXELS */
+} gs_facet_opts;
+
 typedef struct gs_po_opts {
     gs_quad quad;              /* GS_QUAD_SINC (default) or GS_QUAD_PLAIN */
     int compute;               /* GS_COMPUTE_C (default) or GS_COMPUTE_OPENCL */
@@ -91,6 +101,7 @@ typedef struct gs_edge_currents_opts {
 
 /* The chain's options: one struct per term. */
 typedef struct gs_aspect_opts {
+    gs_facet_opts facets;
     gs_po_opts po;
     gs_silhouette_opts silhouette;
     gs_subpixel_edges_opts subpixel_edges;
@@ -147,6 +158,7 @@ double gs_aspect_measures_value(const gs_aspect_measures *m, int i);
 
 #define GS_FRAME_NORMAL 1u /* the GRECO frame: colour = normal, z = depth */
 #define GS_FRAME_ID 2u     /* the material ID pass (include/grecosim/idpass.h) */
+#define GS_FRAME_FACES 4u  /* the face-ID frame (colour-index mode, gs_idpass_render_faces) */
 
 /* What the chain is given for one aspect. */
 typedef struct gs_aspect_in {
@@ -155,6 +167,9 @@ typedef struct gs_aspect_in {
     const gs_frame *fb;        /* the normal frame */
     const int16_t *id_class;   /* GS_FRAME_ID: the material class of each pixel of fb (-1 uncovered),
                                   decoded from the ID frame by the caller; NULL otherwise */
+    const int32_t *face_id;    /* GS_FRAME_FACES: the face shown at each pixel of fb (-1 none), from the
+                                  face-ID frame; NULL otherwise (or where the renderer has no
+                                  colour-index mode: the facet term then leaves every face to pixels) */
     const double *freq_hz;     /* nfreq frequencies, Hz */
     size_t nfreq;
     int uniform;               /* 1: freq_hz[i] = f0_hz + i df_hz (a START:STOP:STEP sweep) */

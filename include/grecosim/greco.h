@@ -63,6 +63,13 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
  * decoded on this thread. */
 gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, int threads,
                                 gs_err *err);
+/* gs_po_frame_decode_mt with a per-pixel map (width * height bytes, or NULL): pixels with
+ * GS_PIX_FACET are left out (the facet term integrates their faces exactly), pixels with
+ * GS_PIX_FLAT are never tapered by the window (their face is flat in the model). */
+#define GS_PIX_FLAT 1u
+#define GS_PIX_FACET 2u
+gs_status gs_po_frame_decode_map_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window,
+                                    const unsigned char *map, int threads, gs_err *err);
 
 /* The PO integral I (m^2) at each of nfreq frequencies. */
 void gs_po_integral(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,

@@ -362,8 +362,16 @@ static int on_off(const cli_cmd *cmd, const char *name, int *on)
 
 int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o)
 {
-    const char *qs = cli_get(cmd, "quad"), *es = cli_get(cmd, "edges");
+    const char *qs = cli_get(cmd, "quad"), *es = cli_get(cmd, "edges"), *fs = cli_get(cmd, "facets");
     int rc;
+    if (!fs || strcmp(fs, "auto") == 0)
+        o->facets.mode = GS_FACETS_AUTO;
+    else if (strcmp(fs, "exact") == 0)
+        o->facets.mode = GS_FACETS_EXACT;
+    else if (strcmp(fs, "pixels") == 0)
+        o->facets.mode = GS_FACETS_PIXELS;
+    else
+        return cli_usage_error("--facets: '%s' must be auto, exact or pixels", fs);
     if (!qs || strcmp(qs, "sinc") == 0)
         o->po.quad = GS_QUAD_SINC;
     else if (strcmp(qs, "plain") == 0)

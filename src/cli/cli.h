@@ -81,13 +81,20 @@ gs_status cli_view(const cli_cmd *cmd, const gs_mesh *m, int default_res, gs_vie
  * --freq or --res), as cli_view fits it; theta_deg, phi_deg may be NULL. */
 gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, double *theta_deg, double *phi_deg,
                        gs_err *err);
-/* The chain flags every command that computes RCS takes: --quad sinc|plain, --silhouette on|off,
+/* The chain flags every command that computes RCS takes: --facets auto|exact|pixels, --quad sinc|plain, --silhouette on|off,
  * --subpixel-edges on|off, --edges mec|bitmap|none, into o (after gs_aspect_opts_init).  Returns 0 or
  * CLI_EXIT_USAGE after the message. */
 int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o);
 /* Their option entries, for a command's cli_opt table. */
 #define CLI_TERM_OPTS                                                                                                  \
-    {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},                       \
+    {"facets", "auto|exact|pixels",                                                                                    \
+     "flat faces by the exact PO integral over their visible polygons, visibility from the machine's colour-index "    \
+     "face-ID frame (auto, the default: a face is flat when the mesh has no vertex normals or its three vertex "       \
+     "normals equal its face normal within 0.08 deg; curved faces keep the pixel sum; a renderer without a "          \
+     "colour-index mode, osmesa, and --quad plain sum every face by pixels), exact (the same, an error where it "      \
+     "cannot run), or pixels (every face by the pixel sum); flat faces are never tapered by the silhouette window",    \
+     NULL, NULL},                                                                                                      \
+        {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},                       \
         {"silhouette", "on|off",                                                                                       \
          "with --quad sinc: add the silhouette term of PO from the model, faded out where k R < 15 (none below 5) "     \
          "with a warning (default on)",                                                                                \

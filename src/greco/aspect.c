@@ -14,7 +14,7 @@
 
 /* The chain, in order.  A new term: one file term_NAME.c and one line here. */
 static const gs_term *const chain[] = {
-    &gs_term_po,        &gs_term_silhouette, &gs_term_subpixel_edges, &gs_term_materials,
+    &gs_term_facets,    &gs_term_po,        &gs_term_silhouette, &gs_term_subpixel_edges, &gs_term_materials,
     &gs_term_go_check,  &gs_term_sbr,        &gs_term_edge_currents,
 };
 #define NTERM (sizeof chain / sizeof chain[0])
@@ -31,6 +31,7 @@ struct gs_aspect {
 void gs_aspect_opts_init(gs_aspect_opts *o)
 {
     memset(o, 0, sizeof *o);
+    o->facets.mode = GS_FACETS_AUTO;
     o->po.quad = GS_QUAD_SINC;
     o->po.compute = GS_COMPUTE_C;
     o->po.sweep_direct = 0;
@@ -141,6 +142,8 @@ gs_status gs_aspect_open(gs_aspect **out, const gs_mesh *mesh, const gs_aspect_o
         return gs_err_set(err, GS_ERR_ARG, "aspect: unknown edge-current mode %d", o->edge_currents.mode);
     if (o->po.quad != GS_QUAD_SINC && o->po.quad != GS_QUAD_PLAIN)
         return gs_err_set(err, GS_ERR_ARG, "aspect: unknown quadrature %d", (int)o->po.quad);
+    if (o->facets.mode != GS_FACETS_AUTO && o->facets.mode != GS_FACETS_EXACT && o->facets.mode != GS_FACETS_PIXELS)
+        return gs_err_set(err, GS_ERR_ARG, "aspect: unknown facet mode %d", o->facets.mode);
     if (o->po.compute != GS_COMPUTE_C && o->po.compute != GS_COMPUTE_OPENCL)
         return gs_err_set(err, GS_ERR_ARG, "aspect: unknown compute back end %d", o->po.compute);
     if (o->sbr.bounces > GS_SBR_MAX_BOUNCES)
@@ -202,11 +205,15 @@ void gs_aspect_close(gs_aspect *a)
 
 unsigned gs_aspect_frames_wanted(const gs_aspect *a)
 {
+    unsigned w = GS_FRAME_NORMAL;
     size_t i;
-    for (i = 0; i < NTERM; i++)
+    for (i = 0; i < NTERM; i++) {
         if (chain[i] == &gs_term_materials && a->on[i] && gs_term_materials_classes(a->state[i], NULL) > 1)
-            return GS_FRAME_NORMAL | GS_FRAME_ID;
-    return GS_FRAME_NORMAL;
+            w |= GS_FRAME_ID;
+        if (chain[i] == &gs_term_facets && a->on[i] && gs_term_facets_wants_frame(a->state[i]))
+            w |= GS_FRAME_FACES;
+    }
+    return w;
 }
 
 void gs_aspect_id_classes(const gs_aspect *a, const uint16_t **face_class, int *nclass)
@@ -282,6 +289,9 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     c->ef = NULL;
     c->sil_partial = 0;
     c->has_plain = 0;
+    c->pixmap = NULL;
+    c->all_flat = 0;
+    c->facet_face = NULL;
     c->polarimetric = 0;
     for (f = 0; f < nf; f++) {
         c->sil_fade[f] = 1.0;
@@ -331,12 +341,18 @@ gs_status gs_aspect_plain_frame(gs_aspect_ctx *c, const gs_po_frame **pf, gs_err
 {
     gs_status st;
     if (!c->has_plain) {
-        if ((st = gs_po_frame_decode_mt(&c->pf_plain, c->in->fb, c->in->v, 0, c->in->threads, err)))
+        if ((st = gs_aspect_decode(c, &c->pf_plain, 0, err)))
             return st;
         c->has_plain = 1;
     }
     *pf = &c->pf_plain;
     return GS_OK;
+}
+
+gs_status gs_aspect_decode(gs_aspect_ctx *c, gs_po_frame *pf, int window, gs_err *err)
+{
+    /* flat faces are never tapered: a mesh whose faces are all flat has no window at all */
+    return gs_po_frame_decode_map_mt(pf, c->in->fb, c->in->v, window && !c->all_flat, c->pixmap, c->in->threads, err);
 }
 
 const gs_po_frame *gs_aspect_po_frame(const gs_aspect *a) { return &a->ctx.pf; }

@@ -331,3 +331,26 @@ void gs_edgefix_integral(const gs_edgefix *ef, const double *freq_hz, size_t nfr
         I_acc[f] += acc;
     }
 }
+
+void gs_edgefix_drop_faces(gs_edgefix *ef, const unsigned char *drop)
+{
+    size_t i, n = 0;
+    for (i = 0; i < ef->n; i++) {
+        if (ef->face[i] >= 0 && drop[ef->face[i]])
+            continue;
+        if (n != i) {
+            memcpy(ef->xy + n * 2 * GS_EDGEFIX_MAXV, ef->xy + i * 2 * GS_EDGEFIX_MAXV, 2 * GS_EDGEFIX_MAXV * sizeof *ef->xy);
+            ef->nv[n] = ef->nv[i];
+            ef->cx[n] = ef->cx[i];
+            ef->cy[n] = ef->cy[i];
+            ef->h0[n] = ef->h0[i];
+            ef->gx[n] = ef->gx[i];
+            ef->gy[n] = ef->gy[i];
+            ef->area[n] = ef->area[i];
+            ef->sign[n] = ef->sign[i];
+            ef->face[n] = ef->face[i];
+        }
+        n++;
+    }
+    ef->n = n;
+}

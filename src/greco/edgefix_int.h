@@ -22,4 +22,7 @@ int gs_edgefix_clip_half(double *poly, int n, double a, double b, double c);
 gs_status gs_edgefix_push(gs_edgefix *ef, size_t *cap, const double *poly, int nv, double h0, double gx, double gy,
                           double sign, int32_t face, gs_err *err);
 
+/* Remove the polygons whose face f has drop[f] set (the facet term integrates those faces exactly). */
+void gs_edgefix_drop_faces(gs_edgefix *ef, const unsigned char *drop);
+
 #endif

@@ -181,7 +181,8 @@ static gs_status frame_reserve(gs_po_frame *pf, size_t n, double pixel_m, int wi
     return GS_OK;
 }
 
-gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err)
+static gs_status decode_one(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window,
+                            const unsigned char *map, gs_err *err)
 {
     size_t npix = (size_t)fb->width * (size_t)fb->height, p, n = 0;
     uint32_t zc = gs_frame_zclear(fb);
@@ -192,7 +193,7 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
     unsigned c;
 
     for (p = 0; p < npix; p++)
-        n += fb->z[p] != zc;
+        n += fb->z[p] != zc && !(map && (map[p] & GS_PIX_FACET));
     if (frame_reserve(pf, n, v->pixel_m, window, err))
         return GS_ERR_NOMEM;
     if (n == 0)
@@ -208,12 +209,18 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
         lut[c] = 2.0 * (double)c / cmax - 1.0;
     for (j = 0, p = 0; j < fb->height; j++)
         for (i = 0; i < fb->width; i++, p++) {
-            if (fb->z[p] == zc)
+            if (fb->z[p] == zc || (map && (map[p] & GS_PIX_FACET)))
                 continue;
-            pf->n += decode_pixel(fb, p, lut, window && curved[p], v->hmax_m, hscale, pf, pf->n);
+            pf->n += decode_pixel(fb, p, lut, window && curved[p] && !(map && (map[p] & GS_PIX_FLAT)), v->hmax_m,
+                                  hscale, pf, pf->n);
         }
     free(curved);
     return GS_OK;
+}
+
+gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err)
+{
+    return decode_one(pf, fb, v, window, NULL, err);
 }
 
 /* ---- gs_po_frame_decode_mt: the same decode in bands of rows ---- */
@@ -225,6 +232,7 @@ typedef struct dec_band {
     int j0, j1, window, phase;
     unsigned char *curved, *tmp, *pairs; /* width * height each (window) */
     const double *lut;
+    const unsigned char *map; /* GS_PIX_* per pixel, or NULL */
     double lim2, hscale;
     size_t ncov, off, nout; /* covered pixels of the band, where its entries start, how many it wrote */
 } dec_band;
@@ -239,7 +247,7 @@ static void dec_count(dec_band *b)
     uint32_t zc = gs_frame_zclear(fb);
     size_t p, p0 = (size_t)b->j0 * fb->width, p1 = (size_t)b->j1 * fb->width, n = 0;
     for (p = p0; p < p1; p++)
-        n += fb->z[p] != zc;
+        n += fb->z[p] != zc && !(b->map && (b->map[p] & GS_PIX_FACET));
     b->ncov = n;
 }
 
@@ -304,9 +312,10 @@ static void dec_decode(dec_band *b)
     uint32_t zc = gs_frame_zclear(fb);
     size_t p, p0 = (size_t)b->j0 * fb->width, p1 = (size_t)b->j1 * fb->width, q = b->off;
     for (p = p0; p < p1; p++) {
-        if (fb->z[p] == zc)
+        if (fb->z[p] == zc || (b->map && (b->map[p] & GS_PIX_FACET)))
             continue;
-        q += decode_pixel(fb, p, b->lut, b->window && b->curved[p], b->v->hmax_m, b->hscale, pf, q);
+        q += decode_pixel(fb, p, b->lut, b->window && b->curved[p] && !(b->map && (b->map[p] & GS_PIX_FLAT)),
+                          b->v->hmax_m, b->hscale, pf, q);
     }
     b->nout = q - b->off;
 }
@@ -334,6 +343,12 @@ static void dec_phase(dec_band *b, int n, int phase)
 gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, int threads,
                                 gs_err *err)
 {
+    return gs_po_frame_decode_map_mt(pf, fb, v, window, NULL, threads, err);
+}
+
+gs_status gs_po_frame_decode_map_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window,
+                                    const unsigned char *map, int threads, gs_err *err)
+{
     dec_band b[GS_MAX_THREADS];
     size_t npix = (size_t)fb->width * (size_t)fb->height, n = 0, dst;
     double lut[1 << 12], cmax = (double)((1u << fb->colour_bits) - 1);
@@ -344,7 +359,7 @@ gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_vi
     if (nb > fb->height / 8)
         nb = fb->height / 8;
     if (nb <= 1 || npix < 65536)
-        return gs_po_frame_decode(pf, fb, v, window, err);
+        return decode_one(pf, fb, v, window, map, err);
     memset(b, 0, sizeof b);
     for (c = 0; c < (1u << fb->colour_bits) && c < (1u << 12); c++)
         lut[c] = 2.0 * (double)c / cmax - 1.0;
@@ -356,6 +371,7 @@ gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_vi
         b[k].j1 = (int)((long)fb->height * (k + 1) / nb);
         b[k].window = window;
         b[k].lut = lut;
+        b[k].map = map;
         b[k].lim2 = (2 - 2 * GS_PO_SMOOTH_COS) * half * half;
         b[k].hscale = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
     }

@@ -28,6 +28,10 @@ typedef struct gs_aspect_ctx {
     int sil_partial;           /* some sil_fade is below 1 */
     unsigned char *subpix_on;  /* nfreq flags: the sub-pixel edges hold at this frequency */
     int polarimetric;          /* materials are active: the surface terms add nothing to ipo */
+    const unsigned char *pixmap; /* width * height GS_PIX_* bits (facets' prepare), or NULL */
+    int all_flat;              /* every face of the mesh is flat (facets' prepare): no taper at all */
+    const unsigned char *facet_face; /* nfaces: 1 where the facet term integrates the face exactly
+                                  (facets' prepare), or NULL */
     double complex *ipo;       /* nfreq PEC surface integral, m^2 */
     gs_rcs_row *rows;          /* nfreq rows */
     gs_aspect_out *out;        /* measures, want_res */
@@ -56,8 +60,13 @@ typedef struct gs_term {
 } gs_term;
 
 /* The terms, one file each (term_*.c). */
-extern const gs_term gs_term_po, gs_term_silhouette, gs_term_subpixel_edges, gs_term_materials, gs_term_go_check,
+extern const gs_term gs_term_facets, gs_term_po, gs_term_silhouette, gs_term_subpixel_edges, gs_term_materials, gs_term_go_check,
     gs_term_sbr, gs_term_edge_currents;
+
+/* The facet term wants the face-ID frame (aspect.c asks it for gs_aspect_frames_wanted). */
+int gs_term_facets_wants_frame(const void *state);
+/* The frame decoded with the facet term's pixel map (po's prepare, gs_aspect_plain_frame). */
+gs_status gs_aspect_decode(gs_aspect_ctx *c, gs_po_frame *pf, int window, gs_err *err);
 
 /* The materials term's ID pass classes (aspect.c asks it for gs_aspect_id_classes). */
 int gs_term_materials_classes(const void *state, const uint16_t **face_class);

@@ -19,6 +19,7 @@
 typedef struct po_state {
     gs_cl *cl;                 /* OpenCL context (GS_COMPUTE_OPENCL), opened on first use */
     double complex *plain;     /* nfreq: the sum without the window (a faded silhouette) */
+    double complex *sum;       /* nfreq: the pixel sum, added to I (the facet term added before) */
     size_t cap;
 } po_state;
 
@@ -39,7 +40,7 @@ static gs_status po_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     size_t f;
     gs_status st;
     (void)state;
-    if ((st = gs_po_frame_decode_mt(&c->pf, in->fb, in->v, window, in->threads, err)))
+    if ((st = gs_aspect_decode(c, &c->pf, window, err)))
         return st;
     /* a handful of pixels cannot sum the target's area and phase: ask for a finer frame */
     {
@@ -94,18 +95,26 @@ static gs_status po_add(void *state, gs_aspect_ctx *c, gs_err *err)
     size_t f, nf = c->in->nfreq;
     gs_status st;
     int any_window = 0;
+    double complex *out;
     if (c->polarimetric)
         return GS_OK;
-    if (!c->sil_partial || !c->pf.has_w)
-        return po_sum(s, c, &c->pf, c->ipo, err);
-    /* the window faded with the silhouette term */
     if (nf > s->cap) {
-        double complex *p = realloc(s->plain, nf * sizeof *p);
-        if (!p)
+        double complex *p = realloc(s->plain, nf * sizeof *p), *q;
+        if (p)
+            s->plain = p;
+        q = p ? realloc(s->sum, nf * sizeof *q) : NULL;
+        if (!q)
             return gs_err_set(err, GS_ERR_NOMEM, "po: out of memory");
-        s->plain = p;
+        s->sum = q;
         s->cap = nf;
     }
+    out = s->sum;
+    if (!c->sil_partial || !c->pf.has_w) {
+        if ((st = po_sum(s, c, &c->pf, out, err)))
+            return st;
+        goto done;
+    }
+    /* the window faded with the silhouette term */
     for (f = 0; f < nf; f++)
         any_window |= c->sil_fade[f] > 0;
     {
@@ -113,15 +122,18 @@ static gs_status po_add(void *state, gs_aspect_ctx *c, gs_err *err)
         if ((st = gs_aspect_plain_frame(c, &plain, err)) || (st = po_sum(s, c, plain, s->plain, err)))
             return st;
     }
-    if (any_window && (st = po_sum(s, c, &c->pf, c->ipo, err)))
+    if (any_window && (st = po_sum(s, c, &c->pf, out, err)))
         return st;
     for (f = 0; f < nf; f++) {
         double w = c->sil_fade[f];
         if (w <= 0)
-            c->ipo[f] = s->plain[f];
+            out[f] = s->plain[f];
         else if (w < 1)
-            c->ipo[f] = w * c->ipo[f] + (1.0 - w) * s->plain[f];
+            out[f] = w * out[f] + (1.0 - w) * s->plain[f];
     }
+done:
+    for (f = 0; f < nf; f++)
+        c->ipo[f] += out[f];
     return GS_OK;
 }
 
@@ -131,6 +143,7 @@ static void po_release(void *state)
     if (s->cl)
         gs_cl_close(s->cl);
     free(s->plain);
+    free(s->sum);
 }
 
 const gs_term gs_term_po = {"po", GS_TERM_SURFACE, sizeof(po_state), po_active, NULL, po_prepare, po_add, po_release};

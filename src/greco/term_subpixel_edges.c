@@ -7,6 +7,7 @@
  * GS_SUBPIX_MIN_PPW pixels per wavelength (at a frequency) the term is dropped there.
  */
 #include "term.h"
+#include "edgefix_int.h"
 
 #include <math.h>
 
@@ -36,6 +37,8 @@ static gs_status subpix_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     gs_status st;
     if ((st = gs_edgefix_extract(&s->ef, c->mesh, c->in->v, c->in->fb, err)))
         return st;
+    if (c->facet_face)
+        gs_edgefix_drop_faces(&s->ef, c->facet_face); /* exact there already */
     c->ef = &s->ef;
     for (f = 0; f < c->in->nfreq; f++) {
         double ppw = GS_C0 / c->in->freq_hz[f] / c->in->v->pixel_m;

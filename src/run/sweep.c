@@ -208,6 +208,19 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req
     tm->sim_cycles += rs.sim_cycles;
     tm->sim_frame_s += rs.sim_frame_s;
     e->in.id_class = NULL;
+    e->in.face_id = NULL;
+    if ((gs_aspect_frames_wanted(e->chain) & GS_FRAME_FACES) && gs_idpass_face_renderer(e->render)) {
+        /* the face-ID frame: the same geometry in the machine's colour-index mode */
+        if ((st = gs_idpass_render_faces(&e->ip, job->machine, job->mesh, &e->v, gs_idpass_face_renderer(e->render),
+                                         e->render_threads, err)))
+            return st;
+        if (e->ip.ffb.width != e->fb.width || e->ip.ffb.height != e->fb.height)
+            return gs_err_set(err, GS_ERR_INTERNAL, "face-ID frame: %dx%d, GRECO frame %dx%d", e->ip.ffb.width,
+                              e->ip.ffb.height, e->fb.width, e->fb.height);
+        e->in.face_id = e->ip.face;
+        tm->sim_cycles += e->ip.fstats.sim_cycles;
+        tm->sim_frame_s += e->ip.fstats.sim_frame_s;
+    }
     if (gs_aspect_frames_wanted(e->chain) & GS_FRAME_ID) {
         /* the material ID pass: a second frame on the machine */
         const uint16_t *fc;

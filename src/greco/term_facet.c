@@ -1,0 +1,681 @@
+/*
+ * Term "facets": flat faces by the exact PO integral over their visible polygons
+ * (include/grecosim/aspect.h, docs/validation.md "Facets").
+ *
+ * PO over a flat face F seen from the radar direction r is, in the image plane (screen x, y,
+ * height h = r . x toward the radar, linear over the face),
+ *     I_F = integral over the visible part of F's projection of e^{j 2 k h(x, y)} dx dy,
+ * which is what the pixel sum approximates pixel by pixel.  Over a triangle T with heights h_i,
+ *     integral_T e^{j q h} dA = 2 A_T e[j q h_0, j q h_1, j q h_2]
+ * (Hermite-Genocchi: the second divided difference of exp, A_T the screen area; Gordon's closed
+ * form is the same number written edge by edge).  It is evaluated without cancellation
+ * (facet_tri_dd): the heights sorted, D = q (h_2 - h_0); for D < 1 the series
+ * e^{j q h_0} sum_n j^n H_n(d_1, d_2) / (n + 2)!  (H_n the complete homogeneous polynomial of the
+ * phase differences d_i = q (h_i - h_0), 18 terms reach 2^-52 relative); otherwise
+ * (e[1,2] - e[0,1]) / (j D) with e[a,b] = e^{j (y_a + y_b)/2} sinc((y_b - y_a)/2), where the
+ * difference is taken across the largest span, so it loses at most log2(1/D) <= 0 bits.
+ *
+ * Visibility comes from the face-ID frame (the machine's colour-index mode: each pixel names the
+ * face it shows).  For each flat face, the pixel centres inside its projection are looked up:
+ *   - all show the face itself (or a neighbour at the same height, within the depth tolerance):
+ *     fully visible, the whole triangle exactly;
+ *   - some show faces g nearer the radar: occluders.  The visible polygon is the face's triangle
+ *     minus, for each occluder, the part of g's projection where g's plane is nearer than the
+ *     face's (a convex polygon: g's triangle cut by the line where the two planes cross), cut out
+ *     piece by piece in screen space (a convex piece minus a convex polygon is at most one convex
+ *     piece per edge of the polygon); each piece is integrated exactly by its fan.  Exact up to
+ *     occluders that hide no pixel centre of the face (slivers below a pixel);
+ *   - none show it: hidden;
+ *   - no pixel centre inside (a sub-pixel face): visible unless the pixel at its centroid shows a
+ *     nearer face;
+ *   - more than FACET_MAX_OCC occluders or FACET_MAX_PIECES pieces: left to the pixel sum.
+ * The faces so integrated have their pixels taken out of the pixel sum (GS_PIX_FACET), and their
+ * sub-pixel edge corrections are dropped (subpixel_edges).
+ *
+ * Flat: a face is flat when its model says so - a mesh without vertex normals, or a face whose
+ * three vertex normals are within FACET_FLAT_COS of its face normal.  Curved faces (smooth meshes,
+ * NURBS tessellations, the built-in curved targets) keep the pixel path, and a mesh may mix both
+ * per face.  Flat faces are never tapered by the silhouette window (GS_PIX_FLAT), whatever the
+ * mode: the crease test no longer guesses curvature from colours on them.
+ *
+ * Frequencies: per triangle the sums above at each frequency; for a uniform sweep the three
+ * phasors e^{j q h_0}, e^{j q (h_1 - h_0)/2}, e^{j q (h_2 - h_1)/2} advance by one complex product
+ * per step (reseeded from sin/cos every FACET_RESEED steps, at fixed positions, so any thread
+ * count gives the same bits).
+ */
+#include "term.h"
+
+#include "grecosim/material.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define FACET_FLAT_COS 0.999999   /* vertex normal within 0.08 degrees of the face normal: flat */
+#define FACET_MAX_OCC 48          /* occluders per face beyond which the face goes to pixels */
+#define FACET_MAX_PIECES 512      /* visible pieces per face beyond which the face goes to pixels */
+#define FACET_MAXV 24             /* vertices of a piece */
+#define FACET_RESEED 32           /* sweep steps between exact phasors */
+#define FACET_TOL_STEPS 8.0       /* depth tolerance: z steps ... */
+#define FACET_TOL_PIXEL 0.02      /* ... plus this fraction of a pixel times the slopes */
+#define FACET_MIN_NZ 1e-6         /* |n . r| below it: edge-on, no plane in the image */
+
+typedef struct facet_state {
+    unsigned char *flat;       /* nfaces: the face is flat in the model */
+    int any_flat, any_curved;
+    int materials;             /* the polarimetric sum is on: every face by pixels */
+    size_t nfaces;
+    /* per aspect */
+    unsigned char *pixmap;     /* npix GS_PIX_* */
+    size_t pixcap;
+    unsigned char *exact;      /* nfaces: integrated here this aspect */
+    uint32_t *own;             /* nfaces: pixels showing the face */
+    uint32_t *stamp;           /* nfaces: occluder de-duplication */
+    double *pl;                /* 4 * nfaces: h0, gx, gy (absolute screen metres), ok */
+    /* the triangles integrated: screen area (m^2) and sorted heights (m) */
+    double *tri;               /* 4 * ntri */
+    size_t ntri, tricap;
+    size_t n_full, n_clipped, n_hidden, n_pixels;
+} facet_state;
+
+/* ---- the exact triangle integral ---- */
+
+/* sin(u)/u without cancellation. */
+static double sinc_s(double u)
+{
+    double u2 = u * u;
+    if (fabs(u) < 0.1)
+        return 1.0 - u2 / 6.0 * (1.0 - u2 / 20.0 * (1.0 - u2 / 42.0 * (1.0 - u2 / 72.0 * (1.0 - u2 / 110.0))));
+    return sin(u) / u;
+}
+
+/* e[j y0, j y1, j y2] for y0 <= y1 <= y2 by the series (y2 - y0 < 1), times e^{-j y0} left out:
+ * returns sum_n j^n H_n(d1, d2) / (n + 2)!. */
+static double complex dd_series(double d1, double d2)
+{
+    double complex sum = 0, jn = 1;
+    double h = 1.0, p1 = 1.0, fact = 2.0; /* H_0, d1^0, 2! */
+    int n;
+    for (n = 0; n <= 18; n++) {
+        if (n > 0) {
+            p1 *= d1;
+            h = d2 * h + p1; /* H_n(d1, d2) = d2 H_{n-1} + d1^n */
+            fact *= (double)(n + 2);
+            jn *= I;
+        }
+        sum += jn * (h / fact);
+    }
+    return sum;
+}
+
+/*
+ * PURPOSE  integral over a triangle of e^{j q h}, h linear, from its screen area and heights.
+ * INPUT    area: screen area, m^2; h[0] <= h[1] <= h[2]: heights, m; q = 2k, rad/m; the phasors
+ *          e0 = e^{j q h0}, ea = e^{j q (h1 - h0)/2}, eb = e^{j q (h2 - h1)/2} (exact or from the
+ *          sweep's recurrence).
+ * OUTPUT   the integral, m^2.
+ */
+static double complex facet_tri_dd(double area, const double *h, double q, double complex e0, double complex ea,
+                                   double complex eb)
+{
+    double D = q * (h[2] - h[0]);
+    double a = 0.5 * q * (h[1] - h[0]), b = 0.5 * q * (h[2] - h[1]);
+    double complex f01, f12;
+    if (D < 1.0)
+        return 2.0 * area * e0 * dd_series(2.0 * a, D);
+    /* e[0,1] = e^{j(y0+y1)/2} sinc(a), e[1,2] = e^{j(y1+y2)/2} sinc(b) */
+    f01 = e0 * ea * (fabs(a) < 0.1 ? sinc_s(a) : cimag(ea) / a);
+    f12 = e0 * ea * ea * eb * (fabs(b) < 0.1 ? sinc_s(b) : cimag(eb) / b);
+    return 2.0 * area * (f12 - f01) / (I * D);
+}
+
+static double complex cis(double x) { return cos(x) + I * sin(x); }
+
+double complex gs_facet_triangle(double area, const double h[3], double q);
+/* The integral of e^{j q h} over a triangle of screen area `area` (m^2) with heights h (any
+ * order), directly: what the term sums per triangle (exported for the tests' cross-checks of the
+ * sweep, not in a public header). */
+double complex gs_facet_triangle(double area, const double h[3], double q)
+{
+    double s[3] = {h[0], h[1], h[2]}, t;
+    if (s[0] > s[1]) t = s[0], s[0] = s[1], s[1] = t;
+    if (s[1] > s[2]) t = s[1], s[1] = s[2], s[2] = t;
+    if (s[0] > s[1]) t = s[0], s[0] = s[1], s[1] = t;
+    return facet_tri_dd(area, s, q, cis(q * s[0]), cis(0.5 * q * (s[1] - s[0])), cis(0.5 * q * (s[2] - s[1])));
+}
+
+/* ---- polygons in screen space (metres, relative to the face's first vertex) ---- */
+
+typedef struct poly {
+    int n;
+    double x[FACET_MAXV], y[FACET_MAXV];
+} poly;
+
+/* Keep the part of p with a x + b y + c >= 0; returns 0 if it would need more than FACET_MAXV
+ * vertices (p is then unchanged and the caller gives up on the face). */
+static int clip_half(poly *p, double a, double b, double c)
+{
+    poly o;
+    int i;
+    o.n = 0;
+    for (i = 0; i < p->n; i++) {
+        int j = (i + 1) % p->n;
+        double si = a * p->x[i] + b * p->y[i] + c, sj = a * p->x[j] + b * p->y[j] + c;
+        if (si >= 0) {
+            if (o.n == FACET_MAXV)
+                return 0;
+            o.x[o.n] = p->x[i];
+            o.y[o.n++] = p->y[i];
+        }
+        if ((si >= 0) != (sj >= 0)) {
+            double t = si / (si - sj);
+            if (o.n == FACET_MAXV)
+                return 0;
+            o.x[o.n] = p->x[i] + t * (p->x[j] - p->x[i]);
+            o.y[o.n++] = p->y[i] + t * (p->y[j] - p->y[i]);
+        }
+    }
+    *p = o;
+    return 1;
+}
+
+static double poly_area(const poly *p)
+{
+    double a = 0;
+    int i;
+    for (i = 0; i < p->n; i++) {
+        int j = (i + 1) % p->n;
+        a += p->x[i] * p->y[j] - p->x[j] * p->y[i];
+    }
+    return 0.5 * a;
+}
+
+/* ---- the state ---- */
+
+static int facets_active(const gs_aspect_opts *o, const gs_mesh *mesh)
+{
+    (void)o;
+    (void)mesh;
+    return 1;
+}
+
+static gs_status facets_open(void *state, const gs_mesh *mesh, const gs_aspect_opts *o, gs_err *err)
+{
+    facet_state *s = state;
+    size_t f;
+    s->materials = gs_materials_active(mesh, o->materials.mats);
+    s->nfaces = mesh->nfaces;
+    s->flat = malloc(mesh->nfaces ? mesh->nfaces : 1);
+    if (!s->flat)
+        return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
+    for (f = 0; f < mesh->nfaces; f++) {
+        int flat = 1, k;
+        if (mesh->nrm) {
+            gs_vec3 n = gs_mesh_face_normal(mesh, f);
+            for (k = 0; k < 3; k++) {
+                uint32_t vi = mesh->tri[f][k];
+                gs_vec3 vn = vi < mesh->nverts ? mesh->nrm[vi] : n;
+                double len = gs_v3_norm(vn);
+                if (!(len > 0) || gs_v3_dot(vn, n) / len < FACET_FLAT_COS)
+                    flat = 0;
+            }
+        }
+        s->flat[f] = (unsigned char)flat;
+        s->any_flat |= flat;
+        s->any_curved |= !flat;
+    }
+    return GS_OK;
+}
+
+static void facets_release(void *state)
+{
+    facet_state *s = state;
+    free(s->flat);
+    free(s->pixmap);
+    free(s->exact);
+    free(s->own);
+    free(s->stamp);
+    free(s->pl);
+    free(s->tri);
+}
+
+int gs_term_facets_wants_frame(const void *state)
+{
+    const facet_state *s = state;
+    /* the flat map needs the frame only where flat and curved faces mix; the exact path always */
+    return s->any_flat;
+}
+
+static gs_status push_tri(facet_state *s, double area, double h0, double h1, double h2, gs_err *err)
+{
+    double *t, x;
+    if (s->ntri == s->tricap) {
+        size_t nc = s->tricap ? 2 * s->tricap : 1024;
+        double *p = realloc(s->tri, 4 * nc * sizeof *p);
+        if (!p)
+            return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
+        s->tri = p;
+        s->tricap = nc;
+    }
+    if (h0 > h1) x = h0, h0 = h1, h1 = x;
+    if (h1 > h2) x = h1, h1 = h2, h2 = x;
+    if (h0 > h1) x = h0, h0 = h1, h1 = x;
+    t = s->tri + 4 * s->ntri++;
+    t[0] = area;
+    t[1] = h0;
+    t[2] = h1;
+    t[3] = h2;
+    return GS_OK;
+}
+
+/* A convex piece (relative coordinates, origin (ox, oy)) on face plane pl: its fan pushed. */
+static gs_status push_piece(facet_state *s, const poly *p, const double *pl, double ox, double oy, gs_err *err)
+{
+    int i;
+    gs_status st;
+    double h0 = pl[0] + pl[1] * (p->x[0] + ox) + pl[2] * (p->y[0] + oy);
+    for (i = 1; i + 1 < p->n; i++) {
+        double a = 0.5 * fabs((p->x[i] - p->x[0]) * (p->y[i + 1] - p->y[0]) - (p->x[i + 1] - p->x[0]) * (p->y[i] - p->y[0]));
+        double h1 = pl[0] + pl[1] * (p->x[i] + ox) + pl[2] * (p->y[i] + oy);
+        double h2 = pl[0] + pl[1] * (p->x[i + 1] + ox) + pl[2] * (p->y[i + 1] + oy);
+        if (a > 0 && (st = push_tri(s, a, h0, h1, h2, err)))
+            return st;
+    }
+    return GS_OK;
+}
+
+/* Screen coordinates (m) of face f's vertices. */
+static void face_xy(const gs_mesh *m, const gs_view *v, size_t f, double X[3], double Y[3], double H[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        gs_vec3 p = m->pos[m->tri[f][k]];
+        X[k] = gs_v3_dot(p, v->ex);
+        Y[k] = gs_v3_dot(p, v->ey);
+        H[k] = gs_v3_dot(p, v->ez);
+    }
+}
+
+/* Face f's triangle as a CCW polygon relative to (ox, oy). */
+static void face_poly(const double X[3], const double Y[3], double ox, double oy, poly *p)
+{
+    double a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    int k;
+    p->n = 3;
+    for (k = 0; k < 3; k++) {
+        int q = a2 >= 0 ? k : 2 - k;
+        p->x[k] = X[q] - ox;
+        p->y[k] = Y[q] - oy;
+    }
+}
+
+/*
+ * PURPOSE  Face f's visible polygon: the triangle minus each occluder's nearer part, integrated
+ *          piece by piece into s->tri.
+ * OUTPUT   1 done, 0 too many pieces (nothing pushed: the face goes to pixels); GS_ERR_NOMEM < 0.
+ */
+static int clip_face(facet_state *s, const gs_mesh *m, const gs_view *v, size_t f, const uint32_t *occ, int nocc,
+                     gs_err *err)
+{
+    double X[3], Y[3], H[3], ox, oy;
+    const double *pf = s->pl + 4 * f;
+    poly *pieces, *next;
+    int np = 1, g, i, k;
+    size_t t0 = s->ntri;
+    face_xy(m, v, f, X, Y, H);
+    ox = X[0];
+    oy = Y[0];
+    pieces = malloc(2 * FACET_MAX_PIECES * sizeof *pieces);
+    if (!pieces) {
+        gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
+        return -1;
+    }
+    next = pieces + FACET_MAX_PIECES;
+    face_poly(X, Y, ox, oy, &pieces[0]);
+    for (g = 0; g < nocc && np > 0; g++) {
+        const double *pg = s->pl + 4 * occ[g];
+        double GX[3], GY[3], GH[3];
+        poly r;
+        int nn = 0;
+        face_xy(m, v, occ[g], GX, GY, GH);
+        face_poly(GX, GY, ox, oy, &r);
+        /* where g is nearer: (h_g - h_f)(x + ox, y + oy) > 0 */
+        {
+            double a = pg[1] - pf[1], b = pg[2] - pf[2], c = (pg[0] - pf[0]) + a * ox + b * oy;
+            if (!clip_half(&r, a, b, c))
+                goto overflow;
+        }
+        if (r.n < 3 || !(fabs(poly_area(&r)) > 0))
+            continue;
+        for (i = 0; i < np; i++) {
+            poly p = pieces[i];
+            for (k = 0; k < r.n && p.n >= 3; k++) {
+                int q = (k + 1) % r.n;
+                double a = -(r.y[q] - r.y[k]), b = r.x[q] - r.x[k], c = -(a * r.x[k] + b * r.y[k]);
+                poly out = p;
+                if (!clip_half(&out, -a, -b, -c) || !clip_half(&p, a, b, c))
+                    goto overflow;
+                if (out.n >= 3 && fabs(poly_area(&out)) > 0) {
+                    if (nn == FACET_MAX_PIECES)
+                        goto overflow;
+                    next[nn++] = out;
+                }
+            }
+        }
+        memcpy(pieces, next, (size_t)nn * sizeof *pieces);
+        np = nn;
+    }
+    for (i = 0; i < np; i++)
+        if (push_piece(s, &pieces[i], pf, ox, oy, err)) {
+            free(pieces);
+            return -1;
+        }
+    free(pieces);
+    return 1;
+overflow:
+    s->ntri = t0;
+    free(pieces);
+    return 0;
+}
+
+static gs_status grow(facet_state *s, size_t npix, gs_err *err)
+{
+    if (!s->exact) {
+        size_t n = s->nfaces ? s->nfaces : 1;
+        s->exact = malloc(n);
+        s->own = malloc(n * sizeof *s->own);
+        s->stamp = malloc(n * sizeof *s->stamp);
+        s->pl = malloc(4 * n * sizeof *s->pl);
+        if (!s->exact || !s->own || !s->stamp || !s->pl)
+            return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory for %zu faces", s->nfaces);
+    }
+    if (npix > s->pixcap) {
+        unsigned char *p = realloc(s->pixmap, npix);
+        if (!p)
+            return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory for %zu pixels", npix);
+        s->pixmap = p;
+        s->pixcap = npix;
+    }
+    return GS_OK;
+}
+
+static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
+{
+    facet_state *s = state;
+    const gs_aspect_in *in = c->in;
+    const gs_mesh *m = c->mesh;
+    const gs_view *v = in->v;
+    const gs_frame *fb = in->fb;
+    const int32_t *id = in->face_id;
+    const int mode = c->o->facets.mode;
+    const double D = v->pixel_m, zstep = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
+    size_t npix = (size_t)fb->width * (size_t)fb->height, p, f;
+    uint32_t occ[FACET_MAX_OCC];
+    gs_status st;
+
+    s->ntri = 0;
+    s->n_full = s->n_clipped = s->n_hidden = s->n_pixels = 0;
+    c->all_flat = s->any_flat && !s->any_curved;
+    if (!id) {
+        if (mode == GS_FACETS_EXACT && s->any_flat)
+            return gs_err_set(err, GS_ERR_ARG,
+                              "--facets exact: no face-ID frame (the renderer has no colour-index mode: use the fast "
+                              "or the sim renderer, or --facets auto)");
+        return GS_OK; /* every face by pixels; all_flat still turns the window off */
+    }
+    if ((st = grow(s, npix, err)))
+        return st;
+    memset(s->exact, 0, s->nfaces);
+    memset(s->own, 0, s->nfaces * sizeof *s->own);
+    memset(s->stamp, 0, s->nfaces * sizeof *s->stamp);
+    for (p = 0; p < npix; p++)
+        if (id[p] >= 0 && (size_t)id[p] < s->nfaces)
+            s->own[id[p]]++;
+    for (f = 0; f < s->nfaces; f++) {
+        double *pl = s->pl + 4 * f;
+        gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], cc = m->pos[m->tri[f][2]];
+        gs_vec3 n = gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(cc, a));
+        double len = gs_v3_norm(n), nx, ny, nz;
+        pl[3] = 0;
+        if (!(len > 0))
+            continue;
+        n = gs_v3_scale(n, 1.0 / len);
+        nx = gs_v3_dot(n, v->ex);
+        ny = gs_v3_dot(n, v->ey);
+        nz = gs_v3_dot(n, v->ez);
+        if (fabs(nz) < FACET_MIN_NZ)
+            continue;
+        pl[0] = gs_v3_dot(n, a) / nz;
+        pl[1] = -nx / nz;
+        pl[2] = -ny / nz;
+        pl[3] = 1;
+    }
+    if (mode != GS_FACETS_PIXELS && (c->model || mode == GS_FACETS_EXACT) && !s->materials)
+        for (f = 0; f < s->nfaces; f++) {
+            double X[3], Y[3], H[3], *pl = s->pl + 4 * f, xmin, xmax, ymin, ymax, a2, tolf;
+            long i0, i1, j0, j1, i, j;
+            size_t inside = 0, mine = 0;
+            int nocc = 0, over = 0, k;
+            if (!s->flat[f])
+                continue;
+            face_xy(m, v, f, X, Y, H);
+            a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+            if (!pl[3] || a2 == 0) {
+                /* edge-on: no area in the image; its pixels (if any) are a sliver: exact is 0 */
+                s->exact[f] = 1;
+                continue;
+            }
+            tolf = FACET_TOL_STEPS * zstep + FACET_TOL_PIXEL * D * (1 + hypot(pl[1], pl[2]));
+            xmin = fmin(X[0], fmin(X[1], X[2]));
+            xmax = fmax(X[0], fmax(X[1], X[2]));
+            ymin = fmin(Y[0], fmin(Y[1], Y[2]));
+            ymax = fmax(Y[0], fmax(Y[1], Y[2]));
+            i0 = (long)ceil((xmin - v->x0_m) / D - 0.5);
+            i1 = (long)floor((xmax - v->x0_m) / D - 0.5);
+            j0 = (long)ceil((ymin - v->y0_m) / D - 0.5);
+            j1 = (long)floor((ymax - v->y0_m) / D - 0.5);
+            if (i0 < 0) i0 = 0;
+            if (j0 < 0) j0 = 0;
+            if (i1 > fb->width - 1) i1 = fb->width - 1;
+            if (j1 > fb->height - 1) j1 = fb->height - 1;
+            for (j = j0; j <= j1 && !over; j++)
+                for (i = i0; i <= i1; i++) {
+                    double x = v->x0_m + (i + 0.5) * D, y = v->y0_m + (j + 0.5) * D, e[3];
+                    int32_t g;
+                    for (k = 0; k < 3; k++) {
+                        int q = (k + 1) % 3;
+                        e[k] = ((X[q] - X[k]) * (y - Y[k]) - (Y[q] - Y[k]) * (x - X[k])) * (a2 > 0 ? 1 : -1);
+                    }
+                    if (e[0] < 0 || e[1] < 0 || e[2] < 0)
+                        continue;
+                    inside++;
+                    g = id[(size_t)j * fb->width + (size_t)i];
+                    if (g == (int32_t)f) {
+                        mine++;
+                        continue;
+                    }
+                    if (g < 0 || (size_t)g >= s->nfaces || !s->pl[4 * (size_t)g + 3] || s->stamp[g] == f + 1)
+                        continue;
+                    {
+                        const double *pg = s->pl + 4 * (size_t)g;
+                        double dh = (pg[0] + pg[1] * x + pg[2] * y) - (pl[0] + pl[1] * x + pl[2] * y);
+                        double tol = tolf + FACET_TOL_PIXEL * D * hypot(pg[1], pg[2]);
+                        if (dh <= tol)
+                            continue;
+                    }
+                    s->stamp[g] = (uint32_t)f + 1;
+                    if (nocc == FACET_MAX_OCC) {
+                        over = 1;
+                        break;
+                    }
+                    occ[nocc++] = (uint32_t)g;
+                }
+            if (over) {
+                s->n_pixels++;
+                continue;
+            }
+            if (inside == 0) {
+                /* sub-pixel face: visible unless its centroid's pixel shows a nearer face */
+                double x = (X[0] + X[1] + X[2]) / 3, y = (Y[0] + Y[1] + Y[2]) / 3;
+                long ic = (long)floor((x - v->x0_m) / D), jc = (long)floor((y - v->y0_m) / D);
+                int hidden = 0;
+                if (ic >= 0 && jc >= 0 && ic < fb->width && jc < fb->height) {
+                    int32_t g = id[(size_t)jc * fb->width + (size_t)ic];
+                    if (g >= 0 && (size_t)g < s->nfaces && g != (int32_t)f && s->pl[4 * (size_t)g + 3]) {
+                        const double *pg = s->pl + 4 * (size_t)g;
+                        double dh = (pg[0] + pg[1] * x + pg[2] * y) - (pl[0] + pl[1] * x + pl[2] * y);
+                        hidden = dh > tolf + FACET_TOL_PIXEL * D * hypot(pg[1], pg[2]);
+                    }
+                }
+                s->exact[f] = 1;
+                if (hidden) {
+                    s->n_hidden++;
+                } else {
+                    if ((st = push_tri(s, 0.5 * fabs(a2), H[0], H[1], H[2], err)))
+                        return st;
+                    s->n_full++;
+                }
+                continue;
+            }
+            if (nocc == 0) {
+                s->exact[f] = 1;
+                if ((st = push_tri(s, 0.5 * fabs(a2), H[0], H[1], H[2], err)))
+                    return st;
+                s->n_full++;
+                continue;
+            }
+            if (mine == 0) {
+                s->exact[f] = 1; /* hidden (up to slivers between pixel centres) */
+                s->n_hidden++;
+                continue;
+            }
+            {
+                int r = clip_face(s, m, v, f, occ, nocc, err);
+                if (r < 0)
+                    return GS_ERR_NOMEM;
+                if (r == 0) {
+                    s->n_pixels++;
+                    continue;
+                }
+                s->exact[f] = 1;
+                s->n_clipped++;
+            }
+        }
+    for (p = 0; p < npix; p++) {
+        int32_t g = id[p];
+        unsigned char b = 0;
+        if (g >= 0 && (size_t)g < s->nfaces) {
+            if (s->flat[g])
+                b |= GS_PIX_FLAT;
+            if (s->exact[g])
+                b |= GS_PIX_FACET;
+        }
+        s->pixmap[p] = b;
+    }
+    c->pixmap = s->pixmap;
+    c->facet_face = s->exact;
+    if (getenv("GS_FACET_DEBUG"))
+        fprintf(stderr, "facets: %zu full, %zu clipped, %zu hidden, %zu to pixels, %zu triangles\n", s->n_full,
+                s->n_clipped, s->n_hidden, s->n_pixels, s->ntri);
+    return GS_OK;
+}
+
+/* ---- the sums ---- */
+
+typedef struct facet_part {
+    const facet_state *s;
+    const gs_aspect_in *in;
+    size_t f0, f1;             /* frequencies [f0, f1) */
+    double complex *out;
+} facet_part;
+
+/* Frequencies [f0, f1) directly (sin/cos per triangle and frequency). */
+static void sum_direct(const facet_state *s, const double *freq_hz, size_t f0, size_t f1, double complex *out)
+{
+    size_t f, t;
+    for (f = f0; f < f1; f++) {
+        double q = 4.0 * GS_PI * freq_hz[f] / GS_C0;
+        double complex acc = 0;
+        for (t = 0; t < s->ntri; t++) {
+            const double *tr = s->tri + 4 * t;
+            acc += facet_tri_dd(tr[0], tr + 1, q, cis(q * tr[1]), cis(0.5 * q * (tr[2] - tr[1])),
+                                cis(0.5 * q * (tr[3] - tr[2])));
+        }
+        out[f] = acc;
+    }
+}
+
+/* A uniform sweep, steps [f0, f1) with f0 a multiple of FACET_RESEED: per block of FACET_RESEED
+ * steps the phasors from sin/cos at the block's first step, then one product per step. */
+static void sum_sweep(const facet_state *s, const double *freq_hz, double df_hz, size_t f0, size_t f1,
+                      double complex *out)
+{
+    size_t b, f, t;
+    const double dq = 4.0 * GS_PI * df_hz / GS_C0;
+    for (f = f0; f < f1; f++)
+        out[f] = 0;
+    for (b = f0; b < f1; b += FACET_RESEED) {
+        size_t e = b + FACET_RESEED < f1 ? b + FACET_RESEED : f1;
+        double qb = 4.0 * GS_PI * freq_hz[b] / GS_C0;
+        for (t = 0; t < s->ntri; t++) {
+            const double *tr = s->tri + 4 * t;
+            double ha = 0.5 * (tr[2] - tr[1]), hb = 0.5 * (tr[3] - tr[2]);
+            double complex e0 = cis(qb * tr[1]), ea = cis(qb * ha), eb = cis(qb * hb);
+            double complex r0 = cis(dq * tr[1]), ra = cis(dq * ha), rb = cis(dq * hb);
+            for (f = b; f < e; f++) {
+                double q = qb + (double)(f - b) * dq;
+                out[f] += facet_tri_dd(tr[0], tr + 1, q, e0, ea, eb);
+                e0 *= r0;
+                ea *= ra;
+                eb *= rb;
+            }
+        }
+    }
+}
+
+static void *part_work(void *arg)
+{
+    facet_part *p = arg;
+    const gs_aspect_in *in = p->in;
+    if (in->uniform && in->nfreq >= 4)
+        sum_sweep(p->s, in->freq_hz, in->df_hz, p->f0, p->f1, p->out);
+    else
+        sum_direct(p->s, in->freq_hz, p->f0, p->f1, p->out);
+    return NULL;
+}
+
+static gs_status facets_add(void *state, gs_aspect_ctx *c, gs_err *err)
+{
+    facet_state *s = state;
+    const gs_aspect_in *in = c->in;
+    facet_part part[GS_MAX_THREADS];
+    double complex *sum;
+    size_t nf = in->nfreq, f, blocks, b0;
+    int nthr = in->threads < 1 ? 1 : in->threads > GS_MAX_THREADS ? GS_MAX_THREADS : in->threads, k;
+    if (s->ntri == 0 || c->polarimetric)
+        return GS_OK;
+    if (!(sum = malloc(nf * sizeof *sum)))
+        return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
+    /* shares of whole reseed blocks: the same bits for any thread count */
+    blocks = (nf + FACET_RESEED - 1) / FACET_RESEED;
+    if ((size_t)nthr > blocks)
+        nthr = (int)blocks;
+    for (k = 0, b0 = 0; k < nthr; k++) {
+        size_t nb = blocks / (size_t)nthr + ((size_t)k < blocks % (size_t)nthr);
+        part[k].s = s;
+        part[k].in = in;
+        part[k].f0 = b0 * FACET_RESEED;
+        part[k].f1 = (b0 + nb) * FACET_RESEED < nf ? (b0 + nb) * FACET_RESEED : nf;
+        part[k].out = sum;
+        b0 += nb;
+    }
+    gs_run_parallel(nthr, part_work, part, sizeof *part);
+    for (f = 0; f < nf; f++)
+        c->ipo[f] += sum[f];
+    free(sum);
+    return GS_OK;
+}
+
+const gs_term gs_term_facets = {"facets", GS_TERM_SURFACE, sizeof(facet_state), facets_active, facets_open,
+                                facets_prepare, facets_add, facets_release};
