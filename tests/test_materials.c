@@ -337,6 +337,9 @@ static int run1(const gs_mesh *m, const gs_material *mats, gs_renderer_fn fn, do
     job.freq_hz = ph_point(f);
     job.terms.silhouette.on = terms;
     job.terms.subpixel_edges.on = terms;
+    /* terms 0: the pixel sum alone (flat faces too: the facet term adds its integrals in another
+     * order with materials, equal to 1e-16, not bit for bit) */
+    job.terms.facets.mode = terms ? GS_FACETS_AUTO : GS_FACETS_PIXELS;
     job.terms.materials.mats = mats;
     if (ph_run(&job, &rows, &n, NULL) || n != 1) {
         printf("chain failed (%zu rows)\n", n);

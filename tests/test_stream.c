@@ -566,7 +566,7 @@ static void build_bad(int which, gs_cmdbuf *b)
         break;
     case 14: /* unknown MODE flag */
         head(b, 16, 16, 0);
-        gt_cmd_op(b, GS_CMD_MODE, 8, 0);
+        gt_cmd_op(b, GS_CMD_MODE, 16, 0); /* 8 is GS_MODE_COLOUR_INDEX */
         break;
     case 15: /* light count */
         head(b, 16, 16, 0);
@@ -610,7 +610,7 @@ static void test_errors(void)
         {"MODE inside BEGIN/END", 7, "MODE inside BEGIN/END"},
         {"stream ends inside BEGIN/END", 7, "ends inside BEGIN/END"},
         {"CLEAR after FINISH", 6, "CLEAR after FINISH"},
-        {"unknown MODE flag", 5, "unknown flag bits 0x8"},
+        {"unknown MODE flag", 5, "unknown flag bits 0x10"},
         {"-1 lights", 5, "-1 lights"},
         {"CLEAR before VIEWPORT", 0, "CLEAR before any VIEWPORT"},
         {"opcode 0", 5, "unknown opcode 0"},

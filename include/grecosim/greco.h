@@ -224,6 +224,11 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, 
 /* The class of each face (mesh->nfaces entries, into *face_class when not NULL) for the ID pass,
  * and the number of classes (returned; 1: no ID pass needed). */
 int gs_po_mat_face_classes(const gs_po_mat *pm, const uint16_t **face_class);
+/* Faces (skip[f] != 0, mesh->nfaces entries, kept by the caller) that the facet term integrates
+ * exactly: their material-seam corrections are left out of gs_po_mat_aspect; NULL: none. */
+void gs_po_mat_skip_faces(gs_po_mat *pm, const unsigned char *skip);
+/* The weights W (VV, HH, HV) of face's material for screen normal n toward the radar. */
+void gs_po_mat_face_weight(const gs_po_mat *pm, size_t face, const double n[3], double complex W[3]);
 /* Gauss-Laguerre rule for the weight t e^{-t} on [0, inf): n nodes t[] and weights w[] (sum 1). */
 void gs_po_mat_laguerre(int n, double *t, double *w);
 #define GS_PO_MAT_LAGUERRE 8

@@ -46,6 +46,11 @@ gs_status gs_render_osmesa_gl(const gs_machine *m, const gs_mesh *mesh, const gs
 
 /* "GL_VERSION; GL_RENDERER" of an OSMesa context (created once, 1x1, and destroyed), in a static
  * buffer; NULL in a build without OSMesa or if no context can be created.  Not thread-safe. */
+/* The face-ID frames of the two (render.h: the bytes of f + 1 in R, G, B, flat, 8 bits a channel). */
+gs_status gs_render_osmesa_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                 gs_render_stats *stats, gs_err *err);
+gs_status gs_render_osmesa_gl_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                    gs_render_stats *stats, gs_err *err);
 const char *gs_osmesa_version(void);
 
 /* llvmpipe evaluates the depth plane in float (24-bit mantissa): at 24 bits a depth code near

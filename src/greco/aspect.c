@@ -292,6 +292,7 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     c->pixmap = NULL;
     c->all_flat = 0;
     c->facet_face = NULL;
+    c->facet_state = NULL;
     c->polarimetric = 0;
     for (f = 0; f < nf; f++) {
         c->sil_fade[f] = 1.0;

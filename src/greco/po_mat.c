@@ -59,6 +59,7 @@ struct gs_po_mat {
     size_t spcap;
     double complex *sw;        /* 3 weights per polygon */
     size_t swcap;
+    const unsigned char *skip; /* mesh->nfaces: faces the facet term integrates (no seam polygons), or NULL */
     int *rimcls;               /* per frame pixel: the class at the silhouette its band ends in */
     int *order;                /* band pixels by increasing n_z */
     size_t rimcap;
@@ -533,6 +534,8 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, 
     pm->idc = id_class;
     if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef && (st = seam_extract(pm, v, fb, err)))
         return st;
+    if (pm->nclass > 1 && pm->nseam && quad == GS_QUAD_SINC && ef && pm->skip)
+        gs_edgefix_drop_faces(&pm->sp, pm->skip);
     band = pm->nclass > 1 && pf->has_w && rim;
     if (band && (st = band_classes(pm, v, fb, err)))
         return st;
@@ -642,4 +645,11 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, 
         rows[f].S.s[GS_POL_VH] = co * Ipq[2];
     }
     return GS_OK;
+}
+
+void gs_po_mat_skip_faces(gs_po_mat *pm, const unsigned char *skip) { pm->skip = skip; }
+
+void gs_po_mat_face_weight(const gs_po_mat *pm, size_t face, const double n[3], double complex W[3])
+{
+    gs_material_po_weight(&pm->cls[face < pm->mesh->nfaces ? pm->face_class[face] : 0], n, W);
 }

@@ -32,6 +32,7 @@ typedef struct gs_aspect_ctx {
     int all_flat;              /* every face of the mesh is flat (facets' prepare): no taper at all */
     const unsigned char *facet_face; /* nfaces: 1 where the facet term integrates the face exactly
                                   (facets' prepare), or NULL */
+    const void *facet_state;   /* the facet term's state when it integrates faces (for materials) */
     double complex *ipo;       /* nfreq PEC surface integral, m^2 */
     gs_rcs_row *rows;          /* nfreq rows */
     gs_aspect_out *out;        /* measures, want_res */
@@ -65,6 +66,9 @@ extern const gs_term gs_term_facets, gs_term_po, gs_term_silhouette, gs_term_sub
 
 /* The facet term wants the face-ID frame (aspect.c asks it for gs_aspect_frames_wanted). */
 int gs_term_facets_wants_frame(const void *state);
+/* With materials: the facet term's faces with their materials' weights, added to the rows' S
+ * (the materials term calls it after its pixel sum). */
+gs_status gs_term_facets_add_pol(const void *state, gs_aspect_ctx *c, const gs_po_mat *pm, gs_err *err);
 /* The frame decoded with the facet term's pixel map (po's prepare, gs_aspect_plain_frame). */
 gs_status gs_aspect_decode(gs_aspect_ctx *c, gs_po_frame *pf, int window, gs_err *err);
 

@@ -45,7 +45,7 @@
  */
 #include "term.h"
 
-#include "grecosim/material.h"
+#include "../geom/weld.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -60,11 +60,17 @@
 #define FACET_TOL_STEPS 8.0       /* depth tolerance: z steps ... */
 #define FACET_TOL_PIXEL 0.02      /* ... plus this fraction of a pixel times the slopes */
 #define FACET_MIN_NZ 1e-6         /* |n . r| below it: edge-on, no plane in the image */
+#define FACET_COPLANAR_M 1e-9     /* an occluder must be nearer by this much, m (coplanar faces do not
+                                     hide each other) */
+#define FACET_MIN_EDGE 1e-9       /* region edges shorter than this many pixels are repeated vertices */
+
+#define TRI_STRIDE 5
 
 typedef struct facet_state {
     unsigned char *flat;       /* nfaces: the face is flat in the model */
     int any_flat, any_curved;
-    int materials;             /* the polarimetric sum is on: every face by pixels */
+    int closed;                /* +1 / -1: the mesh is closed and consistently wound, faces CCW about
+                                  the outward (+1) or inward (-1) normal; 0: open or not consistent */
     size_t nfaces;
     /* per aspect */
     unsigned char *pixmap;     /* npix GS_PIX_* */
@@ -73,8 +79,10 @@ typedef struct facet_state {
     uint32_t *own;             /* nfaces: pixels showing the face */
     uint32_t *stamp;           /* nfaces: occluder de-duplication */
     double *pl;                /* 4 * nfaces: h0, gx, gy (absolute screen metres), ok */
-    /* the triangles integrated: screen area (m^2) and sorted heights (m) */
-    double *tri;               /* 4 * ntri */
+    /* the triangles integrated: screen area (m^2), sorted heights (m), and the face (as a double) */
+    double *tri;               /* TRI_STRIDE * ntri */
+    double complex *w3;        /* 3 * ntri material weights (materials), or unused */
+    size_t w3cap;
     size_t ntri, tricap;
     size_t n_full, n_clipped, n_hidden, n_pixels;
 } facet_state;
@@ -200,11 +208,13 @@ static int facets_active(const gs_aspect_opts *o, const gs_mesh *mesh)
     return 1;
 }
 
+static int closed_sign(const gs_mesh *m);
+
 static gs_status facets_open(void *state, const gs_mesh *mesh, const gs_aspect_opts *o, gs_err *err)
 {
     facet_state *s = state;
     size_t f;
-    s->materials = gs_materials_active(mesh, o->materials.mats);
+    (void)o;
     s->nfaces = mesh->nfaces;
     s->flat = malloc(mesh->nfaces ? mesh->nfaces : 1);
     if (!s->flat)
@@ -225,7 +235,48 @@ static gs_status facets_open(void *state, const gs_mesh *mesh, const gs_aspect_o
         s->any_flat |= flat;
         s->any_curved |= !flat;
     }
+    s->closed = s->any_flat ? closed_sign(mesh) : 0;
     return GS_OK;
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* +1 / -1 if every edge of the mesh (vertices welded by position) is used exactly once in each
+ * direction (closed, consistently wound), the sign that of the enclosed volume; 0 otherwise (or
+ * out of memory: the open-mesh rules then apply, which are right for any mesh). */
+static int closed_sign(const gs_mesh *m)
+{
+    uint32_t *rep = NULL;
+    uint64_t *e = NULL;
+    size_t f, i, n = 3 * m->nfaces;
+    double vol = 0;
+    int ok = m->nfaces >= 4, k;
+    if (!ok || !(rep = malloc(m->nverts * sizeof *rep)) || !(e = malloc(n * sizeof *e)) ||
+        gs_weld_positions(m->pos, m->nverts, rep)) {
+        free(rep);
+        free(e);
+        return 0;
+    }
+    for (f = 0; f < m->nfaces; f++) {
+        gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
+        vol += gs_v3_dot(a, gs_v3_cross(b, c));
+        for (k = 0; k < 3; k++)
+            e[3 * f + k] = (uint64_t)rep[m->tri[f][k]] << 32 | rep[m->tri[f][(k + 1) % 3]];
+    }
+    qsort(e, n, sizeof *e, cmp_u64);
+    for (i = 0; i < n && ok; i++) {
+        uint64_t rev = e[i] << 32 | e[i] >> 32;
+        if ((i + 1 < n && e[i + 1] == e[i]) || (uint32_t)e[i] == (uint32_t)(e[i] >> 32) ||
+            !bsearch(&rev, e, n, sizeof *e, cmp_u64))
+            ok = 0;
+    }
+    free(rep);
+    free(e);
+    return ok && vol != 0 ? (vol > 0 ? 1 : -1) : 0;
 }
 
 static void facets_release(void *state)
@@ -238,6 +289,7 @@ static void facets_release(void *state)
     free(s->stamp);
     free(s->pl);
     free(s->tri);
+    free(s->w3);
 }
 
 int gs_term_facets_wants_frame(const void *state)
@@ -247,12 +299,12 @@ int gs_term_facets_wants_frame(const void *state)
     return s->any_flat;
 }
 
-static gs_status push_tri(facet_state *s, double area, double h0, double h1, double h2, gs_err *err)
+static gs_status push_tri(facet_state *s, size_t face, double area, double h0, double h1, double h2, gs_err *err)
 {
     double *t, x;
     if (s->ntri == s->tricap) {
         size_t nc = s->tricap ? 2 * s->tricap : 1024;
-        double *p = realloc(s->tri, 4 * nc * sizeof *p);
+        double *p = realloc(s->tri, TRI_STRIDE * nc * sizeof *p);
         if (!p)
             return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
         s->tri = p;
@@ -261,16 +313,18 @@ static gs_status push_tri(facet_state *s, double area, double h0, double h1, dou
     if (h0 > h1) x = h0, h0 = h1, h1 = x;
     if (h1 > h2) x = h1, h1 = h2, h2 = x;
     if (h0 > h1) x = h0, h0 = h1, h1 = x;
-    t = s->tri + 4 * s->ntri++;
+    t = s->tri + TRI_STRIDE * s->ntri++;
     t[0] = area;
     t[1] = h0;
     t[2] = h1;
     t[3] = h2;
+    t[4] = (double)face; /* exact below 2^53 */
     return GS_OK;
 }
 
 /* A convex piece (relative coordinates, origin (ox, oy)) on face plane pl: its fan pushed. */
-static gs_status push_piece(facet_state *s, const poly *p, const double *pl, double ox, double oy, gs_err *err)
+static gs_status push_piece(facet_state *s, size_t face, const poly *p, const double *pl, double ox, double oy,
+                            gs_err *err)
 {
     int i;
     gs_status st;
@@ -279,7 +333,7 @@ static gs_status push_piece(facet_state *s, const poly *p, const double *pl, dou
         double a = 0.5 * fabs((p->x[i] - p->x[0]) * (p->y[i + 1] - p->y[0]) - (p->x[i + 1] - p->x[0]) * (p->y[i] - p->y[0]));
         double h1 = pl[0] + pl[1] * (p->x[i] + ox) + pl[2] * (p->y[i] + oy);
         double h2 = pl[0] + pl[1] * (p->x[i + 1] + ox) + pl[2] * (p->y[i + 1] + oy);
-        if (a > 0 && (st = push_tri(s, a, h0, h1, h2, err)))
+        if (a > 0 && (st = push_tri(s, face, a, h0, h1, h2, err)))
             return st;
     }
     return GS_OK;
@@ -318,6 +372,7 @@ static void face_poly(const double X[3], const double Y[3], double ox, double oy
 static int clip_face(facet_state *s, const gs_mesh *m, const gs_view *v, size_t f, const uint32_t *occ, int nocc,
                      gs_err *err)
 {
+    const double D = v->pixel_m;
     double X[3], Y[3], H[3], ox, oy;
     const double *pf = s->pl + 4 * f;
     poly *pieces, *next;
@@ -342,7 +397,7 @@ static int clip_face(facet_state *s, const gs_mesh *m, const gs_view *v, size_t 
         face_poly(GX, GY, ox, oy, &r);
         /* where g is nearer: (h_g - h_f)(x + ox, y + oy) > 0 */
         {
-            double a = pg[1] - pf[1], b = pg[2] - pf[2], c = (pg[0] - pf[0]) + a * ox + b * oy;
+            double a = pg[1] - pf[1], b = pg[2] - pf[2], c = (pg[0] - pf[0]) + a * ox + b * oy - FACET_COPLANAR_M;
             if (!clip_half(&r, a, b, c))
                 goto overflow;
         }
@@ -354,6 +409,8 @@ static int clip_face(facet_state *s, const gs_mesh *m, const gs_view *v, size_t 
                 int q = (k + 1) % r.n;
                 double a = -(r.y[q] - r.y[k]), b = r.x[q] - r.x[k], c = -(a * r.x[k] + b * r.y[k]);
                 poly out = p;
+                if (!(fabs(a) + fabs(b) > FACET_MIN_EDGE * D))
+                    continue; /* a repeated vertex of the region: no edge to cut along */
                 if (!clip_half(&out, -a, -b, -c) || !clip_half(&p, a, b, c))
                     goto overflow;
                 if (out.n >= 3 && fabs(poly_area(&out)) > 0) {
@@ -367,7 +424,7 @@ static int clip_face(facet_state *s, const gs_mesh *m, const gs_view *v, size_t 
         np = nn;
     }
     for (i = 0; i < np; i++)
-        if (push_piece(s, &pieces[i], pf, ox, oy, err)) {
+        if (push_piece(s, f, &pieces[i], pf, ox, oy, err)) {
             free(pieces);
             return -1;
         }
@@ -417,6 +474,8 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     s->ntri = 0;
     s->n_full = s->n_clipped = s->n_hidden = s->n_pixels = 0;
     c->all_flat = s->any_flat && !s->any_curved;
+    if (getenv("GS_FACET_DEBUG"))
+        fprintf(stderr, "facets: id %p, flat %d curved %d mode %d\n", (const void *)id, s->any_flat, s->any_curved, mode);
     if (!id) {
         if (mode == GS_FACETS_EXACT && s->any_flat)
             return gs_err_set(err, GS_ERR_ARG,
@@ -451,7 +510,7 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
         pl[2] = -ny / nz;
         pl[3] = 1;
     }
-    if (mode != GS_FACETS_PIXELS && (c->model || mode == GS_FACETS_EXACT) && !s->materials)
+    if (mode != GS_FACETS_PIXELS && (c->model || mode == GS_FACETS_EXACT))
         for (f = 0; f < s->nfaces; f++) {
             double X[3], Y[3], H[3], *pl = s->pl + 4 * f, xmin, xmax, ymin, ymax, a2, tolf;
             long i0, i1, j0, j1, i, j;
@@ -461,6 +520,12 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
                 continue;
             face_xy(m, v, f, X, Y, H);
             a2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+            if (s->closed && a2 * s->closed <= 0) {
+                /* the back of a closed body (screen CCW = facing the radar): never seen */
+                s->exact[f] = 1;
+                s->n_hidden++;
+                continue;
+            }
             if (!pl[3] || a2 == 0) {
                 /* edge-on: no area in the image; its pixels (if any) are a sliver: exact is 0 */
                 s->exact[f] = 1;
@@ -523,16 +588,19 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
                 if (ic >= 0 && jc >= 0 && ic < fb->width && jc < fb->height) {
                     int32_t g = id[(size_t)jc * fb->width + (size_t)ic];
                     if (g >= 0 && (size_t)g < s->nfaces && g != (int32_t)f && s->pl[4 * (size_t)g + 3]) {
+                        /* the shown face at its own sample (the pixel centre) against the face's
+                         * nearest corner, allowing the shown face's slope across the pixel */
                         const double *pg = s->pl + 4 * (size_t)g;
-                        double dh = (pg[0] + pg[1] * x + pg[2] * y) - (pl[0] + pl[1] * x + pl[2] * y);
-                        hidden = dh > tolf + FACET_TOL_PIXEL * D * hypot(pg[1], pg[2]);
+                        double xs = v->x0_m + (ic + 0.5) * D, ys = v->y0_m + (jc + 0.5) * D;
+                        double dh = (pg[0] + pg[1] * xs + pg[2] * ys) - fmax(H[0], fmax(H[1], H[2]));
+                        hidden = dh > tolf + D * hypot(pg[1], pg[2]);
                     }
                 }
                 s->exact[f] = 1;
                 if (hidden) {
                     s->n_hidden++;
                 } else {
-                    if ((st = push_tri(s, 0.5 * fabs(a2), H[0], H[1], H[2], err)))
+                    if ((st = push_tri(s, f, 0.5 * fabs(a2), H[0], H[1], H[2], err)))
                         return st;
                     s->n_full++;
                 }
@@ -540,7 +608,7 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
             }
             if (nocc == 0) {
                 s->exact[f] = 1;
-                if ((st = push_tri(s, 0.5 * fabs(a2), H[0], H[1], H[2], err)))
+                if ((st = push_tri(s, f, 0.5 * fabs(a2), H[0], H[1], H[2], err)))
                     return st;
                 s->n_full++;
                 continue;
@@ -560,6 +628,13 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
                 }
                 s->exact[f] = 1;
                 s->n_clipped++;
+                if (getenv("GS_FACET_DEBUG")) {
+                    int q;
+                    fprintf(stderr, "  face %zu: %d occluders:", f, nocc);
+                    for (q = 0; q < nocc; q++)
+                        fprintf(stderr, " %u", occ[q]);
+                    fprintf(stderr, "\n");
+                }
             }
         }
     for (p = 0; p < npix; p++) {
@@ -575,6 +650,7 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     }
     c->pixmap = s->pixmap;
     c->facet_face = s->exact;
+    c->facet_state = s;
     if (getenv("GS_FACET_DEBUG"))
         fprintf(stderr, "facets: %zu full, %zu clipped, %zu hidden, %zu to pixels, %zu triangles\n", s->n_full,
                 s->n_clipped, s->n_hidden, s->n_pixels, s->ntri);
@@ -585,47 +661,58 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
 
 typedef struct facet_part {
     const facet_state *s;
+    const double complex *w3;  /* weights, or NULL */
     const gs_aspect_in *in;
     size_t f0, f1;             /* frequencies [f0, f1) */
     double complex *out;
 } facet_part;
 
+/* Accumulate triangle t's value at step f: into out[f], or with weights w3 into out[3 f + q]. */
+static inline void acc(double complex *out, const double complex *w3, size_t t, size_t f, double complex v)
+{
+    if (!w3) {
+        out[f] += v;
+        return;
+    }
+    out[3 * f] += w3[3 * t] * v;
+    out[3 * f + 1] += w3[3 * t + 1] * v;
+    out[3 * f + 2] += w3[3 * t + 2] * v;
+}
+
 /* Frequencies [f0, f1) directly (sin/cos per triangle and frequency). */
-static void sum_direct(const facet_state *s, const double *freq_hz, size_t f0, size_t f1, double complex *out)
+static void sum_direct(const facet_state *s, const double complex *w3, const double *freq_hz, size_t f0, size_t f1,
+                       double complex *out)
 {
     size_t f, t;
     for (f = f0; f < f1; f++) {
         double q = 4.0 * GS_PI * freq_hz[f] / GS_C0;
-        double complex acc = 0;
         for (t = 0; t < s->ntri; t++) {
-            const double *tr = s->tri + 4 * t;
-            acc += facet_tri_dd(tr[0], tr + 1, q, cis(q * tr[1]), cis(0.5 * q * (tr[2] - tr[1])),
-                                cis(0.5 * q * (tr[3] - tr[2])));
+            const double *tr = s->tri + TRI_STRIDE * t;
+            acc(out, w3, t, f,
+                facet_tri_dd(tr[0], tr + 1, q, cis(q * tr[1]), cis(0.5 * q * (tr[2] - tr[1])),
+                             cis(0.5 * q * (tr[3] - tr[2]))));
         }
-        out[f] = acc;
     }
 }
 
 /* A uniform sweep, steps [f0, f1) with f0 a multiple of FACET_RESEED: per block of FACET_RESEED
  * steps the phasors from sin/cos at the block's first step, then one product per step. */
-static void sum_sweep(const facet_state *s, const double *freq_hz, double df_hz, size_t f0, size_t f1,
-                      double complex *out)
+static void sum_sweep(const facet_state *s, const double complex *w3, const double *freq_hz, double df_hz, size_t f0,
+                      size_t f1, double complex *out)
 {
     size_t b, f, t;
     const double dq = 4.0 * GS_PI * df_hz / GS_C0;
-    for (f = f0; f < f1; f++)
-        out[f] = 0;
     for (b = f0; b < f1; b += FACET_RESEED) {
         size_t e = b + FACET_RESEED < f1 ? b + FACET_RESEED : f1;
         double qb = 4.0 * GS_PI * freq_hz[b] / GS_C0;
         for (t = 0; t < s->ntri; t++) {
-            const double *tr = s->tri + 4 * t;
+            const double *tr = s->tri + TRI_STRIDE * t;
             double ha = 0.5 * (tr[2] - tr[1]), hb = 0.5 * (tr[3] - tr[2]);
             double complex e0 = cis(qb * tr[1]), ea = cis(qb * ha), eb = cis(qb * hb);
             double complex r0 = cis(dq * tr[1]), ra = cis(dq * ha), rb = cis(dq * hb);
             for (f = b; f < e; f++) {
                 double q = qb + (double)(f - b) * dq;
-                out[f] += facet_tri_dd(tr[0], tr + 1, q, e0, ea, eb);
+                acc(out, w3, t, f, facet_tri_dd(tr[0], tr + 1, q, e0, ea, eb));
                 e0 *= r0;
                 ea *= ra;
                 eb *= rb;
@@ -639,40 +726,86 @@ static void *part_work(void *arg)
     facet_part *p = arg;
     const gs_aspect_in *in = p->in;
     if (in->uniform && in->nfreq >= 4)
-        sum_sweep(p->s, in->freq_hz, in->df_hz, p->f0, p->f1, p->out);
+        sum_sweep(p->s, p->w3, in->freq_hz, in->df_hz, p->f0, p->f1, p->out);
     else
-        sum_direct(p->s, in->freq_hz, p->f0, p->f1, p->out);
+        sum_direct(p->s, p->w3, in->freq_hz, p->f0, p->f1, p->out);
     return NULL;
 }
 
-static gs_status facets_add(void *state, gs_aspect_ctx *c, gs_err *err)
+/* The sums at every frequency into out (nfreq, or 3 nfreq with weights w3), zeroed first, on
+ * shares of whole reseed blocks: the same bits for any thread count. */
+static void facet_sums(const facet_state *s, const double complex *w3, const gs_aspect_in *in, double complex *out)
 {
-    facet_state *s = state;
-    const gs_aspect_in *in = c->in;
     facet_part part[GS_MAX_THREADS];
-    double complex *sum;
-    size_t nf = in->nfreq, f, blocks, b0;
+    size_t nf = in->nfreq, blocks, b0;
     int nthr = in->threads < 1 ? 1 : in->threads > GS_MAX_THREADS ? GS_MAX_THREADS : in->threads, k;
-    if (s->ntri == 0 || c->polarimetric)
-        return GS_OK;
-    if (!(sum = malloc(nf * sizeof *sum)))
-        return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
-    /* shares of whole reseed blocks: the same bits for any thread count */
+    memset(out, 0, (w3 ? 3 : 1) * nf * sizeof *out);
     blocks = (nf + FACET_RESEED - 1) / FACET_RESEED;
     if ((size_t)nthr > blocks)
         nthr = (int)blocks;
     for (k = 0, b0 = 0; k < nthr; k++) {
         size_t nb = blocks / (size_t)nthr + ((size_t)k < blocks % (size_t)nthr);
         part[k].s = s;
+        part[k].w3 = w3;
         part[k].in = in;
         part[k].f0 = b0 * FACET_RESEED;
         part[k].f1 = (b0 + nb) * FACET_RESEED < nf ? (b0 + nb) * FACET_RESEED : nf;
-        part[k].out = sum;
+        part[k].out = out;
         b0 += nb;
     }
     gs_run_parallel(nthr, part_work, part, sizeof *part);
+}
+
+static gs_status facets_add(void *state, gs_aspect_ctx *c, gs_err *err)
+{
+    facet_state *s = state;
+    double complex *sum;
+    size_t f, nf = c->in->nfreq;
+    if (s->ntri == 0 || c->polarimetric)
+        return GS_OK; /* with materials: gs_term_facets_add_pol, from the materials term */
+    if (!(sum = malloc(nf * sizeof *sum)))
+        return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
+    facet_sums(s, NULL, c->in, sum);
     for (f = 0; f < nf; f++)
         c->ipo[f] += sum[f];
+    free(sum);
+    return GS_OK;
+}
+
+gs_status gs_term_facets_add_pol(const void *state, gs_aspect_ctx *c, const gs_po_mat *pm, gs_err *err)
+{
+    facet_state *s = (facet_state *)state;
+    double complex *sum;
+    size_t f, t, nf = c->in->nfreq;
+    if (!s || s->ntri == 0)
+        return GS_OK;
+    if (s->ntri > s->w3cap) {
+        double complex *w = realloc(s->w3, 3 * s->ntri * sizeof *w);
+        if (!w)
+            return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
+        s->w3 = w;
+        s->w3cap = s->ntri;
+    }
+    for (t = 0; t < s->ntri; t++) {
+        size_t face = (size_t)s->tri[TRI_STRIDE * t + 4];
+        const double *pl = s->pl + 4 * face;
+        double len = sqrt(1.0 + pl[1] * pl[1] + pl[2] * pl[2]), n[3];
+        /* h = h0 + gx x + gy y: the face's normal toward the radar is (-gx, -gy, 1) */
+        n[0] = -pl[1] / len;
+        n[1] = -pl[2] / len;
+        n[2] = 1.0 / len;
+        gs_po_mat_face_weight(pm, face, n, s->w3 + 3 * t);
+    }
+    if (!(sum = malloc(3 * nf * sizeof *sum)))
+        return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
+    facet_sums(s, s->w3, c->in, sum);
+    for (f = 0; f < nf; f++) {
+        double complex co = -I * (2.0 * sqrt(GS_PI) * c->in->freq_hz[f] / GS_C0);
+        c->rows[f].S.s[GS_POL_VV] += co * sum[3 * f];
+        c->rows[f].S.s[GS_POL_HH] += co * sum[3 * f + 1];
+        c->rows[f].S.s[GS_POL_HV] += co * sum[3 * f + 2];
+        c->rows[f].S.s[GS_POL_VH] += co * sum[3 * f + 2];
+    }
     free(sum);
     return GS_OK;
 }

@@ -55,11 +55,12 @@ static gs_status mat_add(void *state, gs_aspect_ctx *c, gs_err *err)
     for (f = 0; f < nf && ef; f++)
         if (!c->subpix_on[f])
             ef = NULL;
+    gs_po_mat_skip_faces(s->pm, c->facet_face);
     if ((st = gs_po_mat_aspect(s->pm, in->v, in->fb, in->id_class, &c->pf, c->o->po.quad, c->rim, ef, in->freq_hz, nf,
                                c->rows, err)))
         return st;
     if (!c->sil_partial || !c->pf.has_w)
-        return GS_OK;
+        return gs_term_facets_add_pol(c->facet_state, c, s->pm, err);
     if (nf > s->cap) {
         gs_rcs_row *p = realloc(s->plain, nf * sizeof *p);
         if (!p)
@@ -82,7 +83,7 @@ static gs_status mat_add(void *state, gs_aspect_ctx *c, gs_err *err)
         for (q = 0; q < GS_NPOL; q++)
             c->rows[f].S.s[q] = w * c->rows[f].S.s[q] + (1.0 - w) * s->plain[f].S.s[q];
     }
-    return GS_OK;
+    return gs_term_facets_add_pol(c->facet_state, c, s->pm, err);
 }
 
 static void mat_release(void *state)

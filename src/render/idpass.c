@@ -3,6 +3,7 @@
  * encode a material class, rendered through the same renderer and view as the GRECO frame.
  */
 #include "grecosim/idpass.h"
+#include "grecosim/osmesa.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -192,6 +193,10 @@ gs_renderer_fn gs_idpass_face_renderer(gs_renderer_fn render)
         return gs_render_fast_faces;
     if (render == gs_render_sim)
         return gs_render_sim_faces;
+    if (render == gs_render_osmesa)
+        return gs_render_osmesa_faces;
+    if (render == gs_render_osmesa_gl)
+        return gs_render_osmesa_gl_faces;
     return NULL;
 }
 
@@ -214,9 +219,16 @@ gs_status gs_idpass_render_faces(gs_idpass *ip, const gs_machine *m, const gs_me
         ip->face = p;
         ip->face_cap = n;
     }
-    for (i = 0; i < n; i++) {
-        uint32_t id = gs_frame_covered(&ip->ffb, i) ? gs_hw_decode_index(m, ip->ffb.rgb + 3 * i) : 0;
-        ip->face[i] = id >= 1 && id <= mesh->nfaces ? (int32_t)(id - 1) : -1;
+    {
+        /* the frame's own format (OSMesa's is 8 bits a channel whatever the machine's) */
+        gs_machine fm = *m;
+        fm.colour_bits = ip->ffb.colour_bits;
+        if (fm.colour_bits != m->colour_bits)
+            fm.colourindex.index_bits = 24;
+        for (i = 0; i < n; i++) {
+            uint32_t id = gs_frame_covered(&ip->ffb, i) ? gs_hw_decode_index(&fm, ip->ffb.rgb + 3 * i) : 0;
+            ip->face[i] = id >= 1 && id <= mesh->nfaces ? (int32_t)(id - 1) : -1;
+        }
     }
     return GS_OK;
 }

@@ -155,6 +155,18 @@ gs_status gs_render_osmesa_gl(const gs_machine *m, const gs_mesh *mesh, const gs
     return gs_render_osmesa(m, mesh, v, fb, stats, err);
 }
 
+gs_status gs_render_osmesa_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                 gs_render_stats *stats, gs_err *err)
+{
+    return gs_render_osmesa(m, mesh, v, fb, stats, err);
+}
+
+gs_status gs_render_osmesa_gl_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                    gs_render_stats *stats, gs_err *err)
+{
+    return gs_render_osmesa(m, mesh, v, fb, stats, err);
+}
+
 const char *gs_osmesa_version(void) { return NULL; }
 
 #else
@@ -237,7 +249,7 @@ static int osm_back(const gs_machine *m, const gs_hw_cvert c[3])
  *          Read-back: the RGBA8 buffer, and OSMesaGetDepthBuffer's 4-byte values & 0xFFFFFF.
  */
 static gs_status osm_render(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
-                            gs_render_stats *stats, gs_err *err, int snapped)
+                            gs_render_stats *stats, gs_err *err, int snapped, int faces)
 {
     gs_render_stats s;
     gs_hw_state st;
@@ -259,6 +271,9 @@ static gs_status osm_render(const gs_machine *m, const gs_mesh *mesh, const gs_v
     if (v->width < 1 || v->height < 1 || v->width > GS_HW_MAX_VIEWPORT || v->height > GS_HW_MAX_VIEWPORT)
         return gs_err_set(err, GS_ERR_RANGE, "renderer osmesa: view size %dx%d out of range (1..%d a side)",
                           v->width, v->height, GS_HW_MAX_VIEWPORT);
+    if (faces && mesh->nfaces > GS_FACE_ID_MAX)
+        return gs_err_set(err, GS_ERR_RANGE, "face-ID frame: %zu faces, but 24 index bits name at most %lu",
+                          mesh->nfaces, (unsigned long)GS_FACE_ID_MAX);
     gs_view_state(v, &st);
     fm = *m;
     fm.z_bits = 24;
@@ -290,7 +305,7 @@ static gs_status osm_render(const gs_machine *m, const gs_mesh *mesh, const gs_v
             rc = gs_err_set(err, GS_ERR_ARG, "renderer osmesa: face %zu has a vertex index out of range", f);
             goto done;
         }
-        back = osm_back(m, tri) && st.two_sided;
+        back = !faces && osm_back(m, tri) && st.two_sided;
         for (k = 0; k < 3; k++) {
             float *pp = &vpos[9 * ndraw + 3 * k], *cc = &vcol[9 * ndraw + 3 * k];
             if (snapped) {
@@ -305,7 +320,9 @@ static gs_status osm_render(const gs_machine *m, const gs_mesh *mesh, const gs_v
                 to_float(mesh->pos[mesh->tri[f][k]], pp);
             }
             for (c = 0; c < 3; c++)
-                cc[c] = back ? 1.0f - tri[k].col[c] : tri[k].col[c];
+                cc[c] = faces  ? (float)(((f + 1) >> (8 * c)) & 255u) / 255.0f /* the index's bytes, R low */
+                        : back ? 1.0f - tri[k].col[c]
+                               : tri[k].col[c];
         }
         ndraw++;
     }
@@ -355,7 +372,7 @@ static gs_status osm_render(const gs_machine *m, const gs_mesh *mesh, const gs_v
     glDisable(GL_DITHER);
     glDisable(GL_MULTISAMPLE);
     glDisable(GL_BLEND);
-    glShadeModel(GL_SMOOTH);
+    glShadeModel(faces ? GL_FLAT : GL_SMOOTH);
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
@@ -424,13 +441,27 @@ done:
 gs_status gs_render_osmesa(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                            gs_render_stats *stats, gs_err *err)
 {
-    return osm_render(m, mesh, v, fb, stats, err, 1);
+    return osm_render(m, mesh, v, fb, stats, err, 1, 0);
+}
+
+/* The face-ID frame through OSMesa: flat colours, the bytes of f + 1 (R low), no complement; the
+ * frame is 8 bits a channel, decoded as 24 index bits. */
+gs_status gs_render_osmesa_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                 gs_render_stats *stats, gs_err *err)
+{
+    return osm_render(m, mesh, v, fb, stats, err, 1, 1);
+}
+
+gs_status gs_render_osmesa_gl_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
+                                    gs_render_stats *stats, gs_err *err)
+{
+    return osm_render(m, mesh, v, fb, stats, err, 0, 1);
 }
 
 gs_status gs_render_osmesa_gl(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                               gs_render_stats *stats, gs_err *err)
 {
-    return osm_render(m, mesh, v, fb, stats, err, 0);
+    return osm_render(m, mesh, v, fb, stats, err, 0, 0);
 }
 
 #endif
