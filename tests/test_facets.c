@@ -546,5 +546,81 @@ int main(void)
     body("box on a plate", &m, 0, 0.1, 8, 33);
     gs_mesh_release(&m);
 
+    /* the folded plates: two 0.15 x 0.3 m plates meeting on a 0.3 m ridge along y, each tilted by
+     * half the fold from the xy plane (an open roof), 3 GHz, phi 0, theta 0..85 */
+    {
+        static const double folds[4] = {5, 10, 20, 40};
+        int fi, th;
+        for (fi = 0; fi < 4; fi++) {
+            double t = folds[fi] * GS_PI / 360, worst = 0, wth = 0, wgot = 0, wref = 0;
+            gs_vec3 r0 = gs_v3(0, -0.15, 0), r1 = gs_v3(0, 0.15, 0);
+            gs_vec3 a0 = gs_v3(0.15 * cos(t), -0.15, -0.15 * sin(t)), a1 = gs_v3(0.15 * cos(t), 0.15, -0.15 * sin(t));
+            gs_vec3 b0 = gs_v3(-0.15 * cos(t), -0.15, -0.15 * sin(t)), b1 = gs_v3(-0.15 * cos(t), 0.15, -0.15 * sin(t));
+            gs_mesh_init(&m);
+            add_quad(&m, r0, a0, a1, r1);
+            add_quad(&m, r0, r1, b1, b0);
+            flat(&m);
+            for (th = 0; th <= 85; th += 5) {
+                double ref = sigma_of(po_visible(&m, th, 0, 3e9), 3e9);
+                double got = chain_sigma(&m, th, 0, 3e9, 16, GS_FACETS_AUTO), d = fabs(db(got) - db(ref));
+                if (d >= worst) {
+                    worst = d;
+                    wth = th;
+                    wgot = db(got);
+                    wref = db(ref);
+                }
+                if (th == 70 && fi == 1)
+                    printf("  10 deg fold, theta 70: %.4f dBsm (exact facet PO %.4f; the issue's figure -23.46)\n", db(got),
+                           db(ref));
+            }
+            gt_check(worst <= 0.05, "plates folded %g deg, 3 GHz, theta 0..85 every 5, defaults but --edges none: worst "
+                     "%.4f dB (tolerance 0.05) at theta %g: %.4f vs %.4f dBsm", folds[fi], worst, wth, wgot, wref);
+            gs_mesh_release(&m);
+        }
+    }
+
+    /* a uniform sweep of 256 frequencies (the phasor recurrence) against the direct sums */
+    {
+        gs_vec3 p[102];
+        gs_machine mach;
+        gs_rcs_job job;
+        gs_rcs_row *ra = NULL, *rb = NULL;
+        size_t na = 0, nb = 0, k;
+        gs_err err;
+        double worst = 0;
+        rs = 0x5eed5eedULL;
+        for (k = 0; k < 102; k++) {
+            double z = gt_urange(&rs, -1, 1), a = gt_urange(&rs, 0, 2 * GS_PI), r = sqrt(1 - z * z);
+            p[k] = gs_v3(0.12 * r * cos(a), 0.09 * r * sin(a), 0.1 * z);
+        }
+        gs_mesh_init(&m);
+        hull(&m, p, 102);
+        flat(&m);
+        gs_machine_default(&mach);
+        gs_rcs_job_init(&job, &m, &mach);
+        job.theta_deg = gs_sweep_point(37);
+        job.phi_deg = gs_sweep_point(61);
+        job.freq_hz.start = 8e9;
+        job.freq_hz.step = 4e9 / 255;
+        job.freq_hz.stop = 12e9;
+        job.freq_hz.n = 256;
+        job.terms.edge_currents.mode = GS_EDGES_NONE;
+        if (gs_rcs_run(&job, &ra, &na, NULL, &err) == GS_OK) {
+            job.terms.po.sweep_direct = 1;
+            if (gs_rcs_run(&job, &rb, &nb, NULL, &err) == GS_OK && na == 256 && nb == 256)
+                for (k = 0; k < na; k++) {
+                    double sa = creal(ra[k].S.s[GS_POL_VV] * conj(ra[k].S.s[GS_POL_VV]));
+                    double sb = creal(rb[k].S.s[GS_POL_VV] * conj(rb[k].S.s[GS_POL_VV]));
+                    worst = fmax(worst, fabs(db(sa) - db(sb)));
+                }
+        }
+        gt_check(na == 256 && nb == 256 && worst <= 0.01,
+                 "200-face hull, 256 frequencies 8..12 GHz: the sweep's recurrence against the direct sums, worst %.2e dB "
+                 "(tolerance 0.01)", worst);
+        free(ra);
+        free(rb);
+        gs_mesh_release(&m);
+    }
+
     return gt_finish("test_facets");
 }

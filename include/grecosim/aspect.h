@@ -64,8 +64,9 @@ typedef struct gs_facet_opts {
 typedef struct gs_po_opts {
     gs_quad quad;              /* GS_QUAD_SINC (default) or GS_QUAD_PLAIN */
     int compute;               /* GS_COMPUTE_C (default) or GS_COMPUTE_OPENCL */
-    int sweep_direct;          /* 1: the per-frequency direct sum even for a uniform sweep; 0 (default):
-                                  the recurrence of gs_po_integral_sweep from 4 frequencies on */
+    int sweep_direct;          /* 1: the per-frequency direct sum even for a uniform sweep (the pixel sum
+                                  and the facet term's); 0 (default): the recurrences
+                                  (gs_po_integral_sweep, the facet phasors) from 4 frequencies on */
 } gs_po_opts;
 
 typedef struct gs_silhouette_opts {

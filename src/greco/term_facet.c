@@ -663,6 +663,7 @@ typedef struct facet_part {
     const facet_state *s;
     const double complex *w3;  /* weights, or NULL */
     const gs_aspect_in *in;
+    int sweep;                 /* the recurrence (a uniform sweep of 4 or more, po.sweep_direct 0) */
     size_t f0, f1;             /* frequencies [f0, f1) */
     double complex *out;
 } facet_part;
@@ -725,7 +726,7 @@ static void *part_work(void *arg)
 {
     facet_part *p = arg;
     const gs_aspect_in *in = p->in;
-    if (in->uniform && in->nfreq >= 4)
+    if (p->sweep)
         sum_sweep(p->s, p->w3, in->freq_hz, in->df_hz, p->f0, p->f1, p->out);
     else
         sum_direct(p->s, p->w3, in->freq_hz, p->f0, p->f1, p->out);
@@ -734,8 +735,10 @@ static void *part_work(void *arg)
 
 /* The sums at every frequency into out (nfreq, or 3 nfreq with weights w3), zeroed first, on
  * shares of whole reseed blocks: the same bits for any thread count. */
-static void facet_sums(const facet_state *s, const double complex *w3, const gs_aspect_in *in, double complex *out)
+static void facet_sums(const facet_state *s, const double complex *w3, const gs_aspect_ctx *c, double complex *out)
 {
+    const gs_aspect_in *in = c->in;
+    int sweep = in->uniform && in->nfreq >= 4 && !c->o->po.sweep_direct;
     facet_part part[GS_MAX_THREADS];
     size_t nf = in->nfreq, blocks, b0;
     int nthr = in->threads < 1 ? 1 : in->threads > GS_MAX_THREADS ? GS_MAX_THREADS : in->threads, k;
@@ -748,6 +751,7 @@ static void facet_sums(const facet_state *s, const double complex *w3, const gs_
         part[k].s = s;
         part[k].w3 = w3;
         part[k].in = in;
+        part[k].sweep = sweep;
         part[k].f0 = b0 * FACET_RESEED;
         part[k].f1 = (b0 + nb) * FACET_RESEED < nf ? (b0 + nb) * FACET_RESEED : nf;
         part[k].out = out;
@@ -765,7 +769,7 @@ static gs_status facets_add(void *state, gs_aspect_ctx *c, gs_err *err)
         return GS_OK; /* with materials: gs_term_facets_add_pol, from the materials term */
     if (!(sum = malloc(nf * sizeof *sum)))
         return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
-    facet_sums(s, NULL, c->in, sum);
+    facet_sums(s, NULL, c, sum);
     for (f = 0; f < nf; f++)
         c->ipo[f] += sum[f];
     free(sum);
@@ -798,7 +802,7 @@ gs_status gs_term_facets_add_pol(const void *state, gs_aspect_ctx *c, const gs_p
     }
     if (!(sum = malloc(3 * nf * sizeof *sum)))
         return gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
-    facet_sums(s, s->w3, c->in, sum);
+    facet_sums(s, s->w3, c, sum);
     for (f = 0; f < nf; f++) {
         double complex co = -I * (2.0 * sqrt(GS_PI) * c->in->freq_hz[f] / GS_C0);
         c->rows[f].S.s[GS_POL_VV] += co * sum[3 * f];
