@@ -184,6 +184,9 @@ run: deps
 bench: deps
 	@$(MAKE) --no-print-directory NODEPS=1 all $(BENCHES)
 	@for b in $(BENCHES); do $$b || exit 1; done
+	@# the numpy peer of bench_facets, where a python3 with numpy is found
+	@for p in python3 /usr/bin/python3; do if $$p -c 'import numpy' 2>/dev/null; then \
+	    $$p tools/bench_facets_numpy.py || exit 1; break; fi; done
 
 validate: deps
 	@$(MAKE) --no-print-directory NODEPS=1 $(BUILD)/validate

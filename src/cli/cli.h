@@ -90,9 +90,10 @@ int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o);
     {"facets", "auto|exact|pixels",                                                                                    \
      "flat faces by the exact PO integral over their visible polygons, visibility from the machine's colour-index "    \
      "face-ID frame (auto, the default: a face is flat when the mesh has no vertex normals or its three vertex "       \
-     "normals equal its face normal within 0.08 deg; curved faces keep the pixel sum; a renderer without a "          \
-     "colour-index mode, osmesa, and --quad plain sum every face by pixels), exact (the same, an error where it "      \
-     "cannot run), or pixels (every face by the pixel sum); flat faces are never tapered by the silhouette window",    \
+     "normals equal its face normal within 0.08 deg; curved faces keep the pixel sum, and so does every face with "   \
+     "--quad plain or beyond the 16,777,215 faces a 24-bit index names), exact (the same, an error where the "        \
+     "face-ID frame cannot be drawn), or pixels (every face by the pixel sum); flat faces are never tapered by the "   \
+     "silhouette window",                                                                                              \
      NULL, NULL},                                                                                                      \
         {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},                       \
         {"silhouette", "on|off",                                                                                       \

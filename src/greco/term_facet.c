@@ -48,7 +48,6 @@
 #include "../geom/weld.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -135,7 +134,7 @@ static double complex facet_tri_dd(double area, const double *h, double q, doubl
     /* e[0,1] = e^{j(y0+y1)/2} sinc(a), e[1,2] = e^{j(y1+y2)/2} sinc(b) */
     f01 = e0 * ea * (fabs(a) < 0.1 ? sinc_s(a) : cimag(ea) / a);
     f12 = e0 * ea * ea * eb * (fabs(b) < 0.1 ? sinc_s(b) : cimag(eb) / b);
-    return 2.0 * area * (f12 - f01) / (I * D);
+    return (-2.0 * area / D) * I * (f12 - f01); /* / (j D), without a complex division */
 }
 
 static double complex cis(double x) { return cos(x) + I * sin(x); }
@@ -474,13 +473,12 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     s->ntri = 0;
     s->n_full = s->n_clipped = s->n_hidden = s->n_pixels = 0;
     c->all_flat = s->any_flat && !s->any_curved;
-    if (getenv("GS_FACET_DEBUG"))
-        fprintf(stderr, "facets: id %p, flat %d curved %d mode %d\n", (const void *)id, s->any_flat, s->any_curved, mode);
     if (!id) {
         if (mode == GS_FACETS_EXACT && s->any_flat)
             return gs_err_set(err, GS_ERR_ARG,
-                              "--facets exact: no face-ID frame (the renderer has no colour-index mode: use the fast "
-                              "or the sim renderer, or --facets auto)");
+                              "--facets exact: no face-ID frame (the renderer has no colour-index mode, or the mesh's "
+                              "%zu faces are more than the machine's colour index names): use --facets auto",
+                              s->nfaces);
         return GS_OK; /* every face by pixels; all_flat still turns the window off */
     }
     if ((st = grow(s, npix, err)))
@@ -628,13 +626,7 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
                 }
                 s->exact[f] = 1;
                 s->n_clipped++;
-                if (getenv("GS_FACET_DEBUG")) {
-                    int q;
-                    fprintf(stderr, "  face %zu: %d occluders:", f, nocc);
-                    for (q = 0; q < nocc; q++)
-                        fprintf(stderr, " %u", occ[q]);
-                    fprintf(stderr, "\n");
-                }
+
             }
         }
     for (p = 0; p < npix; p++) {
@@ -651,9 +643,7 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     c->pixmap = s->pixmap;
     c->facet_face = s->exact;
     c->facet_state = s;
-    if (getenv("GS_FACET_DEBUG"))
-        fprintf(stderr, "facets: %zu full, %zu clipped, %zu hidden, %zu to pixels, %zu triangles\n", s->n_full,
-                s->n_clipped, s->n_hidden, s->n_pixels, s->ntri);
+
     return GS_OK;
 }
 

@@ -209,7 +209,9 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req
     tm->sim_frame_s += rs.sim_frame_s;
     e->in.id_class = NULL;
     e->in.face_id = NULL;
-    if ((gs_aspect_frames_wanted(e->chain) & GS_FRAME_FACES) && gs_idpass_face_renderer(e->render)) {
+    if ((gs_aspect_frames_wanted(e->chain) & GS_FRAME_FACES) && gs_idpass_face_renderer(e->render) &&
+        job->mesh->nfaces <= gs_render_face_capacity(job->machine)) {
+        /* (beyond the capacity the chain gets no face-ID frame: --facets auto sums by pixels) */
         /* the face-ID frame: the same geometry in the machine's colour-index mode */
         if ((st = gs_idpass_render_faces(&e->ip, job->machine, job->mesh, &e->v, gs_idpass_face_renderer(e->render),
                                          e->render_threads, err)))
