@@ -6,12 +6,46 @@
 #include "physics.h"
 #include "testutil.h"
 
+/* gs_sincos_n (the C pixel sums' sines and cosines) against libm: random arguments over the
+ * ranges the sums meet (phases 2 k h to 1e5 rad, sinc arguments, tiny ones, quadrant edges), any
+ * block position, and the libm fallback beyond GS_SINCOS_FAST_MAX. */
+static void check_sincos(void)
+{
+    enum { N = 200000 };
+    static double x[N], s[N], c[N];
+    uint64_t rs = 0x51c05u;
+    double worst = 0, worst_x = 0;
+    size_t i;
+    int same = 1;
+    for (i = 0; i < N; i++) {
+        double r = gt_urand(&rs), mag = i % 4 == 0 ? 1e-6 : i % 4 == 1 ? 10 : i % 4 == 2 ? 1e5 : 2e6;
+        x[i] = (2 * r - 1) * mag;
+        if (i % 97 == 0)
+            x[i] = (double)(i % 13) * (PH_PI / 4); /* quadrant edges */
+    }
+    gs_sincos_n(x, N, s, c);
+    for (i = 0; i < N; i++) {
+        double e = fmax(fabs(s[i] - sin(x[i])), fabs(c[i] - cos(x[i])));
+        if (e > worst)
+            worst = e, worst_x = x[i];
+    }
+    for (i = 0; i + 7 < N && same; i += 1001) { /* the same bits one at a time */
+        double s1, c1;
+        gs_sincos_n(x + i + 7, 1, &s1, &c1);
+        same = s1 == s[i + 7] && c1 == c[i + 7];
+    }
+    gt_check(worst <= 4.5e-16 && same,
+             "gs_sincos_n against libm sin/cos, %d arguments to +-2e6: worst |difference| %.2e at x = %.6g "
+             "(<= 4.5e-16 = 2^-51); one at a time the same bits: %d", N, worst, worst_x, same);
+}
+
 int main(void)
 {
     const double f = 10e9, lambda = PH_C0 / f, k = 2 * PH_PI / lambda;
     const int W = 200, H = 120, zbits = 24, cbits = 8;
     const double slopes[] = {0.0, 0.3, 1.0, 2.5};
     size_t si;
+    check_sincos();
     for (si = 0; si < sizeof slopes / sizeof *slopes; si++) {
         double s = slopes[si], D = lambda / 16, h0 = 0.02;
         gs_frame fb;

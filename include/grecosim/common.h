@@ -64,6 +64,14 @@ gs_vec3 gs_phi_hat(double theta_rad, double phi_rad);     /* H */
 int gs_parse_double(const char *s, double *out);
 int gs_parse_int(const char *s, long *out);
 
+/* sin and cos of x[0..n) into s, c (either may be NULL), in blocks the compiler can keep in
+ * vector registers: Cody-Waite reduction by pi/2 in three parts (exact products for |x| below
+ * GS_SINCOS_FAST_MAX) and the fdlibm kernel polynomials on [-pi/4, pi/4]; within 2^-52 absolute
+ * of libm (tests/test_po_unit.c checks it); beyond GS_SINCOS_FAST_MAX, and for non-finite x, libm.
+ * The same x gives the same bits whatever n and the position in the array. */
+#define GS_SINCOS_FAST_MAX 1.0e6
+void gs_sincos_n(const double *x, size_t n, double *s, double *c);
+
 /* Trim leading and trailing white space (isspace) in place; returns the new start. */
 char *gs_str_trim(char *s);
 

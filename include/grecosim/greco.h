@@ -150,6 +150,12 @@ double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i);
  * gs_po_integral sums: D^2 e^{j 2 k h} times the quadrature and window weights). */
 double complex gs_po_pixel_term(const gs_po_frame *pf, gs_quad quad, double freq_hz, size_t i);
 
+/* The terms of entries i0 .. i0 + n - 1 of pf (n <= GS_PO_BLOCK) at wavenumber k (rad/m), over
+ * D^2: t[j] = w cos(2 k h), u[j] = w sin(2 k h), w the quadrature and window weights; the sines
+ * and cosines by gs_sincos_n.  What gs_po_integral, gs_po_pixel_term and the material sum add. */
+#define GS_PO_BLOCK 256
+void gs_po_block(const gs_po_frame *pf, gs_quad quad, double k, size_t i0, size_t n, double *t, double *u);
+
 /* Scattering matrix of a PEC target from its PO integral at frequency f. */
 void gs_po_smatrix_pec(double complex i_po, double freq_hz, gs_smatrix *S);
 

@@ -414,29 +414,50 @@ gs_status gs_po_frame_decode_map_mt(gs_po_frame *pf, const gs_frame *fb, const g
     return GS_OK;
 }
 
-static double sinc(double u)
+/* sin(u)/u from the sine s of u: 1 - u^2/6 for |u| < 1e-4 */
+static inline double sinc_of(double u, double s) { return fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : s / u; }
+
+void gs_po_block(const gs_po_frame *pf, gs_quad quad, double k, size_t i0, size_t n, double *t, double *u)
 {
-    if (fabs(u) < 1e-4)
-        return 1.0 - u * u / 6.0;
-    return sin(u) / u;
+    double ph[GS_PO_BLOCK], a[GS_PO_BLOCK], b[GS_PO_BLOCK], sa[GS_PO_BLOCK], sb[GS_PO_BLOCK];
+    double kd = k * pf->pixel_m;
+    size_t j;
+    if (n == 0 || n > GS_PO_BLOCK)
+        return;
+    for (j = 0; j < n; j++) {
+        ph[j] = 2.0 * k * pf->h_m[i0 + j];
+        a[j] = kd * pf->sx[i0 + j];
+        b[j] = kd * pf->sy[i0 + j];
+    }
+    gs_sincos_n(ph, n, u, t); /* u = sin, t = cos, weighted below */
+    if (quad == GS_QUAD_SINC) {
+        gs_sincos_n(a, n, sa, NULL);
+        gs_sincos_n(b, n, sb, NULL);
+    }
+    for (j = 0; j < n; j++) {
+        double w = quad == GS_QUAD_SINC ? sinc_of(a[j], sa[j]) * sinc_of(b[j], sb[j]) : 1.0;
+        if (pf->has_w)
+            w *= pf->w[i0 + j];
+        t[j] *= w;
+        u[j] *= w;
+    }
 }
 
 void gs_po_integral(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,
                     double complex *I_out)
 {
-    size_t f, p;
-    double d2 = pf->pixel_m * pf->pixel_m;
+    size_t f, p, j;
+    double d2 = pf->pixel_m * pf->pixel_m, t[GS_PO_BLOCK], u[GS_PO_BLOCK];
     for (f = 0; f < nfreq; f++) {
         double k = 2.0 * GS_PI * freq_hz[f] / GS_C0;
-        double kd = k * pf->pixel_m;
         double re = 0, im = 0;
-        for (p = 0; p < pf->n; p++) {
-            double ph = 2.0 * k * pf->h_m[p];
-            double w = quad == GS_QUAD_SINC ? sinc(kd * pf->sx[p]) * sinc(kd * pf->sy[p]) : 1.0;
-            if (pf->has_w)
-                w *= pf->w[p];
-            re += w * cos(ph);
-            im += w * sin(ph);
+        for (p = 0; p < pf->n; p += GS_PO_BLOCK) {
+            size_t n = pf->n - p < GS_PO_BLOCK ? pf->n - p : GS_PO_BLOCK;
+            gs_po_block(pf, quad, k, p, n, t, u);
+            for (j = 0; j < n; j++) {
+                re += t[j];
+                im += u[j];
+            }
         }
         I_out[f] = d2 * (re + I * im);
     }
@@ -476,11 +497,9 @@ void gs_po_integral_mt(const gs_po_frame *pf, gs_quad quad, const double *freq_h
 
 double complex gs_po_pixel_term(const gs_po_frame *pf, gs_quad quad, double freq_hz, size_t i)
 {
-    double k = 2.0 * GS_PI * freq_hz / GS_C0, kd = k * pf->pixel_m, ph = 2.0 * k * pf->h_m[i];
-    double w = quad == GS_QUAD_SINC ? sinc(kd * pf->sx[i]) * sinc(kd * pf->sy[i]) : 1.0;
-    if (pf->has_w)
-        w *= pf->w[i];
-    return pf->pixel_m * pf->pixel_m * w * (cos(ph) + I * sin(ph));
+    double k = 2.0 * GS_PI * freq_hz / GS_C0, t, u;
+    gs_po_block(pf, quad, k, i, 1, &t, &u); /* the sum's term, bit for bit */
+    return pf->pixel_m * pf->pixel_m * (t + I * u);
 }
 
 void gs_po_smatrix_pec(double complex Ipo, double freq_hz, gs_smatrix *S)

@@ -436,13 +436,6 @@ static gs_status grow(double complex **a, size_t *cap, size_t n, gs_err *err)
     return GS_OK;
 }
 
-/* The same sinc as po.c's (the PEC chain's pixel terms, bit for bit). */
-static double sinc(double u)
-{
-    if (fabs(u) < 1e-4)
-        return 1.0 - u * u / 6.0;
-    return sin(u) / u;
-}
 
 /* ---- material boundaries inside the silhouette band ----
  *
@@ -574,23 +567,22 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, 
         }
     }
     for (f = 0; f < nfreq; f++) {
-        double k = 2.0 * GS_PI * freq_hz[f] / GS_C0, kd = k * pf->pixel_m, lambda = GS_C0 / freq_hz[f];
+        double k = 2.0 * GS_PI * freq_hz[f] / GS_C0, lambda = GS_C0 / freq_hz[f];
         double acc[6] = {0, 0, 0, 0, 0, 0}; /* re, im of VV, HH, HV */
         double complex Ipq[3], co;
         int q;
-        for (i = 0; i < pf->n; i++) {
-            double ph = 2.0 * k * pf->h_m[i];
-            double w = quad == GS_QUAD_SINC ? sinc(kd * pf->sx[i]) * sinc(kd * pf->sy[i]) : 1.0;
-            double t, u;
-            const double complex *W = pm->w + 3 * i;
-            if (pf->has_w)
-                w *= pf->w[i];
-            t = w * cos(ph);
-            u = w * sin(ph);
-            for (q = 0; q < 3; q++) {
-                double wr = creal(W[q]), wi = cimag(W[q]);
-                acc[2 * q] += wr * t - wi * u;
-                acc[2 * q + 1] += wr * u + wi * t;
+        for (i = 0; i < pf->n; i += GS_PO_BLOCK) {
+            size_t nb = pf->n - i < GS_PO_BLOCK ? pf->n - i : GS_PO_BLOCK, j;
+            double tb[GS_PO_BLOCK], ub[GS_PO_BLOCK];
+            gs_po_block(pf, quad, k, i, nb, tb, ub); /* the PEC sum's terms, bit for bit */
+            for (j = 0; j < nb; j++) {
+                const double complex *W = pm->w + 3 * (i + j);
+                double t = tb[j], u = ub[j];
+                for (q = 0; q < 3; q++) {
+                    double wr = creal(W[q]), wi = cimag(W[q]);
+                    acc[2 * q] += wr * t - wi * u;
+                    acc[2 * q + 1] += wr * u + wi * t;
+                }
             }
         }
         for (q = 0; q < 3; q++)
