@@ -52,6 +52,15 @@ static inline void sc_one(double x, double *so, double *co)
 void gs_sincos_n(const double *x, size_t n, double *s, double *c)
 {
     size_t i;
+    int fast = 1;
+    for (i = 0; i < n; i++)
+        fast &= fabs(x[i]) < GS_SINCOS_FAST_MAX; /* false for NaN */
+    if (fast && s && c) {
+        /* the common case, without a branch per element */
+        for (i = 0; i < n; i++)
+            sc_one(x[i], &s[i], &c[i]);
+        return;
+    }
     for (i = 0; i < n; i++) {
         double sv, cv;
         if (!(fabs(x[i]) < GS_SINCOS_FAST_MAX)) {
