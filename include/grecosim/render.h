@@ -87,7 +87,8 @@ gs_status gs_render_sim_faces(const gs_machine *m, const gs_mesh *mesh, const gs
 
 /* The geometry engine's work for a mesh, shared by the renderers that draw meshes directly:
  * every vertex transformed and lit into cv (mesh->nverts entries, the caller's array; a flat mesh's
- * vertices get the default normal, their colour is replaced per face), and face f's three corners
+ * vertices, and every vertex in colour-index mode, are transformed unlit, grey: their colour is set
+ * per face), and face f's three corners
  * (for a flat mesh coloured by its face normal).  gs_render_face_corners returns 0 if the face has
  * a vertex index out of range. */
 void gs_render_transform_mesh(const gs_hw_state *st, const gs_mesh *mesh, gs_hw_cvert *cv);

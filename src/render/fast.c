@@ -86,15 +86,25 @@ static void to_float(gs_vec3 v, float f[3])
     f[2] = (float)v.z;
 }
 
-/* Vertices [v0, v1) of mesh transformed and lit into cv. */
+/* Vertices [v0, v1) of mesh transformed and lit into cv.  Where no vertex colour is used (a flat
+ * mesh, whose faces are lit one by one, or the colour-index mode) the position alone: the
+ * geometry engine's transform without its lighting, the same bits (gs_hw_transform_colour). */
 static void transform_range(const gs_hw_state *st, const gs_mesh *mesh, gs_hw_cvert *cv, size_t v0, size_t v1)
 {
+    static const float grey[3] = {0.5f, 0.5f, 0.5f}; /* what a flat vertex's default normal would light */
     size_t i;
+    if (!mesh->nrm || st->colour_index) {
+        for (i = v0; i < v1; i++) {
+            float p[3];
+            to_float(mesh->pos[i], p);
+            gs_hw_transform_colour(st, p, grey, &cv[i]);
+        }
+        return;
+    }
     for (i = v0; i < v1; i++) {
-        float p[3], n[3] = {0.0f, 0.0f, 1.0f};
+        float p[3], n[3];
         to_float(mesh->pos[i], p);
-        if (mesh->nrm)
-            to_float(mesh->nrm[i], n);
+        to_float(mesh->nrm[i], n);
         gs_hw_transform_light(st, p, n, &cv[i]);
     }
 }
@@ -190,8 +200,8 @@ static gs_status render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_
         return rc;
     if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
         return rc;
-    gs_render_transform_mesh(&st, mesh, cv);
     st.colour_index = faces;
+    gs_render_transform_mesh(&st, mesh, cv);
 
     for (f = 0; f < mesh->nfaces; f++) {
         int np;
@@ -367,8 +377,8 @@ static gs_status render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const 
         sh[k].nshare = n;
         sh[k].fb = fb;
     }
+    st.colour_index = faces; /* the positions are the same bits either way */
     mt_run(sh, n, mt_transform);
-    st.colour_index = faces; /* after the transform: the positions are the same bits either way */
     mt_run(sh, n, mt_triangles);
     for (k = 0; k < n; k++) {
         if (sh[k].bad_face < bad)
