@@ -78,6 +78,8 @@ gs_status gs_render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_view 
  * more: the index travels as a float, exact to 2^24).  A mesh with more faces is GS_ERR_RANGE. */
 #define GS_FACE_ID_MAX 16777215u
 uint32_t gs_render_face_capacity(const gs_machine *m);
+/* GS_OK, or GS_ERR_RANGE "face-ID frame: N faces, but B index bits name at most C". */
+gs_status gs_render_face_check(const gs_machine *m, const gs_mesh *mesh, gs_err *err);
 gs_status gs_render_fast_faces(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                                gs_render_stats *stats, gs_err *err);
 gs_status gs_render_fast_faces_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,

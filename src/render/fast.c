@@ -162,8 +162,7 @@ uint32_t gs_render_face_capacity(const gs_machine *m)
     return n < GS_FACE_ID_MAX ? n : GS_FACE_ID_MAX;
 }
 
-/* The face-ID frame's checks: the mesh's faces against the machine's index. */
-static gs_status faces_check(const gs_machine *m, const gs_mesh *mesh, gs_err *err)
+gs_status gs_render_face_check(const gs_machine *m, const gs_mesh *mesh, gs_err *err)
 {
     if (mesh->nfaces > gs_render_face_capacity(m))
         return gs_err_set(err, GS_ERR_RANGE, "face-ID frame: %zu faces, but %d index bits name at most %lu",
@@ -196,7 +195,7 @@ static gs_status render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_
     size_t f;
 
     memset(&s, 0, sizeof s);
-    if (faces && (rc = faces_check(m, mesh, err)) != GS_OK)
+    if (faces && (rc = gs_render_face_check(m, mesh, err)) != GS_OK)
         return rc;
     if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
         return rc;
@@ -356,7 +355,7 @@ static gs_status render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const 
     if (n <= 1 || mesh->nfaces < 1024 || v->height < 2 * n)
         return render_fast(m, mesh, v, faces, fb, stats, err);
     memset(&s, 0, sizeof s);
-    if (faces && (rc = faces_check(m, mesh, err)) != GS_OK)
+    if (faces && (rc = gs_render_face_check(m, mesh, err)) != GS_OK)
         return rc;
     if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
         return rc;

@@ -20,9 +20,8 @@ static gs_status render_sim(const gs_machine *m, const gs_mesh *mesh, const gs_v
     gs_cmdbuf b;
     gs_sim_stats ss;
     gs_status rc;
-    if (faces && mesh->nfaces > gs_render_face_capacity(m))
-        return gs_err_set(err, GS_ERR_RANGE, "face-ID frame: %zu faces, but %d index bits name at most %lu",
-                          mesh->nfaces, gs_hw_index_bits(m), (unsigned long)gs_render_face_capacity(m));
+    if (faces && (rc = gs_render_face_check(m, mesh, err)) != GS_OK)
+        return rc;
     gs_cmdbuf_init(&b);
     rc = faces ? gs_driver_encode_faces(mesh, v, &b, err) : gs_driver_encode(mesh, v, &b, err);
     if (rc != GS_OK)
