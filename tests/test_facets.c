@@ -26,6 +26,9 @@
 
 #define C0 299792458.0
 
+/* The facet term's triangle integral (src/greco/term_facet.c, not in a public header). */
+double complex gs_facet_triangle(double area, const double h[3], double q);
+
 /* ---- meshes ---- */
 
 static void add_tri(gs_mesh *m, gs_vec3 a, gs_vec3 b, gs_vec3 c)
@@ -491,6 +494,43 @@ int main(void)
                  "3 and 10 GHz: worst relative difference %.2e (< 1e-9)", worst);
     }
 
+    /* the term's triangle integral (series below a radian of phase span, the divided differences
+     * above) against Gordon's form, phase spans from 1e-9 to 300 rad, one pair of heights nearly
+     * equal, in the image plane (a triangle of the plane z = h(x, y), q along z) */
+    {
+        double worst = 0, wspan = 0;
+        uint64_t r2 = 77;
+        for (i = 0; i < 4000; i++) {
+            double span = pow(10, gt_urange(&r2, -9, 2.5)), q = 400;
+            double x[3], y[3], h[3], a2;
+            double complex got, ref;
+            int k;
+            for (k = 0; k < 3; k++) {
+                x[k] = gt_urange(&r2, -0.05, 0.05);
+                y[k] = gt_urange(&r2, -0.05, 0.05);
+                h[k] = gt_urange(&r2, 0, span / q);
+            }
+            if (i % 5 == 0)
+                h[1] = h[0] + 1e-12 * span / q; /* a near pair */
+            a2 = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+            if (fabs(a2) < 1e-4)
+                continue;
+            got = gs_facet_triangle(0.5 * fabs(a2), h, q);
+            /* Gordon in 3D on the lifted triangle, projected: divide by n . z */
+            {
+                gs_vec3 A = gs_v3(x[0], y[0], h[0]), B = gs_v3(x[1], y[1], h[1]), C = gs_v3(x[2], y[2], h[2]);
+                gs_vec3 n = gs_v3_cross(gs_v3_sub(B, A), gs_v3_sub(C, A));
+                ref = gordon(A, B, C, gs_v3(0, 0, q)) * fabs(n.z) / gs_v3_norm(n);
+            }
+            if (cabs(got - ref) / cabs(ref) > worst) {
+                worst = cabs(got - ref) / cabs(ref);
+                wspan = span;
+            }
+        }
+        gt_check(worst < 1e-9, "the term's triangle integral against Gordon's form, 4000 triangles, phase spans 1e-9 .. "
+                 "300 rad: worst relative difference %.2e at span %.3g rad (< 1e-9)", worst, wspan);
+    }
+
     gs_mesh_init(&m);
     add_box(&m, gs_v3(-0.1, -0.1, -0.1), gs_v3(0.1, 0.1, 0.1));
     flat(&m);
@@ -619,6 +659,40 @@ int main(void)
                  "(tolerance 0.01)", worst);
         free(ra);
         free(rb);
+        gs_mesh_release(&m);
+    }
+
+    /* gs_rcs_run leaves the GRECO frame out on an all-flat mesh (the face-ID frame's depth serves),
+     * gs_eval keeps it: the rows must be the same bits, edge currents (z-buffer visibility) on */
+    {
+        gs_machine mach;
+        gs_rcs_job job;
+        gs_rcs_row *ra = NULL, rb[2];
+        size_t na = 0;
+        gs_err err;
+        gs_eval *e;
+        int same = 0;
+        gs_mesh_init(&m);
+        add_box(&m, gs_v3(-0.1, -0.05, -0.05), gs_v3(0.1, 0.05, 0.05));
+        add_box(&m, gs_v3(-0.1, -0.05, 0.05), gs_v3(-0.02, 0.05, 0.15));
+        flat(&m);
+        gs_mesh_find_edges(&m, 30 * GS_PI / 180);
+        gs_machine_default(&mach);
+        gs_rcs_job_init(&job, &m, &mach);
+        job.theta_deg = gs_sweep_point(52);
+        job.phi_deg = gs_sweep_point(33);
+        job.freq_hz.start = 8e9;
+        job.freq_hz.stop = 10e9;
+        job.freq_hz.step = 2e9;
+        job.freq_hz.n = 2;
+        if (gs_rcs_run(&job, &ra, &na, NULL, &err) == GS_OK && na == 2 && gs_eval_open(&e, &job, &err) == GS_OK) {
+            if (gs_eval_aspect(e, 52, 33, NULL, rb, NULL, &err) == GS_OK)
+                same = memcmp(ra, rb, sizeof rb) == 0;
+            gs_eval_close(e);
+        }
+        gt_check(same, "L-block with edge currents: gs_rcs_run (face-ID frame alone) == gs_eval (with the GRECO frame), "
+                 "bit for bit: %s", same ? "yes" : "no");
+        free(ra);
         gs_mesh_release(&m);
     }
 

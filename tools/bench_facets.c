@@ -3,8 +3,9 @@
  * "Facets and peers").
  *
  *   1. The facet path on a flat convex mesh (an icosphere of 81,920 facets, r 0.5 m, 10 GHz, the
- *      default chain but --edges none, one thread): time per aspect, and a uniform sweep of 256
- *      frequencies against one frequency (the issue asks at most 4 times).  The same mesh's
+ *      default chain but --edges none, one thread, gs_rcs_run over 7 aspects, which draws the
+ *      face-ID frame alone): time per aspect, and a uniform sweep of 256 frequencies against one
+ *      frequency (the issue asks at most 4 times).  The same mesh's
  *      exact vectorised facet sum without visibility in numpy is tools/bench_facets_numpy.py
  *      (make bench runs it when numpy is there).
  *   2. The in-tree OSMesa baseline: the same mesh rendered by Mesa (gs_render_osmesa_gl: object
@@ -156,50 +157,53 @@ static void peer(const char *name, const gs_mesh *m, int res, int facets_only)
     gs_po_frame_release(&pf);
 }
 
+/* Seconds per aspect of gs_rcs_run over NREP aspects (the run leaves the GRECO frame out where
+ * every face is on the facet path), median of 3 runs. */
+static double run_per_aspect(gs_rcs_job *job)
+{
+    double t[3];
+    int r;
+    for (r = 0; r < 3; r++) {
+        gs_rcs_row *rows = NULL;
+        size_t n = 0;
+        gs_err err;
+        double t0 = now_s();
+        if (gs_rcs_run(job, &rows, &n, NULL, &err)) {
+            fprintf(stderr, "bench_facets: %s\n", err.msg);
+            return NAN;
+        }
+        t[r] = (now_s() - t0) / NREP;
+        free(rows);
+    }
+    return median(t, 3);
+}
+
 /* The facet path alone: per aspect, one frequency and 256. */
 static void facet_path(const gs_mesh *m)
 {
     gs_machine mach;
     gs_rcs_job j1, j256;
-    gs_eval *e1, *e256;
-    gs_rcs_row row, *rows = malloc(256 * sizeof *rows);
-    gs_err err;
-    double t1[NREP], t256[NREP];
-    int i;
+    double a, b;
     gs_machine_default(&mach);
     gs_rcs_job_init(&j1, m, &mach);
     j1.freq_hz = gs_sweep_point(10e9);
     j1.threads = 1;
     j1.terms.edge_currents.mode = GS_EDGES_NONE;
+    j1.theta_deg.start = 20;
+    j1.theta_deg.step = 17;
+    j1.theta_deg.stop = 20 + 17 * (NREP - 1);
+    j1.theta_deg.n = NREP;
+    j1.phi_deg = gs_sweep_point(37);
     j256 = j1;
     j256.freq_hz.start = 8e9;
     j256.freq_hz.stop = 10e9;
     j256.freq_hz.step = 2e9 / 255;
     j256.freq_hz.n = 256;
-    if (!rows || gs_eval_open(&e1, &j1, &err) || gs_eval_open(&e256, &j256, &err)) {
-        fprintf(stderr, "bench_facets: %s\n", rows ? err.msg : "out of memory");
-        free(rows);
-        return;
-    }
-    for (i = 0; i < NREP; i++) {
-        double th, ph, t0;
-        aspect(i, &th, &ph);
-        t0 = now_s();
-        gs_eval_aspect(e1, th, ph, NULL, &row, NULL, &err);
-        t1[i] = now_s() - t0;
-        t0 = now_s();
-        gs_eval_aspect(e256, th, ph, NULL, rows, NULL, &err);
-        t256[i] = now_s() - t0;
-    }
-    {
-        double a = median(t1, NREP), b = median(t256, NREP);
-        printf("  facet path, icosphere %zu facets r 0.5 m, 16 px/lambda at 10 GHz, --edges none, 1 thread:\n"
-               "    one frequency %.2f ms per aspect; 256 frequencies (8..10 GHz, the recurrence) %.2f ms: %.2f x one "
-               "(at most 4 asked)\n", m->nfaces, 1e3 * a, 1e3 * b, b / a);
-    }
-    gs_eval_close(e1);
-    gs_eval_close(e256);
-    free(rows);
+    a = run_per_aspect(&j1);
+    b = run_per_aspect(&j256);
+    printf("  facet path (gs_rcs_run), icosphere %zu facets r 0.5 m, 16 px/lambda at 10 GHz, --edges none, 1 thread,\n"
+           "  %d aspects, median of 3 runs: one frequency %.2f ms per aspect; 256 frequencies (8..10 GHz, the\n"
+           "  recurrence) %.2f ms: %.2f x one (at most 4 asked)\n", m->nfaces, NREP, 1e3 * a, 1e3 * b, b / a);
 }
 
 int main(int argc, char **argv)

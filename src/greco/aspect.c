@@ -206,13 +206,25 @@ void gs_aspect_close(gs_aspect *a)
 unsigned gs_aspect_frames_wanted(const gs_aspect *a)
 {
     unsigned w = GS_FRAME_NORMAL;
+    int all_facets = 0, colours = 0;
     size_t i;
     for (i = 0; i < NTERM; i++) {
         if (chain[i] == &gs_term_materials && a->on[i] && gs_term_materials_classes(a->state[i], NULL) > 1)
             w |= GS_FRAME_ID;
-        if (chain[i] == &gs_term_facets && a->on[i] && gs_term_facets_wants_frame(a->state[i]))
+        if (chain[i] == &gs_term_facets && a->on[i] && gs_term_facets_wants_frame(a->state[i])) {
             w |= GS_FRAME_FACES;
+            all_facets = gs_term_facets_covers_all(a->state[i], &a->o);
+        }
+        /* the terms that read the GRECO frame's colours (normals), not only its depth */
+        if (a->on[i] && (chain[i] == &gs_term_materials || chain[i] == &gs_term_go_check ||
+                         (chain[i] == &gs_term_sbr && a->o.sbr.bounces >= 2) ||
+                         (chain[i] == &gs_term_edge_currents && a->o.edge_currents.mode == GS_EDGES_BITMAP)))
+            colours = 1;
     }
+    /* every face on the facet path and no term reading normals: the face-ID frame's depth (the
+     * GRECO frame's, bit for bit) is all the chain needs */
+    if (all_facets && !colours)
+        w &= ~GS_FRAME_NORMAL;
     return w;
 }
 

@@ -64,8 +64,10 @@ typedef struct gs_term {
 extern const gs_term gs_term_facets, gs_term_po, gs_term_silhouette, gs_term_subpixel_edges, gs_term_materials, gs_term_go_check,
     gs_term_sbr, gs_term_edge_currents;
 
-/* The facet term wants the face-ID frame (aspect.c asks it for gs_aspect_frames_wanted). */
+/* The facet term wants the face-ID frame (aspect.c asks it for gs_aspect_frames_wanted); it
+ * integrates every face given that frame (every face is flat and the options let it). */
 int gs_term_facets_wants_frame(const void *state);
+int gs_term_facets_covers_all(const void *state, const gs_aspect_opts *o);
 /* With materials: the facet term's faces with their materials' weights, added to the rows' S
  * (the materials term calls it after its pixel sum). */
 gs_status gs_term_facets_add_pol(const void *state, gs_aspect_ctx *c, const gs_po_mat *pm, gs_err *err);

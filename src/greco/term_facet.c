@@ -28,7 +28,10 @@
  *   - none show it: hidden;
  *   - no pixel centre inside (a sub-pixel face): visible unless the pixel at its centroid shows a
  *     nearer face;
- *   - more than FACET_MAX_OCC occluders or FACET_MAX_PIECES pieces: left to the pixel sum.
+ *   - more than FACET_MAX_OCC occluders or FACET_MAX_PIECES pieces: the squares of the pixels
+ *     that show the face, each integrated exactly on the face's plane (pixel_squares: the pixel
+ *     quadrature with the model's plane; the boundary to the pixel), so a flat face never needs
+ *     the decoded normals of the GRECO frame.
  * The faces so integrated have their pixels taken out of the pixel sum (GS_PIX_FACET), and their
  * sub-pixel edge corrections are dropped (subpixel_edges).
  *
@@ -101,19 +104,27 @@ static double sinc_s(double u)
  * returns sum_n j^n H_n(d1, d2) / (n + 2)!. */
 static double complex dd_series(double d1, double d2)
 {
-    double complex sum = 0, jn = 1;
-    double h = 1.0, p1 = 1.0, fact = 2.0; /* H_0, d1^0, 2! */
+    /* j^n cycles 1, j, -1, -j: the even terms real, the odd imaginary; |H_n| <= (n + 1) d2^n, so
+     * the sum stops once (n + 1) d2^n / (n + 2)! is below 2^-56 (at n = 18 for d2 < 1) */
+    double re = 0.5, im = 0, h = 1.0, p1 = 1.0, dn = 1.0, fact = 2.0; /* n = 0: H_0 / 2! */
     int n;
-    for (n = 0; n <= 18; n++) {
-        if (n > 0) {
-            p1 *= d1;
-            h = d2 * h + p1; /* H_n(d1, d2) = d2 H_{n-1} + d1^n */
-            fact *= (double)(n + 2);
-            jn *= I;
+    for (n = 1; n <= 18; n++) {
+        double t;
+        p1 *= d1;
+        dn *= d2;
+        h = d2 * h + p1; /* H_n(d1, d2) = d2 H_{n-1} + d1^n */
+        fact *= (double)(n + 2);
+        t = h / fact;
+        switch (n & 3) {
+        case 0: re += t; break;
+        case 1: im += t; break;
+        case 2: re -= t; break;
+        default: im -= t; break;
         }
-        sum += jn * (h / fact);
+        if ((double)(n + 1) * dn < 1.4e-17 * fact)
+            break;
     }
-    return sum;
+    return re + I * im;
 }
 
 /*
@@ -291,6 +302,13 @@ static void facets_release(void *state)
     free(s->w3);
 }
 
+int gs_term_facets_covers_all(const void *state, const gs_aspect_opts *o)
+{
+    const facet_state *s = state;
+    return s->any_flat && !s->any_curved && o->facets.mode != GS_FACETS_PIXELS &&
+           (o->po.quad == GS_QUAD_SINC || o->facets.mode == GS_FACETS_EXACT);
+}
+
 int gs_term_facets_wants_frame(const void *state)
 {
     const facet_state *s = state;
@@ -435,6 +453,38 @@ overflow:
     return 0;
 }
 
+/* A face with too many occluders or pieces: the squares of the pixels that show it (within its
+ * pixel box i0..i1, j0..j1 widened by one), each integrated exactly on the face's plane (two
+ * triangles: the tangent-plane pixel quadrature with the model's plane instead of the decoded
+ * normal), so that flat faces never need the pixel sum. */
+static gs_status pixel_squares(facet_state *s, const gs_frame *fb, const int32_t *id, const gs_view *v, size_t f,
+                               long i0, long i1, long j0, long j1, gs_err *err)
+{
+    const double *pl = s->pl + 4 * f, D = v->pixel_m;
+    long i, j;
+    gs_status st;
+    i0 = i0 > 0 ? i0 - 1 : 0;
+    j0 = j0 > 0 ? j0 - 1 : 0;
+    i1 = i1 + 1 < fb->width ? i1 + 1 : fb->width - 1;
+    j1 = j1 + 1 < fb->height ? j1 + 1 : fb->height - 1;
+    for (j = j0; j <= j1; j++)
+        for (i = i0; i <= i1; i++) {
+            double x = v->x0_m + i * D, y = v->y0_m + j * D, h00, h10, h01, h11;
+            if (id[(size_t)j * fb->width + (size_t)i] != (int32_t)f)
+                continue;
+            h00 = pl[0] + pl[1] * x + pl[2] * y;
+            h10 = h00 + pl[1] * D;
+            h01 = h00 + pl[2] * D;
+            h11 = h10 + pl[2] * D;
+            if ((st = push_tri(s, f, 0.5 * D * D, h00, h10, h11, err)) ||
+                (st = push_tri(s, f, 0.5 * D * D, h00, h11, h01, err)))
+                return st;
+        }
+    s->exact[f] = 1;
+    s->n_pixels++;
+    return GS_OK;
+}
+
 static gs_status grow(facet_state *s, size_t npix, gs_err *err)
 {
     if (!s->exact) {
@@ -575,7 +625,8 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
                     occ[nocc++] = (uint32_t)g;
                 }
             if (over) {
-                s->n_pixels++;
+                if ((st = pixel_squares(s, fb, id, v, f, i0, i1, j0, j1, err)))
+                    return st;
                 continue;
             }
             if (inside == 0) {
@@ -621,12 +672,12 @@ static gs_status facets_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
                 if (r < 0)
                     return GS_ERR_NOMEM;
                 if (r == 0) {
-                    s->n_pixels++;
+                    if ((st = pixel_squares(s, fb, id, v, f, i0, i1, j0, j1, err)))
+                        return st;
                     continue;
                 }
                 s->exact[f] = 1;
                 s->n_clipped++;
-
             }
         }
     for (p = 0; p < npix; p++) {

@@ -149,6 +149,8 @@ struct gs_eval {
     double *freqs;             /* the job's frequencies */
     gs_aspect_in in;
     int render_threads;        /* threads for the fast renderer's bands and the frame-wide sums */
+    int skip_normal;           /* gs_rcs_run: the GRECO frame may be left out where the chain does not
+                                  want it (gs_eval keeps it: gs_eval_frame shows it) */
 };
 
 static gs_status eval_open(gs_eval *e, const gs_rcs_job *job, const double *freqs, const gs_tracer *tracer,
@@ -184,7 +186,8 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req
     const gs_rcs_job *job = e->job;
     gs_render_stats rs;
     double t0, ppw;
-    int capped = 0;
+    int capped = 0, faces, normal;
+    unsigned wanted;
     gs_status st;
 
     if ((st = gs_view_fit(&e->v, job->mesh, th * GS_PI / 180.0, ph * GS_PI / 180.0, req, &capped, err)))
@@ -199,27 +202,35 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req
         tm->min_ppw = ppw;
     t0 = now_s();
     memset(&rs, 0, sizeof rs);
-    /* spare threads (fewer aspects than threads): the fast renderer in bands (the same frame) */
-    st = e->render == gs_render_fast && e->render_threads > 1
-             ? gs_render_fast_mt(job->machine, job->mesh, &e->v, &e->fb, &rs, e->render_threads, err)
-             : e->render(job->machine, job->mesh, &e->v, &e->fb, &rs, err);
-    if (st)
-        return st;
-    tm->sim_cycles += rs.sim_cycles;
-    tm->sim_frame_s += rs.sim_frame_s;
+    wanted = gs_aspect_frames_wanted(e->chain);
+    faces = (wanted & GS_FRAME_FACES) && gs_idpass_face_renderer(e->render) &&
+            job->mesh->nfaces <= gs_render_face_capacity(job->machine);
+    /* (beyond the capacity the chain gets no face-ID frame: --facets auto sums by pixels) */
+    normal = !faces || (wanted & GS_FRAME_NORMAL) || !e->skip_normal;
+    if (normal) {
+        /* spare threads (fewer aspects than threads): the fast renderer in bands (the same frame) */
+        st = e->render == gs_render_fast && e->render_threads > 1
+                 ? gs_render_fast_mt(job->machine, job->mesh, &e->v, &e->fb, &rs, e->render_threads, err)
+                 : e->render(job->machine, job->mesh, &e->v, &e->fb, &rs, err);
+        if (st)
+            return st;
+        tm->sim_cycles += rs.sim_cycles;
+        tm->sim_frame_s += rs.sim_frame_s;
+    }
     e->in.id_class = NULL;
     e->in.face_id = NULL;
-    if ((gs_aspect_frames_wanted(e->chain) & GS_FRAME_FACES) && gs_idpass_face_renderer(e->render) &&
-        job->mesh->nfaces <= gs_render_face_capacity(job->machine)) {
-        /* (beyond the capacity the chain gets no face-ID frame: --facets auto sums by pixels) */
+    e->in.fb = &e->fb;
+    if (faces) {
         /* the face-ID frame: the same geometry in the machine's colour-index mode */
         if ((st = gs_idpass_render_faces(&e->ip, job->machine, job->mesh, &e->v, gs_idpass_face_renderer(e->render),
                                          e->render_threads, err)))
             return st;
-        if (e->ip.ffb.width != e->fb.width || e->ip.ffb.height != e->fb.height)
+        if (normal && (e->ip.ffb.width != e->fb.width || e->ip.ffb.height != e->fb.height))
             return gs_err_set(err, GS_ERR_INTERNAL, "face-ID frame: %dx%d, GRECO frame %dx%d", e->ip.ffb.width,
                               e->ip.ffb.height, e->fb.width, e->fb.height);
         e->in.face_id = e->ip.face;
+        if (!normal)
+            e->in.fb = &e->ip.ffb; /* its depth codes are the GRECO frame's, bit for bit; no term reads colours */
         tm->sim_cycles += e->ip.fstats.sim_cycles;
         tm->sim_frame_s += e->ip.fstats.sim_frame_s;
     }
@@ -250,7 +261,6 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req
     e->in.theta_deg = th;
     e->in.phi_deg = ph;
     e->in.v = &e->v;
-    e->in.fb = &e->fb;
     if ((st = gs_aspect_eval(e->chain, &e->in, rows, out, err)))
         return st;
     tm->decode_s += out->times.prepare_s;
@@ -440,6 +450,7 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         if ((st = eval_open(&w[t].e, job, freqs, tracer, sum_threads, err)))
             goto done;
         w[t].opened = 1;
+        w[t].e.skip_normal = 1;
     }
     if (pthread_mutex_init(&sh.lock, NULL) != 0) {
         st = gs_err_set(err, GS_ERR_INTERNAL, "sweep: cannot create a mutex");
