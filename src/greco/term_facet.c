@@ -84,6 +84,7 @@ typedef struct facet_state {
     /* the triangles integrated: screen area (m^2), sorted heights (m), and the face (as a double) */
     double *tri;               /* TRI_STRIDE * ntri */
     double complex *w3;        /* 3 * ntri material weights (materials), or unused */
+    struct poly *pieces;       /* 2 * FACET_MAX_PIECES: clip_face's work space */
     size_t w3cap;
     size_t ntri, tricap;
     size_t n_full, n_clipped, n_hidden, n_pixels;
@@ -166,7 +167,7 @@ double complex gs_facet_triangle(double area, const double h[3], double q)
 /* ---- polygons in screen space (metres, relative to the face's first vertex) ---- */
 
 typedef struct poly {
-    int n;
+    int n;      /* vertices */
     double x[FACET_MAXV], y[FACET_MAXV];
 } poly;
 
@@ -300,6 +301,7 @@ static void facets_release(void *state)
     free(s->pl);
     free(s->tri);
     free(s->w3);
+    free(s->pieces);
 }
 
 int gs_term_facets_covers_all(const void *state, const gs_aspect_opts *o)
@@ -398,11 +400,11 @@ static int clip_face(facet_state *s, const gs_mesh *m, const gs_view *v, size_t 
     face_xy(m, v, f, X, Y, H);
     ox = X[0];
     oy = Y[0];
-    pieces = malloc(2 * FACET_MAX_PIECES * sizeof *pieces);
-    if (!pieces) {
+    if (!s->pieces && !(s->pieces = malloc(2 * FACET_MAX_PIECES * sizeof *s->pieces))) {
         gs_err_set(err, GS_ERR_NOMEM, "facets: out of memory");
         return -1;
     }
+    pieces = s->pieces; /* the state's, reused from face to face */
     next = pieces + FACET_MAX_PIECES;
     face_poly(X, Y, ox, oy, &pieces[0]);
     for (g = 0; g < nocc && np > 0; g++) {
@@ -441,15 +443,11 @@ static int clip_face(facet_state *s, const gs_mesh *m, const gs_view *v, size_t 
         np = nn;
     }
     for (i = 0; i < np; i++)
-        if (push_piece(s, f, &pieces[i], pf, ox, oy, err)) {
-            free(pieces);
+        if (push_piece(s, f, &pieces[i], pf, ox, oy, err))
             return -1;
-        }
-    free(pieces);
     return 1;
 overflow:
     s->ntri = t0;
-    free(pieces);
     return 0;
 }
 
