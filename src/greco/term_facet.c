@@ -9,11 +9,12 @@
  *     integral_T e^{j q h} dA = 2 A_T e[j q h_0, j q h_1, j q h_2]
  * (Hermite-Genocchi: the second divided difference of exp, A_T the screen area; Gordon's closed
  * form is the same number written edge by edge).  It is evaluated without cancellation
- * (facet_tri_dd): the heights sorted, D = q (h_2 - h_0); for D < 1 the series
+ * (facet_tri_dd): the heights sorted, D = q (h_2 - h_0); for D < FACET_SERIES_SPAN the series
  * e^{j q h_0} sum_n j^n H_n(d_1, d_2) / (n + 2)!  (H_n the complete homogeneous polynomial of the
- * phase differences d_i = q (h_i - h_0), 18 terms reach 2^-52 relative); otherwise
- * (e[1,2] - e[0,1]) / (j D) with e[a,b] = e^{j (y_a + y_b)/2} sinc((y_b - y_a)/2), where the
- * difference is taken across the largest span, so it loses at most log2(1/D) <= 0 bits.
+ * phase differences d_i = q (h_i - h_0); it stops once its terms fall below 2^-56, 11 terms at
+ * D = 1/4); otherwise (e[1,2] - e[0,1]) / (j D) with e[a,b] = e^{j (y_a + y_b)/2}
+ * sinc((y_b - y_a)/2), the difference taken across the largest span, so that it loses at most
+ * log2(1/D) <= 2 bits (the sincs themselves by their series below 0.1).
  *
  * Visibility comes from the face-ID frame (the machine's colour-index mode: each pixel names the
  * face it shows).  For each flat face, the pixel centres inside its projection are looked up:
@@ -59,6 +60,7 @@
 #define FACET_MAX_PIECES 512      /* visible pieces per face beyond which the face goes to pixels */
 #define FACET_MAXV 24             /* vertices of a piece */
 #define FACET_RESEED 32           /* sweep steps between exact phasors */
+#define FACET_SERIES_SPAN 0.25    /* phase spans (rad) below which the triangle integral is the series */
 #define FACET_TOL_STEPS 8.0       /* depth tolerance: z steps ... */
 #define FACET_TOL_PIXEL 0.02      /* ... plus this fraction of a pixel times the slopes */
 #define FACET_MIN_NZ 1e-6         /* |n . r| below it: edge-on, no plane in the image */
@@ -141,7 +143,7 @@ static double complex facet_tri_dd(double area, const double *h, double q, doubl
     double D = q * (h[2] - h[0]);
     double a = 0.5 * q * (h[1] - h[0]), b = 0.5 * q * (h[2] - h[1]);
     double complex f01, f12;
-    if (D < 1.0)
+    if (D < FACET_SERIES_SPAN)
         return 2.0 * area * e0 * dd_series(2.0 * a, D);
     /* e[0,1] = e^{j(y0+y1)/2} sinc(a), e[1,2] = e^{j(y1+y2)/2} sinc(b) */
     f01 = e0 * ea * (fabs(a) < 0.1 ? sinc_s(a) : cimag(ea) / a);
@@ -747,12 +749,22 @@ static void sum_sweep(const facet_state *s, const double complex *w3, const doub
         double qb = 4.0 * GS_PI * freq_hz[b] / GS_C0;
         for (t = 0; t < s->ntri; t++) {
             const double *tr = s->tri + TRI_STRIDE * t;
-            double ha = 0.5 * (tr[2] - tr[1]), hb = 0.5 * (tr[3] - tr[2]);
+            double ha = 0.5 * (tr[2] - tr[1]), hb = 0.5 * (tr[3] - tr[2]), span = tr[3] - tr[1];
+            /* facet_tri_dd's divisions as products: 1/a = 1/(q ha), 1/D = 1/(q span) */
+            double iha = ha > 0 ? 1.0 / ha : 0, ihb = hb > 0 ? 1.0 / hb : 0, isp = span > 0 ? 1.0 / span : 0;
             double complex e0 = cis(qb * tr[1]), ea = cis(qb * ha), eb = cis(qb * hb);
             double complex r0 = cis(dq * tr[1]), ra = cis(dq * ha), rb = cis(dq * hb);
             for (f = b; f < e; f++) {
-                double q = qb + (double)(f - b) * dq;
-                acc(out, w3, t, f, facet_tri_dd(tr[0], tr + 1, q, e0, ea, eb));
+                double q = qb + (double)(f - b) * dq, iq = 1.0 / q, a = q * ha, bb = q * hb;
+                double complex v;
+                if (q * span < FACET_SERIES_SPAN || fabs(a) < 0.1 || fabs(bb) < 0.1) {
+                    v = facet_tri_dd(tr[0], tr + 1, q, e0, ea, eb);
+                } else {
+                    double complex p01 = e0 * ea, p12 = p01 * ea * eb;
+                    double complex d = p12 * (cimag(eb) * ihb * iq) - p01 * (cimag(ea) * iha * iq);
+                    v = (-2.0 * tr[0] * isp * iq) * I * d;
+                }
+                acc(out, w3, t, f, v);
                 e0 *= r0;
                 ea *= ra;
                 eb *= rb;
