@@ -60,9 +60,13 @@ gs_vec3 gs_radar_dir(double theta_rad, double phi_rad);   /* r: target -> radar 
 gs_vec3 gs_theta_hat(double theta_rad, double phi_rad);   /* V */
 gs_vec3 gs_phi_hat(double theta_rad, double phi_rad);     /* H */
 
-/* Parse a finite double / a (signed, decimal) integer fully, no trailing junk: 0 on success, -1 otherwise. */
+/* Parse a finite decimal double / a (signed, decimal) integer fully, no trailing junk: 0 on success,
+ * -1 otherwise.  Hex ("0x10"), "inf", "nan" and white space are not numbers; subnormals are. */
 int gs_parse_double(const char *s, double *out);
 int gs_parse_int(const char *s, long *out);
+/* A frequency in Hz: a decimal number with an optional unit Hz, kHz, MHz or GHz (any case, no
+ * space): "9.92GHz" gives the same double as "9.92e9". */
+int gs_parse_freq(const char *s, double *hz);
 
 /* Trim leading and trailing white space (isspace) in place; returns the new start. */
 char *gs_str_trim(char *s);

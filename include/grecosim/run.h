@@ -24,6 +24,8 @@ typedef struct gs_sweep {
 /* Parse a sweep; what names it in messages ("--phi").  Values must be finite; the step must
  * point from START to STOP. */
 gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_err *err);
+/* The same with every value a frequency (gs_parse_freq: "8GHz:12GHz:250MHz"). */
+gs_status gs_sweep_parse_freq(const char *text, const char *what, gs_sweep *sw, gs_err *err);
 double gs_sweep_value(const gs_sweep *sw, size_t i);
 double gs_sweep_max(const gs_sweep *sw);
 

@@ -189,8 +189,9 @@ int cli_double(const cli_cmd *cmd, const char *name, double def, int positive, d
         *out = def;
         return 0;
     }
-    if (gs_parse_double(v, out))
-        return cli_usage_error("--%s: '%s' is not a finite number", name, v);
+    if (strcmp(name, "freq") == 0 ? gs_parse_freq(v, out) : gs_parse_double(v, out))
+        return cli_usage_error("--%s: '%s' is not a finite %s", name, v,
+                               strcmp(name, "freq") == 0 ? "frequency (Hz, or with kHz, MHz, GHz)" : "number");
     if (positive && !(*out > 0))
         return cli_usage_error("--%s: %s must be positive", name, v);
     return 0;
@@ -313,7 +314,7 @@ gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, do
         return gs_err_set(err, GS_ERR_ARG, "--theta: '%s' is not a finite number", s);
     if ((s = cli_get(cmd, "phi")) && gs_parse_double(s, &ph))
         return gs_err_set(err, GS_ERR_ARG, "--phi: '%s' is not a finite number", s);
-    if ((s = cli_get(cmd, "freq")) && (gs_parse_double(s, &freq) || !(freq > 0)))
+    if ((s = cli_get(cmd, "freq")) && (gs_parse_freq(s, &freq) || !(freq > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--freq: '%s' must be a positive frequency in Hz", s);
     if ((s = cli_get(cmd, "ppw")) && (gs_parse_double(s, &ppw) || !(ppw > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--ppw: '%s' must be positive", s);

@@ -103,7 +103,7 @@ int cmd_compare(cli_cmd *cmd)
 
     if ((rc = compare_renderer("a", na, &ra)) || (rc = compare_renderer("b", nb, &rb)))
         return rc;
-    if (fs && (gs_parse_double(fs, &freq) || !(freq > 0)))
+    if (fs && (gs_parse_freq(fs, &freq) || !(freq > 0)))
         return cli_usage_error("--freq: '%s' must be a positive frequency in Hz", fs);
     if ((st = cli_load_machine(cmd, &mach, &err)))
         return cli_fail(st, &err);

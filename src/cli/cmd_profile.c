@@ -73,7 +73,7 @@ static gs_status frame_stream(const cli_cmd *cmd, gs_cmdbuf *b, gs_err *err)
             return gs_err_set(err, GS_ERR_ARG, "%s: --trace replays a recorded frame: give no --target or --model", cmd->name);
         return gs_trace_read(trace, b, err);
     }
-    if (fs && (gs_parse_double(fs, &freq) || !(freq > 0)))
+    if (fs && (gs_parse_freq(fs, &freq) || !(freq > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--freq: '%s' must be a positive frequency in Hz", fs);
     gs_mesh_init(&mesh);
     if (!(st = cli_load_target(cmd, freq, &mesh, err)) && !(st = cli_view(cmd, &mesh, 512, &v, &capped, err)))

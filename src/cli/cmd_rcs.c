@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "grecosim/run.h"
 #include "cli.h"
@@ -16,10 +17,10 @@
 static cli_opt rcs_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
     {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
-    {"freq", "F", "frequency sweep, Hz: START:STOP:STEP (inclusive) or one value (required)", NULL, NULL},
+    {"freq", "F", "frequency sweep, Hz: START:STOP:STEP (inclusive) or one value, each a number in Hz or with a unit kHz, MHz, GHz (9.92GHz) (required)", NULL, NULL},
     {"theta", "A", "theta sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
-    {"pol", "P", "VV, HH, HV, VH, a comma list of them, or all (default VV)", NULL, NULL},
+    {"pol", "P", "VV, HH, HV, VH, a comma list of them, or all, any case (default VV)", NULL, NULL},
     {"ppw", "P", "pixels per wavelength at the highest frequency (default 16)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent instead of --ppw", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
@@ -62,33 +63,38 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        rcs_opts,
                        cmd_rcs};
 
+/* --pol: VV, HH, HV, VH or all (any case), comma separated; an empty element ("VV,", "VV,,HH")
+ * is an error. */
 static int parse_pols(const char *s, int sel[GS_NPOL])
 {
-    char buf[64], *tok, *save = NULL;
+    const char *tok, *next;
     int p;
     memset(sel, 0, GS_NPOL * sizeof *sel);
     if (!s)
         s = "VV";
-    if (strlen(s) >= sizeof buf)
+    if (strlen(s) >= 64)
         return cli_usage_error("--pol: '%s' is too long", s);
-    strcpy(buf, s);
-    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (strcmp(tok, "all") == 0) {
+    for (tok = s;; tok = next + 1) {
+        size_t n;
+        next = strchr(tok, ',');
+        n = next ? (size_t)(next - tok) : strlen(tok);
+        if (n == 0)
+            return cli_usage_error("--pol: '%s' has an empty element", s);
+        if (n == 3 && strncasecmp(tok, "all", 3) == 0) {
             for (p = 0; p < GS_NPOL; p++)
                 sel[p] = 1;
-            continue;
+        } else {
+            for (p = 0; p < GS_NPOL; p++)
+                if (n == 2 && strncasecmp(tok, gs_pol_name((gs_pol)p), 2) == 0)
+                    break;
+            if (p == GS_NPOL)
+                return cli_usage_error("--pol: unknown polarisation '%.*s' (VV, HH, HV, VH or all, any case)", (int)n, tok);
+            sel[p] = 1;
         }
-        for (p = 0; p < GS_NPOL; p++)
-            if (strcmp(tok, gs_pol_name((gs_pol)p)) == 0)
-                break;
-        if (p == GS_NPOL)
-            return cli_usage_error("--pol: unknown polarisation '%s' (VV, HH, HV, VH or all)", tok);
-        sel[p] = 1;
+        if (!next)
+            break;
     }
-    for (p = 0; p < GS_NPOL; p++)
-        if (sel[p])
-            return 0;
-    return cli_usage_error("--pol: no polarisation in '%s'", s);
+    return 0;
 }
 
 static void fmt_db(char *buf, size_t n, double db)
@@ -369,7 +375,7 @@ int cmd_rcs(cli_cmd *cmd)
     gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
     if (!cli_get(cmd, "freq"))
         return cli_usage_error("rcs: --freq is required (Hz)");
-    if ((st = gs_sweep_parse(cli_get(cmd, "freq"), "--freq", &job.freq_hz, &err)) ||
+    if ((st = gs_sweep_parse_freq(cli_get(cmd, "freq"), "--freq", &job.freq_hz, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "theta") ? cli_get(cmd, "theta") : "0", "--theta", &job.theta_deg, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "phi") ? cli_get(cmd, "phi") : "0", "--phi", &job.phi_deg, &err)))
         return cli_fail(st, &err);

@@ -22,7 +22,8 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_err *err)
+static gs_status sweep_parse(const char *text, const char *what, int (*num)(const char *, double *), gs_sweep *sw,
+                             gs_err *err)
 {
     char buf[256], *parts[3];
     int np = 0;
@@ -48,8 +49,9 @@ gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_er
     if (np == 2)
         return gs_err_set(err, GS_ERR_ARG, "%s '%s': expected START:STOP:STEP or one value", what, text);
     for (i = 0; i < np; i++)
-        if (gs_parse_double(parts[i], &v[i]))
-            return gs_err_set(err, GS_ERR_ARG, "%s '%s': '%s' is not a finite number", what, text, parts[i]);
+        if (num(parts[i], &v[i]))
+            return gs_err_set(err, GS_ERR_ARG, "%s '%s': '%s' is not a finite %s", what, text, parts[i],
+                              num == gs_parse_freq ? "frequency (Hz, or a number with kHz, MHz, GHz)" : "number");
     if (np == 1) {
         sw->start = sw->stop = v[0];
         sw->step = 0;
@@ -72,6 +74,16 @@ gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_er
         sw->n = (size_t)n;
     }
     return GS_OK;
+}
+
+gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_err *err)
+{
+    return sweep_parse(text, what, gs_parse_double, sw, err);
+}
+
+gs_status gs_sweep_parse_freq(const char *text, const char *what, gs_sweep *sw, gs_err *err)
+{
+    return sweep_parse(text, what, gs_parse_freq, sw, err);
 }
 
 double gs_sweep_value(const gs_sweep *sw, size_t i)
