@@ -1,6 +1,7 @@
 # grecosim build.  `make` builds build/grecosim and build/libgrecosim.a; `make test` runs every
 # test; `make run` runs the default job; `make bench` the benchmarks.
 #
+# `make install PREFIX=/usr/local DESTDIR=` / `make uninstall` (docs/getting-started.md).
 # Knobs:  WITH_PNG, WITH_OSMESA, WITH_OPENEXR, WITH_GLFW, WITH_OPENCL, WITH_EMBREE,
 #         WITH_FFTW, WITH_HDF5, WITH_NLOPT = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)
 #         SANITIZE=address,undefined (separate build tree build/san-*)   DEVELOPER=1 or CI set: -Werror
@@ -24,8 +25,9 @@ ifneq ($(CI)$(DEVELOPER),)
 WARN    += -Werror
 endif
 CFLAGS  ?= $(OPT) -g
-ALL_CFLAGS = -std=c11 -D_XOPEN_SOURCE=700 -pthread $(WARN) $(CFLAGS) -Iinclude -MMD -MP
-LDLIBS  := -lm -pthread
+# -fPIC: the same objects make libgrecosim.a and libgrecosim.so
+ALL_CFLAGS = -std=c11 -D_XOPEN_SOURCE=700 -pthread -fPIC $(WARN) $(CFLAGS) -Iinclude -I$(BUILD)/gen -MMD -MP
+LDLIBS  := -lm -pthread -ldl
 ifneq ($(SANITIZE),)
 ALL_CFLAGS += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
 LDFLAGS    += -fsanitize=$(SANITIZE)
@@ -53,7 +55,7 @@ ifeq ($(HAVE_OSMESA),yes)
 ALL_CFLAGS += -DGS_HAVE_OSMESA=1 $(shell $(PKG_CONFIG) --cflags osmesa 2>/dev/null)
 LDLIBS     += $(shell $(PKG_CONFIG) --libs osmesa 2>/dev/null || echo -lOSMesa)
 endif
-# OpenCL (the PO sum on a device: src/greco/po_cl.c; kernel src/greco/po.cl read at run time)
+# OpenCL (the PO sum on a device: src/greco/po_cl.c; kernel src/greco/po.cl embedded at build time)
 WITH_OPENCL ?= auto
 ifeq ($(WITH_OPENCL),auto)
 HAVE_OPENCL := $(shell $(PKG_CONFIG) --exists OpenCL 2>/dev/null && echo yes || echo no)
@@ -62,7 +64,6 @@ HAVE_OPENCL := $(WITH_OPENCL)
 endif
 ifeq ($(HAVE_OPENCL),yes)
 ALL_CFLAGS += -DGS_HAVE_OPENCL=1 $(shell $(PKG_CONFIG) --cflags OpenCL 2>/dev/null)
-ALL_CFLAGS += -DGS_KERNEL_DIR="\"$(CURDIR)/src/greco\"" -DGS_CL_CACHE_DIR="\"$(abspath $(BUILD))/cl-cache\""
 LDLIBS     += $(shell $(PKG_CONFIG) --libs OpenCL 2>/dev/null || echo -lOpenCL)
 endif
 WITH_OPENEXR ?= auto
@@ -152,9 +153,21 @@ HEADERS  := $(wildcard include/grecosim/*.h)
 BENCHES  := $(BENCH_SRC:tools/%.c=$(BUILD)/%)
 LIB      := $(BUILD)/libgrecosim.a
 CLI      := $(BUILD)/grecosim
+# the shared library: soname libgrecosim.so.$(SOVERSION), the public API only (a version script
+# of the symbols include/grecosim/ names, tools/gen-symbols.sh)
+VERSION  := 0.1.0
+SOVERSION:= 0
+SONAME   := libgrecosim.so.$(SOVERSION)
+SHLIB    := $(BUILD)/libgrecosim.so.$(VERSION)
+MANDIR_B := $(BUILD)/man
+MAN_STAMP:= $(MANDIR_B)/.stamp
+COMPLETION := $(BUILD)/grecosim.bash
+MACHINES := $(sort $(wildcard hw/machines/*.ini))
+MODELS   := $(sort $(wildcard models/*))
+PYTHON   ?= python3
 
-.PHONY: all test run bench validate precision clean deps tests print-libs
-all: $(CLI) $(LIB) $(BUILD)/features
+.PHONY: all test run bench validate precision clean deps tests print-libs install uninstall
+all: $(CLI) $(LIB) $(SHLIB) $(MAN_STAMP) $(COMPLETION) $(BUILD)/features
 
 deps:
 ifeq ($(NODEPS),)
@@ -211,6 +224,78 @@ $(LIB): $(LIB_OBJ)
 
 $(CLI): $(CLI_OBJ) $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
+
+# ---- shared library, manual pages, bash completion, install ----
+$(BUILD)/gen/po_cl_src.h: src/greco/po.cl tools/embed.sh
+	@mkdir -p $(dir $@)
+	sh tools/embed.sh $< gs_po_cl_src > $@.tmp && mv $@.tmp $@
+$(BUILD)/obj/src/greco/po_cl.o: $(BUILD)/gen/po_cl_src.h
+# the source tree, for data lookup from a build-tree program (src/util/datadir.c)
+$(BUILD)/obj/src/util/datadir.o: ALL_CFLAGS += -DGS_SOURCE_DIR="\"$(CURDIR)\""
+
+$(BUILD)/libgrecosim.map: $(LIB_OBJ) $(HEADERS) tools/gen-symbols.sh
+	sh tools/gen-symbols.sh $(LIB_OBJ) > $@.tmp && mv $@.tmp $@
+
+$(SHLIB): $(LIB_OBJ) $(BUILD)/libgrecosim.map
+	$(CC) -shared $(LDFLAGS) -Wl,-soname,$(SONAME) -Wl,--version-script=$(BUILD)/libgrecosim.map -o $@ $(LIB_OBJ) $(LDLIBS)
+	ln -sf libgrecosim.so.$(VERSION) $(BUILD)/$(SONAME)
+	ln -sf $(SONAME) $(BUILD)/libgrecosim.so
+
+$(MAN_STAMP): $(CLI) tools/gen-man.sh
+	rm -rf $(MANDIR_B)
+	sh tools/gen-man.sh $(CLI) $(MANDIR_B)
+	@touch $@
+
+$(COMPLETION): $(CLI) tools/gen-completion.sh
+	sh tools/gen-completion.sh $(CLI) $(MACHINES:hw/machines/%.ini=%) > $@.tmp && mv $@.tmp $@
+
+# pkg-config: the optional libraries found, as private requirements (Requires.private where they
+# have a .pc file, Libs.private otherwise)
+PC_REQ := $(if $(filter yes,$(HAVE_PNG)),libpng) $(if $(filter yes,$(HAVE_OSMESA)),osmesa) \
+          $(if $(filter yes,$(HAVE_OPENCL)),OpenCL) $(if $(filter yes,$(HAVE_GLFW)),glfw3 gl) \
+          $(if $(filter yes,$(HAVE_FFTW)),fftw3) $(if $(filter yes,$(HAVE_HDF5)),hdf5) $(if $(filter yes,$(HAVE_NLOPT)),nlopt)
+PC_LIBS_PRIVATE := -lm -pthread -ldl $(if $(filter yes,$(HAVE_OPENEXR)),$(filter -L% -lOpenEXRCore%,$(shell $(PKG_CONFIG) --libs OpenEXR 2>/dev/null))) \
+          $(if $(filter yes,$(HAVE_EMBREE)),$(shell $(PKG_CONFIG) --libs embree3 2>/dev/null || echo -lembree3))
+PREFIX  ?= /usr/local
+DESTDIR ?=
+D       := $(DESTDIR)$(PREFIX)
+PY_SITE  = $(shell $(PYTHON) -c 'import sys; print("lib/python%d.%d/site-packages" % sys.version_info[:2])' 2>/dev/null)
+
+$(BUILD)/grecosim.pc: FORCE
+	@mkdir -p $(BUILD)
+	@printf '%s\n' 'prefix=$(PREFIX)' 'exec_prefix=$${prefix}' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
+	    'Name: grecosim' 'Description: radar cross section by the GRECO method on a model of a 1990s graphics accelerator' \
+	    'Version: $(VERSION)' 'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lgrecosim' \
+	    'Requires.private: $(strip $(PC_REQ))' 'Libs.private: $(strip $(PC_LIBS_PRIVATE))' > $@.tmp
+	@cmp -s $@.tmp $@ && rm -f $@.tmp || mv $@.tmp $@
+
+install: all $(BUILD)/grecosim.pc
+	install -d $(D)/bin $(D)/lib/pkgconfig $(D)/include/grecosim $(D)/share/grecosim/machines \
+	    $(D)/share/grecosim/kernels $(D)/share/man/man1 $(D)/share/bash-completion/completions
+	install -m 755 $(CLI) $(D)/bin/grecosim
+	install -m 644 $(LIB) $(D)/lib/libgrecosim.a
+	install -m 755 $(SHLIB) $(D)/lib/libgrecosim.so.$(VERSION)
+	ln -sf libgrecosim.so.$(VERSION) $(D)/lib/$(SONAME)
+	ln -sf $(SONAME) $(D)/lib/libgrecosim.so
+	install -m 644 $(HEADERS) $(D)/include/grecosim/
+	install -m 644 $(BUILD)/grecosim.pc $(D)/lib/pkgconfig/grecosim.pc
+	install -m 644 $(MACHINES) hw/machines/calibration.txt $(D)/share/grecosim/machines/
+	install -m 644 src/greco/po.cl $(D)/share/grecosim/kernels/
+	$(if $(MODELS),install -d $(D)/share/grecosim/models && install -m 644 $(MODELS) $(D)/share/grecosim/models/)
+	install -m 644 $(MANDIR_B)/*.1 $(D)/share/man/man1/
+	install -m 644 $(COMPLETION) $(D)/share/bash-completion/completions/grecosim
+	@if [ -n "$(PY_SITE)" ] && [ -d src/python/grecosim ]; then \
+	    echo "install -d $(D)/$(PY_SITE)/grecosim"; install -d $(D)/$(PY_SITE)/grecosim && \
+	    install -m 644 src/python/grecosim/*.py $(D)/$(PY_SITE)/grecosim/; \
+	else echo "install: no $(PYTHON): the Python module is not installed"; fi
+
+uninstall:
+	rm -f $(D)/bin/grecosim $(D)/lib/libgrecosim.a $(D)/lib/libgrecosim.so.$(VERSION) $(D)/lib/$(SONAME) \
+	    $(D)/lib/libgrecosim.so $(D)/lib/pkgconfig/grecosim.pc $(D)/share/bash-completion/completions/grecosim \
+	    $(D)/share/man/man1/grecosim.1 $(D)/share/man/man1/grecosim-*.1
+	rm -rf $(D)/include/grecosim $(D)/share/grecosim
+	@if [ -n "$(PY_SITE)" ]; then rm -rf $(D)/$(PY_SITE)/grecosim; fi
+# ---- end install ----
 
 $(BUILD)/tests/%: tests/%.c $(BUILD)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(dir $@)

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "grecosim/data.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/osmesa.h"
 #include "grecosim/render.h"
@@ -57,9 +58,9 @@ void cli_help(const cli_cmd *cmd)
     for (o = cmd->opts; o->name; o++) {
         char left[64];
         snprintf(left, sizeof left, "--%s%s%s", o->name, o->arg ? " " : "", o->arg ? o->arg : "");
-        printf("  %-24s %s\n", left, o->help);
+        printf("  %-23s  %s\n", left, o->help); /* two spaces: tools/gen-man.sh splits there */
     }
-    printf("  %-24s %s\n", "--help", "show this help");
+    printf("  %-23s  %s\n", "--help", "show this help");
 }
 
 /* ---- repeatable flags: a metavariable ending in "..." (cli.h); the values of every occurrence,
@@ -279,10 +280,14 @@ gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mes
 
 gs_status cli_load_machine(const cli_cmd *cmd, gs_machine *m, gs_err *err)
 {
-    const char *path = cli_get(cmd, "machine");
+    const char *name = cli_get(cmd, "machine");
+    char path[4096];
+    gs_status st;
     gs_machine_default(m);
-    if (!path)
+    if (!name)
         return GS_OK;
+    if ((st = gs_data_machine(name, path, sizeof path, err)))
+        return st;
     return gs_machine_load(m, path, err);
 }
 

@@ -22,7 +22,7 @@ static cli_opt compare_opts[] = {
     {"res", "N", "pixels across the larger projected extent (default 256 without --freq)", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets, m (default wavelength/300, or size/2000)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"a", "R", "first renderer: fast, sim, osmesa or osmesa-gl (default fast)", NULL, NULL},
     {"b", "R", "second renderer: fast, sim, osmesa or osmesa-gl (default osmesa)", NULL, NULL},
     CLI_TERM_OPTS,

@@ -7,19 +7,20 @@
 #include <string.h>
 
 #include "cli.h"
+#include "grecosim/data.h"
 #include "grecosim/io.h"
 #include "grecosim/sim.h"
 #include "grecosim/workload.h"
 
-#define CAL_DEFAULT "hw/machines/calibration.txt"
+#define CAL_DEFAULT "machines/calibration.txt" /* in the data folders (data.h) */
 #define CAL_TOLERANCE 0.10 /* simulated / published must lie in 0.9 .. 1.1 */
 
 static cli_opt hwbench_opts[] = {
-    {"machine", "FILE", "accelerator description, e.g. hw/machines/gtx.ini", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (gtx: machines/gtx.ini in the data folders) or a file", NULL, NULL},
     {"workload", "SPEC", "KIND:key=value,... with KIND triangles|quads|vectors, keys count, pixels, lit, lights, z, strip", NULL, NULL},
     {"json", "FILE", "write the result as JSON", NULL, NULL},
     {"calibration", NULL, "run every calibration workload of every machine file and compare with the published rates", NULL, NULL},
-    {"table", "FILE", "with --calibration: the calibration table (default " CAL_DEFAULT ")", NULL, NULL},
+    {"table", "FILE", "with --calibration: the calibration table (default " CAL_DEFAULT " of the data folders: $GRECOSIM_DATA, the install prefix's share/grecosim, the source tree)", NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_hwbench = {"hwbench",
@@ -187,7 +188,16 @@ int cmd_hwbench(cli_cmd *cmd)
     if (cli_get(cmd, "calibration")) {
         if (spec || cli_get(cmd, "machine") || json)
             return cli_usage_error("hwbench: --calibration takes no --machine, --workload or --json");
-        return calibration(cli_get(cmd, "table") ? cli_get(cmd, "table") : CAL_DEFAULT);
+        {
+            char table[4096];
+            gs_err terr = {{0}};
+            gs_status tst;
+            if (cli_get(cmd, "table"))
+                return calibration(cli_get(cmd, "table"));
+            if ((tst = gs_data_find(CAL_DEFAULT, table, sizeof table, &terr)))
+                return cli_fail(tst, &terr);
+            return calibration(table);
+        }
     }
     if (cli_get(cmd, "table"))
         return cli_usage_error("hwbench: --table goes with --calibration");

@@ -41,7 +41,7 @@ static cli_opt preview_opts[] = {
     {"res", "N", "pixels across the larger projected extent instead of --ppw (scrolling changes it)", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets, m (default wavelength/300)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default) or sim (the cycle-level model)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 90)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},

@@ -11,7 +11,7 @@ static cli_opt profile_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
     {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
     {"trace", "FILE", "a recorded command stream (grecosim trace record) instead of a target", NULL, NULL},
-    {"machine", "FILE", "accelerator description, e.g. hw/machines/vgx.ini (required)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (required)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
     {"freq", "F", "frequency, Hz: sizes pixels with --ppw and the chordal error", NULL, NULL},

@@ -26,7 +26,7 @@ static cli_opt rcs_opts[] = {
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     CLI_TERM_OPTS,
     {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"compute", "c|opencl", "where the pixel sums run: c (default) or opencl (the first GPU, else the first device; GS_CL_PLATFORM, GS_CL_DEVICE pick one)", NULL, NULL},
     {"sweep-method", "fast|direct", "frequency sweeps: fast (phase recurrences over the uniform steps, within 1e-10 dB, default) or direct (every frequency summed anew)", NULL, NULL},

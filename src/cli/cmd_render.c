@@ -21,7 +21,7 @@ static cli_opt render_opts[] = {
     {"res", "N", "pixels across the larger projected extent (default 512 without --freq)", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300, or size/2000)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"colour", "FILE", "colour buffer (encoded normals): .ppm, or .png with libpng", NULL, NULL},
     {"depth", "FILE", "z-buffer as 16-bit grey (near bright): .pgm, or .png with libpng", NULL, NULL},

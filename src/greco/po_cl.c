@@ -63,12 +63,9 @@ gs_status gs_cl_trig_check(gs_cl *ctx, const double *x, size_t n, double *s, dou
 #include <sys/stat.h>
 #include <unistd.h>
 
-#ifndef GS_KERNEL_DIR
-#define GS_KERNEL_DIR "src/greco"
-#endif
-#ifndef GS_CL_CACHE_DIR
-#define GS_CL_CACHE_DIR "build/cl-cache"
-#endif
+/* po.cl, embedded at build time (the Makefile writes $(BUILD)/gen/po_cl_src.h from
+ * src/greco/po.cl: gs_po_cl_src[], NUL-terminated), so an installed binary needs no file. */
+#include "po_cl_src.h"
 
 /* Pixels per lane (work-item) aimed at, the most lanes, frequencies per kernel launch.  These fix
  * the summation order: changing them changes the last bits of the results. */
@@ -148,6 +145,8 @@ static char *read_text(const char *path, size_t *len)
     return s;
 }
 
+/* The kernel source: $GRECOSIM_KERNELS/po.cl when that is set (a kernel under development; a
+ * directory without po.cl is an error), else the copy embedded in the library. */
 static gs_status load_source(char **src, size_t *len, gs_err *err)
 {
     char path[4096];
@@ -156,12 +155,30 @@ static gs_status load_source(char **src, size_t *len, gs_err *err)
         snprintf(path, sizeof path, "%s/po.cl", env);
         if ((*src = read_text(path, len)) != NULL)
             return GS_OK;
+        return gs_err_set(err, GS_ERR_ARG, "OpenCL: GRECOSIM_KERNELS=%s: cannot read %s: %s", env, path, strerror(errno));
     }
-    snprintf(path, sizeof path, "%s/po.cl", GS_KERNEL_DIR);
-    if ((*src = read_text(path, len)) != NULL)
-        return GS_OK;
-    return gs_err_set(err, GS_ERR_IO, "OpenCL: kernel source po.cl not found in %s%s%s (set GRECOSIM_KERNELS)",
-                      env && *env ? env : "", env && *env ? " or " : "", GS_KERNEL_DIR);
+    *len = sizeof gs_po_cl_src - 1;
+    if (!(*src = malloc(*len + 1)))
+        return gs_err_set(err, GS_ERR_NOMEM, "OpenCL: out of memory");
+    memcpy(*src, gs_po_cl_src, *len + 1);
+    return GS_OK;
+}
+
+/* The binary cache's folder: $GS_CL_CACHE, else $XDG_CACHE_HOME/grecosim, else
+ * $HOME/.cache/grecosim (the XDG base directory rule); 0 when there is none (no cache). */
+static int cache_dir(char *dir, size_t cap)
+{
+    const char *c = getenv("GS_CL_CACHE"), *x = getenv("XDG_CACHE_HOME"), *h = getenv("HOME");
+    size_t n;
+    if (c && *c)
+        n = (size_t)snprintf(dir, cap, "%s", c);
+    else if (x && x[0] == '/')
+        n = (size_t)snprintf(dir, cap, "%s/grecosim", x);
+    else if (h && h[0] == '/')
+        n = (size_t)snprintf(dir, cap, "%s/.cache/grecosim", h);
+    else
+        return 0;
+    return n < cap;
 }
 
 static void dev_info_str(cl_device_id d, cl_device_info what, char *buf, size_t cap)
@@ -232,8 +249,8 @@ static void cache_store(const char *dir, const char *path, const char *key, size
 
 static gs_status build_program(gs_cl *c, gs_err *err)
 {
-    char *src = NULL, *key = NULL, drv[256], ver[256], dir[4096], path[4200], opts[64];
-    const char *cenv = getenv("GS_CL_CACHE");
+    char *src = NULL, *key = NULL, drv[256], ver[256], dir[4096], path[4200] = "", opts[64];
+    int have_cache = cache_dir(dir, sizeof dir);
     size_t srclen = 0, keylen, binlen = 0, namelen = strlen(c->name);
     unsigned char *bin = NULL;
     unsigned long long h;
@@ -254,10 +271,10 @@ static gs_status build_program(gs_cl *c, gs_err *err)
     memcpy(key + (keylen - srclen), src, srclen);
     key[keylen] = 0;
     h = fnv1a(1469598103934665603ull, key, keylen);
-    snprintf(dir, sizeof dir, "%s", cenv && *cenv ? cenv : GS_CL_CACHE_DIR);
-    snprintf(path, sizeof path, "%s/po-%016llx.bin", dir, h);
+    if (have_cache)
+        snprintf(path, sizeof path, "%s/po-%016llx.bin", dir, h);
 
-    if ((bin = cache_load(path, key, keylen, &binlen)) != NULL) {
+    if (have_cache && (bin = cache_load(path, key, keylen, &binlen)) != NULL) {
         const unsigned char *bp = bin;
         c->program = clCreateProgramWithBinary(c->context, 1, &c->device, &binlen, &bp, &brc, &rc);
         if (rc == CL_SUCCESS && brc == CL_SUCCESS &&
@@ -291,7 +308,7 @@ static gs_status build_program(gs_cl *c, gs_err *err)
         unsigned char *b;
         if (clGetProgramInfo(c->program, CL_PROGRAM_BINARY_SIZES, sizeof bl, &bl, NULL) == CL_SUCCESS && bl > 0 &&
             (b = malloc(bl)) != NULL) {
-            if (clGetProgramInfo(c->program, CL_PROGRAM_BINARIES, sizeof b, &b, NULL) == CL_SUCCESS)
+            if (have_cache && clGetProgramInfo(c->program, CL_PROGRAM_BINARIES, sizeof b, &b, NULL) == CL_SUCCESS)
                 cache_store(dir, path, key, keylen, b, bl);
             free(b);
         }
@@ -310,10 +327,18 @@ out:
     return st;
 }
 
-static int env_index(const char *name, long *out)
+/* An index variable: 0 when unset or empty, 1 with *out set, -1 (the message in err) when it is
+ * not a whole number >= 0. */
+static int env_index(const char *name, long *out, gs_err *err)
 {
     const char *s = getenv(name);
-    return s && *s && gs_parse_int(s, out) == 0;
+    if (!s || !*s)
+        return 0;
+    if (gs_parse_int(s, out) || *out < 0) {
+        gs_err_set(err, GS_ERR_ARG, "OpenCL: %s='%s' must be a whole number >= 0 (an index in clinfo -l order)", name, s);
+        return -1;
+    }
+    return 1;
 }
 
 gs_status gs_cl_open(gs_cl **out, gs_err *err)
@@ -323,13 +348,17 @@ gs_status gs_cl_open(gs_cl **out, gs_err *err)
     cl_uint np = 0, nd = 0, i;
     cl_int rc;
     long pi = -1, di = -1;
-    int have_p = env_index("GS_CL_PLATFORM", &pi), have_d = env_index("GS_CL_DEVICE", &di);
+    int have_p = env_index("GS_CL_PLATFORM", &pi, err), have_d = have_p < 0 ? 0 : env_index("GS_CL_DEVICE", &di, err);
     const char *f32 = getenv("GS_CL_FP32");
     char pname[200], dname[200], ext[8192];
     gs_cl *c;
     gs_status st;
 
     *out = NULL;
+    if (have_p < 0 || have_d < 0)
+        return GS_ERR_ARG;
+    if (f32 && *f32 && strcmp(f32, "0") != 0 && strcmp(f32, "1") != 0)
+        return gs_err_set(err, GS_ERR_ARG, "OpenCL: GS_CL_FP32='%s' must be 0 or 1", f32);
     rc = clGetPlatformIDs(64, plats, &np);
     if (rc != CL_SUCCESS || np == 0)
         return gs_err_set(err, GS_ERR_ARG, "OpenCL: no platform");
