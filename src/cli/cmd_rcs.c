@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "grecosim/curvature.h"
 #include "grecosim/exr.h"
+#include "grecosim/po_cl.h"
 #include "grecosim/io.h"
 #include "grecosim/sbr.h"
 #include "grecosim/render.h"
@@ -424,8 +425,18 @@ int cmd_rcs(cli_cmd *cmd)
         const char *cs = cli_get(cmd, "compute");
         if (!cs || strcmp(cs, "c") == 0)
             job.terms.po.compute = GS_COMPUTE_C;
-        else if (strcmp(cs, "opencl") == 0)
+        else if (strcmp(cs, "opencl") == 0) {
+            /* the device the job's contexts will pick (the same gs_cl_open), named once */
+            gs_cl *cl;
             job.terms.po.compute = GS_COMPUTE_OPENCL;
+            if ((st = gs_cl_open(&cl, &err))) {
+                gs_mesh_release(&mesh);
+                return cli_fail(st, &err);
+            }
+            fprintf(stderr, "grecosim: OpenCL: %s (%s)\n", gs_cl_device_name(cl),
+                    gs_cl_fp64(cl) ? "double" : "float");
+            gs_cl_close(cl);
+        }
         else {
             gs_mesh_release(&mesh);
             return cli_usage_error("--compute: '%s' must be c or opencl", cs);
