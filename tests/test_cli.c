@@ -43,7 +43,7 @@ int main(void)
     gt_check(rc == 0 && strncmp(out, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm", 45) == 0,
              "rcs to stdout: exit %d, header '%.*s'", rc, (int)strcspn(out, "\n"), out);
     gt_check(gt_count_lines(out) == 1 + 3 * 3 * 4, "rcs: 3 aspects x 3 frequencies x 4 pols = 36 rows + header (got %d lines)", gt_count_lines(out));
-    gt_check(strstr(out, ",HV,0,-inf,") != NULL, "rcs: PEC cross-pol printed as 0 m^2 and -inf dBsm");
+    gt_check(strstr(out, ",HV,0.0000000000e+00,,") != NULL, "rcs: PEC cross-pol printed as 0 m^2 and an empty (missing) dBsm");
     snprintf(cmd, sizeof cmd, "%s rcs --target plate --freq 3e9 --phi 0:10:5 --out %s/p.csv --plot %s/p.svg", cli, gt_tmpdir(),
              gt_tmpdir());
     rc = gt_run(cmd, out, sizeof out);

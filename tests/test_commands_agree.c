@@ -30,8 +30,14 @@ static int rcs_db(const char *spec, double th, double ph, const char *extra, cha
     vv[0] = hh[0] = 0;
     for (l = strchr(out, '\n'); l && l[1]; l = strchr(l + 1, '\n')) {
         char pol[8], db[32];
-        if (sscanf(l + 1, "%*[^,],%*[^,],%*[^,],%7[^,],%*[^,],%31[^,]", pol, db) == 2)
+        int k = 0;
+        db[0] = 0;
+        /* rcs_dbsm is empty for a zero cross-section: kept as "-inf" here */
+        if (sscanf(l + 1, "%*[^,],%*[^,],%*[^,],%7[^,],%*[^,],%n", pol, &k) == 1 && k > 0) {
+            if (sscanf(l + 1 + k, "%31[^,]", db) != 1)
+                strcpy(db, "-inf");
             strcpy(strcmp(pol, "VV") == 0 ? vv : hh, db);
+        }
     }
     return vv[0] && hh[0] ? 0 : -1;
 }

@@ -484,8 +484,8 @@ static void cli_case(void)
     }
     snprintf(cmd, sizeof cmd, "%s rcs --target plate --freq 5e9 --theta 0:20:20 --go-check", cli);
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 0 && strstr(out, ",nan,nan,flat,\n") && strstr(out, ",nan,nan,none,\n"),
-             "rcs --go-check plate th=0 and 20: flat and none, GO nan (rc %d)", rc);
+    gt_check(rc == 0 && strstr(out, ",,,flat,\n") && strstr(out, ",,,none,\n"),
+             "rcs --go-check plate th=0 and 20: flat and none, GO empty (rc %d)", rc);
     snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=0.3 --freq 5e9 --out %s/g.csv --go-check", cli, gt_tmpdir());
     rc = gt_run(cmd, out, sizeof out);
     gt_check(rc == 0 && strstr(out, "GO") && strstr(out, "point"), "rcs --go-check --out: the table has GO and its kind");

@@ -109,9 +109,9 @@ int main(void)
     {
         double lambda = 299792458.0 / 10e9, area = 0.254 * 0.127, ref = 4 * M_PI * area * area / (lambda * lambda);
         double got = 0, err_db;
-        const char *l = strstr(out, "\n0,0,1e+10,VV,");
+        const char *l = strstr(out, "\n0,0,10000000000,VV,");
         if (l)
-            got = atof(l + strlen("\n0,0,1e+10,VV,"));
+            got = atof(l + strlen("\n0,0,10000000000,VV,"));
         err_db = 10 * log10(got / ref);
         gt_check(rc == 0 && l && fabs(err_db) < 0.1, "rcs --model plane_inch.igs at 10 GHz, normal incidence: %.6g m^2, "
                  "closed form %.6g m^2, error %.4f dB (< 0.1)", got, ref, err_db);
@@ -125,9 +125,9 @@ int main(void)
             double lambda = 299792458.0 / 10e9, ref = 4 * M_PI * areas[k] * areas[k] / (lambda * lambda), got = 0;
             const char *l;
             rc = run("rcs --model %s --freq 10e9 --theta 0 --phi 0%s%s", files[k], " --edges none", ""); /* the reference is PO */
-            l = strstr(out, "\n0,0,1e+10,VV,");
+            l = strstr(out, "\n0,0,10000000000,VV,");
             if (l)
-                got = atof(l + strlen("\n0,0,1e+10,VV,"));
+                got = atof(l + strlen("\n0,0,10000000000,VV,"));
             gt_check(rc == 0 && l && fabs(10 * log10(got / ref)) < 0.1,
                      "rcs --model %s (trimmed) at 10 GHz, normal incidence: %.6g m^2, 4 pi A^2/lambda^2 = %.6g m^2, "
                      "error %.4f dB (< 0.1)", files[k], got, ref, 10 * log10(got / ref));

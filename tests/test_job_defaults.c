@@ -1,5 +1,5 @@
 /* One job with real defaults: a job from gs_rcs_job_init gives, for the same target, exactly the
- * rows the rcs command prints with no chain flags (compared to its printed digits: %.10g for
+ * rows the rcs command prints with no chain flags (compared to its printed digits: %.10e for
  * re and im), so every library default equals the CLI default (edge currents included: the plate
  * and the trihedral have model edges); a zeroed job is refused with a message, not run with a
  * different chain. */
@@ -48,7 +48,7 @@ static void check_target(const char *spec, const char *th, const char *ph, const
                 double complex s = rows[r].S.s[p ? GS_POL_HH : GS_POL_VV];
                 char *next = strchr(line + 1, '\n');
                 int len;
-                snprintf(want, sizeof want, "%.10g,%.10g,%.10g,%s,", rows[r].theta_deg, rows[r].phi_deg,
+                snprintf(want, sizeof want, "%.10g,%.10g,%.0f,%s,", rows[r].theta_deg, rows[r].phi_deg,
                          rows[r].freq_hz, p ? "HH" : "VV");
                 len = (int)strlen(want);
                 lines++;
@@ -58,7 +58,7 @@ static void check_target(const char *spec, const char *th, const char *ph, const
                     int k;
                     for (k = 0; k < 6; k++)
                         c = strchr(c, ',') + 1; /* past theta..rcs_dbsm */
-                    snprintf(tail, sizeof tail, "%.10g,%.10g,", creal(s), cimag(s));
+                    snprintf(tail, sizeof tail, "%.10e,%.10e,", creal(s), cimag(s));
                     if (strncmp(c, tail, strlen(tail)) == 0)
                         same++;
                 }

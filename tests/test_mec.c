@@ -572,7 +572,7 @@ static void test_cli(void)
     gt_check(rc == 0 && rc2 == 0 && strcmp(out, out2) == 0, "rcs: --edges mec is the default for a plate (exit %d %d)", rc, rc2);
     snprintf(cmd, sizeof cmd, "%s rcs --target plate --freq 3e9 --theta 40 --pol all --threads 1 --edges none", cli);
     rc2 = gt_run(cmd, out2, sizeof out2);
-    gt_check(rc2 == 0 && strcmp(out, out2) != 0 && strstr(out2, ",HV,0,-inf,"), "rcs --edges none: plain PO (no cross-pol)");
+    gt_check(rc2 == 0 && strcmp(out, out2) != 0 && strstr(out2, ",HV,0.0000000000e+00,,"), "rcs --edges none: plain PO (no cross-pol)");
     snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=0.2 --freq 3e9 --theta 40 --threads 1", cli);
     rc = gt_run(cmd, out, sizeof out);
     snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=0.2 --freq 3e9 --theta 40 --threads 1 --edges none", cli);

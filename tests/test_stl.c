@@ -320,7 +320,7 @@ static void test_malformed(void)
         gt_check(st == GS_ERR_IO && strstr(e.msg, p) && strstr(e.msg, "No such file"),
                  "gs_model_load missing file: GS_ERR_IO \"%s\"", e.msg);
         st = gs_model_load("part.ply", &m, &e);
-        gt_check(st == GS_ERR_ARG && strcmp(e.msg, "part.ply: unknown model format (expected .stl or .obj)") == 0,
+        gt_check(st == GS_ERR_ARG && strcmp(e.msg, "part.ply: unknown model format (expected .stl, .obj, .igs or .iges)") == 0,
                  "gs_model_load .ply: GS_ERR_ARG \"%s\"", e.msg);
         st = gs_model_load("noext", &m, &e);
         gt_check(st == GS_ERR_ARG && strstr(e.msg, "unknown model format"), "gs_model_load without extension: \"%s\"",

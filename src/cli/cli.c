@@ -212,6 +212,48 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
     return 0;
 }
 
+/* --unit / --scale as metres = x * mul / div: the metric units divide (x / 1000 for mm is the
+ * double nearest the metre value whenever x is exact, so a file in millimetres gives the same
+ * mesh as its metre copy), inch and foot multiply by their exact definitions. */
+gs_status cli_model_unit(const cli_cmd *cmd, double *mul, double *div, gs_err *err)
+{
+    static const struct {
+        const char *name;
+        double mul, div;
+    } units[] = {{"m", 1, 1}, {"cm", 1, 100}, {"mm", 1, 1000}, {"in", 0.0254, 1}, {"ft", 0.3048, 1}};
+    const char *u = cli_get(cmd, "unit"), *sc = cli_get(cmd, "scale");
+    size_t k;
+    *mul = *div = 1;
+    if (u && sc)
+        return gs_err_set(err, GS_ERR_ARG, "%s: give --unit or --scale, not both", cmd->name);
+    if (sc) {
+        if (gs_parse_double(sc, mul) || !(*mul > 0))
+            return gs_err_set(err, GS_ERR_ARG, "--scale: '%s' must be a positive number", sc);
+        return GS_OK;
+    }
+    if (!u)
+        return GS_OK;
+    for (k = 0; k < sizeof units / sizeof *units; k++)
+        if (strcmp(u, units[k].name) == 0) {
+            *mul = units[k].mul;
+            *div = units[k].div;
+            return GS_OK;
+        }
+    return gs_err_set(err, GS_ERR_ARG, "--unit: '%s' must be m, cm, mm, in or ft", u);
+}
+
+void cli_scale_mesh(gs_mesh *m, double mul, double div)
+{
+    size_t i;
+    if (mul == 1 && div == 1)
+        return;
+    for (i = 0; i < m->nverts; i++) {
+        m->pos[i].x = m->pos[i].x * mul / div;
+        m->pos[i].y = m->pos[i].y * mul / div;
+        m->pos[i].z = m->pos[i].z * mul / div;
+    }
+}
+
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err)
 {
     const char *spec = cli_get(cmd, "target"), *model = cli_get(cmd, "model"), *cs = cli_get(cmd, "chord");
@@ -221,10 +263,28 @@ gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err
         return gs_err_set(err, GS_ERR_ARG, "%s: give exactly one of --target SPEC or --model FILE", cmd->name);
     if (cs && (gs_parse_double(cs, &chord) || !(chord > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--chord: '%s' must be a positive length in metres", cs);
-    if (model && gs_is_iges_path(model))
+    if (model && gs_is_iges_path(model)) {
+        if (cli_get(cmd, "unit") || cli_get(cmd, "scale"))
+            return gs_err_set(err, GS_ERR_ARG, "%s: an IGES file carries its own unit: give no --unit or --scale", model);
         return cli_load_iges(model, chord, fmax_hz, m, NULL, NULL, err);
-    if (model)
-        return gs_model_load(model, m, err);
+    }
+    if (model) {
+        double mul = 1, div = 1;
+        if ((st = cli_model_unit(cmd, &mul, &div, err)) || (st = gs_model_load(model, m, err)))
+            return st;
+        cli_scale_mesh(m, mul, div);
+        if (!cli_get(cmd, "unit") && !cli_get(cmd, "scale")) {
+            gs_vec3 lo, hi;
+            double size;
+            gs_mesh_bounds(m, &lo, &hi);
+            size = gs_v3_norm(gs_v3_sub(hi, lo));
+            if (size > CLI_MM_WARN_M)
+                cli_warn("%s is %.4g m across: if its unit is millimetres, give --unit mm (or --unit cm, in, ft, "
+                         "--scale S)",
+                         model, size);
+        }
+        return GS_OK;
+    }
     if (chord <= 0 && fmax_hz > 0)
         chord = GS_C0 / fmax_hz * GS_DEFAULT_CHORD_WAVELENGTHS;
     if (chord <= 0) {

@@ -62,6 +62,9 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
  * frequency fmax_hz (0 if none): chord = --chord, or lambda/300, or without a frequency 1/2000 of
  * the target's size. */
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err);
+/* --unit / --scale of cmd: metres = x * mul / div; and that applied to a mesh's positions. */
+gs_status cli_model_unit(const cli_cmd *cmd, double *mul, double *div, gs_err *err);
+void cli_scale_mesh(gs_mesh *m, double mul, double div);
 /* IGES models: warnings through cli_warn (a gs_warn_fn); the chord for a NURBS model (chord_m if
  * > 0, else lambda/300 at fmax_hz, else 1/2000 of the model's size); read and tessellate path
  * (the model kept in *keep, init'ed, when keep is not NULL; the report in *rep if not NULL). */
@@ -81,6 +84,16 @@ gs_status cli_view(const cli_cmd *cmd, const gs_mesh *m, int default_res, gs_vie
  * --freq or --res), as cli_view fits it; theta_deg, phi_deg may be NULL. */
 gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, double *theta_deg, double *phi_deg,
                        gs_err *err);
+/* The unit flags of --model (STL and OBJ): --unit m|cm|mm|in|ft, --scale S; cli_load_target
+ * applies them (and warns, without them, of a model over CLI_MM_WARN_M across: millimetres read
+ * as metres?). */
+#define CLI_MM_WARN_M 100.0
+/* --ppw below this: an accuracy warning (docs/validation.md: PO degrades below about 8) */
+#define CLI_PPW_WARN 8.0
+#define CLI_UNIT_OPTS                                                                                                  \
+    {"unit", "m|cm|mm|in|ft", "length unit of an STL or OBJ --model (default m; IGES files carry their own)", NULL, NULL}, \
+        {"scale", "S", "multiply an STL or OBJ --model's coordinates by S to get metres (instead of --unit)", NULL, NULL}
+
 /* The chain flags every command that computes RCS takes: --quad sinc|plain, --silhouette on|off,
  * --subpixel-edges on|off, --edges mec|bitmap|none, into o (after gs_aspect_opts_init).  Returns 0 or
  * CLI_EXIT_USAGE after the message. */

@@ -14,7 +14,8 @@
 
 static cli_opt compare_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
     {"freq", "F", "frequency of the RCS, Hz; sizes pixels with --ppw (default 10e9, pixels from --res)", NULL, NULL},

@@ -9,6 +9,7 @@
 
 static cli_opt convert_opts[] = {
     {"model", "FILE", "input model: .igs/.iges (IGES NURBS), .stl or .obj", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"target", "SPEC", "input built-in target (see 'grecosim targets'); IGES output needs its NURBS form", NULL, NULL},
     {"out", "FILE", "output: .igs/.iges (IGES 5.3, metres) or .stl (binary STL, metres)", NULL, NULL},
     {"chord", "M", "STL output: chordal error of the tessellation, m (default wavelength/300 with --freq, else size/2000)",

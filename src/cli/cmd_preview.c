@@ -35,7 +35,8 @@
 
 static cli_opt preview_opts[] = {
     {"target", "SPEC", "built-in target, e.g. almond (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"freq", "F", "frequency, Hz (default 9.92e9): RCS, PO view, pixel size with --ppw, chordal error", NULL, NULL},
     {"ppw", "P", "pixels per wavelength at --freq (default 16; scrolling changes it)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent instead of --ppw (scrolling changes it)", NULL, NULL},

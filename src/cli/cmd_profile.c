@@ -9,7 +9,8 @@
 
 static cli_opt profile_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"trace", "FILE", "a recorded command stream (grecosim trace record) instead of a target", NULL, NULL},
     {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (required)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
@@ -37,7 +38,8 @@ cli_cmd cli_cmd_profile = {"profile",
 
 static cli_opt trace_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
     {"freq", "F", "frequency, Hz: sizes pixels with --ppw and the chordal error", NULL, NULL},

@@ -17,7 +17,8 @@
 
 static cli_opt rcs_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"freq", "F", "frequency sweep, Hz: START:STOP:STEP (inclusive) or one value, each a number in Hz or with a unit kHz, MHz, GHz (9.92GHz) (required)", NULL, NULL},
     {"theta", "A", "theta sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
@@ -40,7 +41,7 @@ static cli_opt rcs_opts[] = {
     {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
-    {"quiet", NULL, "with --out: print nothing but errors and warnings", NULL, NULL},
+    {"quiet", NULL, "no progress, and with --out no summary: print nothing but errors and warnings", NULL, NULL},
     /* ---- materials (issue 8 section 1) ---- */
     {"material", "NAME=KIND...", "material of the model's faces named NAME (OBJ usemtl; 'default': faces without one), repeatable; KIND: pec, impedance:eta=RE[+IMj] (Z_s/eta_0) or resistive:rs=R (R_s/eta_0); other faces PEC (docs/conventions.md, Materials)", NULL, NULL},
     {"materials", "FILE", "material file: one 'NAME = KIND' per line, # comments; --material entries override it", NULL, NULL},
@@ -60,7 +61,9 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "also go_m2,go_dbsm,go_kind: the GO estimate pi |R1 R2| summed over the aspect's\n"
                        "specular points, and point, none (no specular point resolved), singly (one radius\n"
                        "beyond the image's resolution: a cylinder's line) or flat (a plate); go_m2 and\n"
-                       "go_dbsm are nan unless point.",
+                       "go_dbsm are empty unless point.  Numbers: frequencies as integers in Hz, rcs_m2, re,\n"
+                       "im as %.10e, dBsm as %.4f; a zero cross-section's dBsm is an empty field (missing\n"
+                       "to csv/pandas, MATLAB readtable and spreadsheets; docs/conventions.md).",
                        rcs_opts,
                        cmd_rcs};
 
@@ -115,6 +118,27 @@ static void fmt_go(char *buf, size_t n, const gs_rcs_row *r)
         snprintf(buf, n, "%.4f", gs_dbsm(r->go_m2));
 }
 
+/* CSV numbers, one format per column (docs/conventions.md, CSV): angles %.10g; frequencies as
+ * integers in Hz where exact (else fixed-point to the mHz); cross-sections and amplitudes %.10e;
+ * dBsm %.4f; a value that does not exist (the dBsm of a zero cross-section, the GO estimate where
+ * there is none) an empty field, which csv/pandas, MATLAB readtable and spreadsheets all read as
+ * missing (NaN, or an empty cell). */
+static void csv_freq(char *buf, size_t n, double hz)
+{
+    if (hz == floor(hz) && fabs(hz) < 1e15)
+        snprintf(buf, n, "%.0f", hz);
+    else
+        snprintf(buf, n, "%.3f", hz);
+}
+
+static void csv_db(char *buf, size_t n, double sigma_m2)
+{
+    if (sigma_m2 > 0)
+        snprintf(buf, n, "%.4f", gs_dbsm(sigma_m2));
+    else
+        buf[0] = 0;
+}
+
 static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t r;
@@ -124,25 +148,23 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
         for (p = 0; p < GS_NPOL; p++) {
             double complex s = rows[r].S.s[p];
             double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
-            char db[32];
+            char db[32], fq[48], w[128];
             if (!sel[p])
                 continue;
-            fmt_db(db, sizeof db, gs_dbsm(sig));
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%s,%.10g,%.10g", rows[r].theta_deg, rows[r].phi_deg,
-                    rows[r].freq_hz, gs_pol_name((gs_pol)p), sig, db, creal(s), cimag(s));
+            csv_db(db, sizeof db, sig);
+            csv_freq(fq, sizeof fq, rows[r].freq_hz);
+            fprintf(f, "%.10g,%.10g,%s,%s,%.10e,%s,%.10e,%.10e", rows[r].theta_deg, rows[r].phi_deg, fq,
+                    gs_pol_name((gs_pol)p), sig, db, creal(s), cimag(s));
             if (go) {
-                char gdb[32];
-                fmt_go(gdb, sizeof gdb, &rows[r]);
-                if (rows[r].go_kind == GS_GO_POINT)
-                    fprintf(f, ",%.10g,%s,%s", rows[r].go_m2, gdb, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
-                else
-                    fprintf(f, ",nan,nan,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+                if (rows[r].go_kind == GS_GO_POINT && rows[r].go_m2 > 0) {
+                    csv_db(db, sizeof db, rows[r].go_m2);
+                    fprintf(f, ",%.10e,%s,%s", rows[r].go_m2, db, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+                } else {
+                    fprintf(f, ",,,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+                }
             }
-            {
-                char w[128];
-                gs_warn_join(rows[r].warnings, ";", w, sizeof w);
-                fprintf(f, ",%s\n", w);
-            }
+            gs_warn_join(rows[r].warnings, ";", w, sizeof w);
+            fprintf(f, ",%s\n", w);
         }
 }
 
@@ -498,8 +520,13 @@ int cmd_rcs(cli_cmd *cmd)
     job.req.max_res = (int)maxres;
     job.req.margin_px = 2;
     cli_progress_start(&prog, "rcs");
-    job.progress = cli_progress_cb;
-    job.progress_ud = &prog;
+    if (!cli_get(cmd, "quiet")) { /* --quiet: no progress either */
+        job.progress = cli_progress_cb;
+        job.progress_ud = &prog;
+    }
+    if (ppw < CLI_PPW_WARN && !res)
+        cli_warn("--ppw %g: below %g pixels per wavelength the PO pixel sum loses accuracy (docs/validation.md)", ppw,
+                 CLI_PPW_WARN);
     st = gs_rcs_run(&job, &rows, &nrows, &tm, &err);
     cli_progress_end(&prog);
     if (st) {

@@ -12,7 +12,8 @@
 
 static cli_opt render_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"trace", "FILE", "replay a recorded command stream instead (grecosim trace record)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},

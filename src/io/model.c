@@ -27,7 +27,7 @@ gs_status gs_model_load(const char *path, gs_mesh *m, gs_err *err)
     if (!path || !*path)
         return gs_err_set(err, GS_ERR_ARG, "model: no file name given");
     if (!has_ext(path, ".stl") && !has_ext(path, ".obj"))
-        return gs_err_set(err, GS_ERR_ARG, "%s: unknown model format (expected .stl or .obj)", path);
+        return gs_err_set(err, GS_ERR_ARG, "%s: unknown model format (expected .stl, .obj, .igs or .iges)", path);
     /* unreadable files are reported the same way whichever the format */
     f = fopen(path, "rb");
     if (!f)
