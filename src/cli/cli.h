@@ -88,8 +88,6 @@ gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, do
  * applies them (and warns, without them, of a model over CLI_MM_WARN_M across: millimetres read
  * as metres?). */
 #define CLI_MM_WARN_M 100.0
-/* --ppw below this: an accuracy warning (docs/validation.md: PO degrades below about 8) */
-#define CLI_PPW_WARN 8.0
 #define CLI_UNIT_OPTS                                                                                                  \
     {"unit", "m|cm|mm|in|ft", "length unit of an STL or OBJ --model (default m; IGES files carry their own)", NULL, NULL}, \
         {"scale", "S", "multiply an STL or OBJ --model's coordinates by S to get metres (instead of --unit)", NULL, NULL}

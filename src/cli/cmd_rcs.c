@@ -524,9 +524,7 @@ int cmd_rcs(cli_cmd *cmd)
         job.progress = cli_progress_cb;
         job.progress_ud = &prog;
     }
-    if (ppw < CLI_PPW_WARN && !res)
-        cli_warn("--ppw %g: below %g pixels per wavelength the PO pixel sum loses accuracy (docs/validation.md)", ppw,
-                 CLI_PPW_WARN);
+
     st = gs_rcs_run(&job, &rows, &nrows, &tm, &err);
     cli_progress_end(&prog);
     if (st) {
