@@ -41,6 +41,7 @@ static cli_opt rcs_opts[] = {
     {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
+    {"json", "FILE.json", "also write the run as JSON: the settings, the warnings, the timing and the CSV's rows (the same numbers)", NULL, NULL},
     {"quiet", NULL, "no progress, and with --out no summary: print nothing but errors and warnings", NULL, NULL},
     /* ---- materials (issue 8 section 1) ---- */
     {"material", "NAME=KIND...", "material of the model's faces named NAME (OBJ usemtl; 'default': faces without one), repeatable; KIND: pec, impedance:eta=RE[+IMj] (Z_s/eta_0) or resistive:rs=R (R_s/eta_0); other faces PEC (docs/conventions.md, Materials)", NULL, NULL},
@@ -368,10 +369,115 @@ fail:
 }
 /* ---- end materials ---- */
 
+/* The run's warnings, for stderr and for --json. */
+typedef struct warn_list {
+    char text[16][256];
+    int n;
+} warn_list;
+
 static void say_warning(const char *text, void *ud)
 {
-    (void)ud;
+    warn_list *w = ud;
     cli_warn("%s", text);
+    if (w && w->n < 16)
+        snprintf(w->text[w->n++], sizeof w->text[0], "%s", text);
+}
+
+/* s as a JSON string. */
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; s && *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 0x20)
+            fprintf(f, "\\u%04x", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+static void json_sweep(FILE *f, const char *key, const gs_sweep *sw)
+{
+    fprintf(f, "    \"%s\": {\"start\": %.17g, \"stop\": %.17g, \"step\": %.17g, \"n\": %zu},\n", key, sw->start,
+            sw->stop, sw->step, sw->n);
+}
+
+/* --json: settings, warnings, timing, then every CSV row with the CSV's numbers (the same
+ * formats; an empty CSV field is null). */
+static void write_json(FILE *f, const cli_cmd *cmd, const gs_rcs_job *job, const gs_machine *mach, const gs_mesh *mesh,
+                       const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], const gs_rcs_times *tm,
+                       const warn_list *wl, double wall_s)
+{
+    static const char *flags[] = {"target", "model", "unit", "scale", "quad", "silhouette", "subpixel-edges", "edges",
+                                  "chord", "renderer", "compute", "sweep-method", "tracer", "materials"};
+    size_t r, k;
+    int p, first = 1, go = job->terms.go_check.on;
+    fprintf(f, "{\n  \"command\": \"rcs\",\n  \"settings\": {\n");
+    for (k = 0; k < sizeof flags / sizeof *flags; k++)
+        if (cli_get(cmd, flags[k])) {
+            fprintf(f, "    ");
+            json_str(f, flags[k]);
+            fprintf(f, ": ");
+            json_str(f, cli_get(cmd, flags[k]));
+            fprintf(f, ",\n");
+        }
+    json_sweep(f, "freq_hz", &job->freq_hz);
+    json_sweep(f, "theta_deg", &job->theta_deg);
+    json_sweep(f, "phi_deg", &job->phi_deg);
+    fprintf(f, "    \"pol\": [");
+    for (p = 0; p < GS_NPOL; p++)
+        if (sel[p]) {
+            fprintf(f, "%s\"%s\"", first ? "" : ", ", gs_pol_name((gs_pol)p));
+            first = 0;
+        }
+    fprintf(f, "],\n    \"ppw\": %.17g,\n    \"res\": %d,\n    \"max_res\": %d,\n    \"machine\": ", job->req.ppw,
+            job->req.res, job->req.max_res);
+    json_str(f, mach->name);
+    fprintf(f, ",\n    \"threads\": %d,\n    \"bounces\": %d,\n    \"go_check\": %s,\n    \"triangles\": %zu\n  },\n",
+            job->threads, job->terms.sbr.bounces, go ? "true" : "false", mesh->nfaces);
+    fprintf(f, "  \"warnings\": [");
+    for (k = 0; k < (size_t)wl->n; k++) {
+        fprintf(f, "%s", k ? ", " : "");
+        json_str(f, wl->text[k]);
+    }
+    fprintf(f, "],\n  \"timing\": {\"wall_s\": %.6g, \"render_s\": %.6g, \"decode_s\": %.6g, \"sum_s\": %.6g, "
+               "\"trace_s\": %.6g, \"sim_cycles\": %llu, \"sim_frame_s\": %.6g, \"max_width\": %d, \"max_height\": %d, "
+               "\"min_ppw\": %.6g, \"capped\": %s, \"rerendered\": %zu},\n  \"rows\": [\n",
+            wall_s, tm->render_s, tm->decode_s, tm->sum_s, tm->trace_s, (unsigned long long)tm->sim_cycles, tm->sim_frame_s,
+            tm->max_width, tm->max_height, tm->min_ppw, tm->capped ? "true" : "false", tm->rerendered);
+    first = 1;
+    for (r = 0; r < nrows; r++)
+        for (p = 0; p < GS_NPOL; p++) {
+            double complex s = rows[r].S.s[p];
+            double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
+            char db[32], fq[48], w[128];
+            if (!sel[p])
+                continue;
+            csv_db(db, sizeof db, sig);
+            csv_freq(fq, sizeof fq, rows[r].freq_hz);
+            gs_warn_join(rows[r].warnings, ";", w, sizeof w);
+            fprintf(f, "%s    {\"theta_deg\": %.10g, \"phi_deg\": %.10g, \"freq_hz\": %s, \"pol\": \"%s\", "
+                       "\"rcs_m2\": %.10e, \"rcs_dbsm\": %s, \"re\": %.10e, \"im\": %.10e",
+                    first ? "" : ",\n", rows[r].theta_deg, rows[r].phi_deg, fq, gs_pol_name((gs_pol)p), sig,
+                    db[0] ? db : "null", creal(s), cimag(s));
+            first = 0;
+            if (go) {
+                int pt = rows[r].go_kind == GS_GO_POINT && rows[r].go_m2 > 0;
+                csv_db(db, sizeof db, pt ? rows[r].go_m2 : 0);
+                if (pt)
+                    fprintf(f, ", \"go_m2\": %.10e, \"go_dbsm\": %s", rows[r].go_m2, db);
+                else
+                    fprintf(f, ", \"go_m2\": null, \"go_dbsm\": null");
+                fprintf(f, ", \"go_kind\": \"%s\"", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
+            }
+            fprintf(f, ", \"warnings\": ");
+            json_str(f, w);
+            fprintf(f, "}");
+        }
+    fprintf(f, "\n  ]\n}\n");
 }
 
 int cmd_rcs(cli_cmd *cmd)
@@ -388,12 +494,16 @@ int cmd_rcs(cli_cmd *cmd)
     long res, maxres;
     double ppw;
     const char *out = cli_get(cmd, "out"), *plot = cli_get(cmd, "plot");
-    const char *exr = cli_get(cmd, "exr");
-    int wrote_exr = 0;
+    const char *exr = cli_get(cmd, "exr"), *json = cli_get(cmd, "json");
+    warn_list wl;
+    double t0, wall_s;
+    gs_outfile jf;
+    int wrote_exr = 0, wrote_json = 0;
     cli_progress prog;
     gs_outfile of;
     gs_material *mats = NULL;
 
+    wl.n = 0;
     gs_mesh_init(&mesh);
     gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
     if (!cli_get(cmd, "freq"))
@@ -420,6 +530,8 @@ int cmd_rcs(cli_cmd *cmd)
         return cli_usage_error("--out: '%s' must end in .csv", out);
     if (plot && !gs_path_has_ext(plot, ".svg"))
         return cli_usage_error("--plot: '%s' must end in .svg", plot);
+    if (json && !gs_path_has_ext(json, ".json"))
+        return cli_usage_error("--json: '%s' must end in .json", json);
     if (exr && !gs_path_has_ext(exr, ".exr"))
         return cli_usage_error("--exr: '%s' must end in .exr", exr);
     if (exr && !gs_exr_available())
@@ -525,6 +637,7 @@ int cmd_rcs(cli_cmd *cmd)
         job.progress_ud = &prog;
     }
 
+    t0 = cli_now();
     st = gs_rcs_run(&job, &rows, &nrows, &tm, &err);
     cli_progress_end(&prog);
     if (st) {
@@ -532,11 +645,16 @@ int cmd_rcs(cli_cmd *cmd)
         gs_mesh_release(&mesh);
         return cli_fail(st, &err);
     }
-    gs_rcs_warnings(&tm.meas, say_warning, NULL);
-    if (tm.capped)
-        cli_warn("image capped at %ld pixels (--max-res): %.2f pixels per wavelength instead of %g; "
+    wall_s = cli_now() - t0;
+    gs_rcs_warnings(&tm.meas, say_warning, &wl);
+    if (tm.capped) {
+        char cap[256];
+        snprintf(cap, sizeof cap,
+                 "image capped at %ld pixels (--max-res): %.2f pixels per wavelength instead of %g; "
                  "PO accuracy degrades below about 8 (docs/validation.md)",
                  maxres, tm.min_ppw, res ? tm.min_ppw : ppw);
+        say_warning(cap, &wl);
+    }
     rc = CLI_EXIT_OK;
     if (exr) {
         if ((st = write_exr(exr, &job, &err))) {
@@ -548,6 +666,18 @@ int cmd_rcs(cli_cmd *cmd)
     if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &err))) {
         rc = cli_fail(st, &err);
         goto done;
+    }
+    if (json) {
+        if ((st = gs_outfile_open(&jf, json, &err))) {
+            rc = cli_fail(st, &err);
+            goto done;
+        }
+        write_json(jf.f, cmd, &job, &mach, &mesh, rows, nrows, sel, &tm, &wl, wall_s);
+        if ((st = gs_outfile_commit(&jf, &err))) {
+            rc = cli_fail(st, &err);
+            goto done;
+        }
+        wrote_json = 1;
     }
     if (out) {
         if ((st = gs_outfile_open(&of, out, &err))) {
@@ -589,6 +719,8 @@ int cmd_rcs(cli_cmd *cmd)
 done:
     if (rc != CLI_EXIT_OK && wrote_exr)
         remove(exr);
+    if (rc != CLI_EXIT_OK && wrote_json)
+        remove(json);
     free(rows);
     free(mats);
     gs_mesh_release(&mesh);
