@@ -559,18 +559,8 @@ int cmd_rcs(cli_cmd *cmd)
         const char *cs = cli_get(cmd, "compute");
         if (!cs || strcmp(cs, "c") == 0)
             job.terms.po.compute = GS_COMPUTE_C;
-        else if (strcmp(cs, "opencl") == 0) {
-            /* the device the job's contexts will pick (the same gs_cl_open), named once */
-            gs_cl *cl;
+        else if (strcmp(cs, "opencl") == 0)
             job.terms.po.compute = GS_COMPUTE_OPENCL;
-            if ((st = gs_cl_open(&cl, &err))) {
-                gs_mesh_release(&mesh);
-                return cli_fail(st, &err);
-            }
-            fprintf(stderr, "grecosim: OpenCL: %s (%s)\n", gs_cl_device_name(cl),
-                    gs_cl_fp64(cl) ? "double" : "float");
-            gs_cl_close(cl);
-        }
         else {
             gs_mesh_release(&mesh);
             return cli_usage_error("--compute: '%s' must be c or opencl", cs);
@@ -646,6 +636,14 @@ int cmd_rcs(cli_cmd *cmd)
         return cli_fail(st, &err);
     }
     wall_s = cli_now() - t0;
+    if (job.terms.po.compute == GS_COMPUTE_OPENCL) {
+        /* the device the run's contexts picked (the same gs_cl_open, the kernel from the cache), named once */
+        gs_cl *cl;
+        if (gs_cl_open(&cl, &err) == GS_OK) {
+            fprintf(stderr, "grecosim: OpenCL: %s (%s)\n", gs_cl_device_name(cl), gs_cl_fp64(cl) ? "double" : "float");
+            gs_cl_close(cl);
+        }
+    }
     gs_rcs_warnings(&tm.meas, say_warning, &wl);
     if (tm.capped) {
         char cap[256];
