@@ -163,11 +163,12 @@ MANDIR_B := $(BUILD)/man
 MAN_STAMP:= $(MANDIR_B)/.stamp
 COMPLETION := $(BUILD)/grecosim.bash
 MACHINES := $(sort $(wildcard hw/machines/*.ini))
-MODELS   := $(sort $(wildcard models/*))
+# the sample models (README, share/grecosim/models), made at build time by tools/make_wing.c
+MODELS   := $(addprefix $(BUILD)/models/,wing.igs wing.stl wing.obj wing.mat)
 PYTHON   ?= python3
 
 .PHONY: all test run bench validate precision clean deps tests print-libs install uninstall
-all: $(CLI) $(LIB) $(SHLIB) $(MAN_STAMP) $(COMPLETION) $(BUILD)/features
+all: $(CLI) $(LIB) $(SHLIB) $(MAN_STAMP) $(COMPLETION) $(MODELS) $(BUILD)/features
 
 deps:
 ifeq ($(NODEPS),)
@@ -240,6 +241,14 @@ $(BUILD)/obj/src/greco/po_cl.o: $(BUILD)/gen/po_cl_src.h
 # the source tree, for data lookup from a build-tree program (src/util/datadir.c)
 $(BUILD)/obj/src/util/datadir.o: ALL_CFLAGS += -DGS_SOURCE_DIR="\"$(CURDIR)\""
 
+$(BUILD)/make_wing: tools/make_wing.c $(LIB)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+$(BUILD)/models/.stamp: $(BUILD)/make_wing
+	@mkdir -p $(dir $@)
+	$(BUILD)/make_wing $(BUILD)/models
+	@touch $@
+$(MODELS): $(BUILD)/models/.stamp
+
 $(BUILD)/libgrecosim.map: $(LIB_OBJ) $(HEADERS) tools/gen-symbols.sh
 	sh tools/gen-symbols.sh $(LIB_OBJ) > $@.tmp && mv $@.tmp $@
 
@@ -288,13 +297,14 @@ install: all $(BUILD)/grecosim.pc
 	install -m 644 $(BUILD)/grecosim.pc $(D)/lib/pkgconfig/grecosim.pc
 	install -m 644 $(MACHINES) hw/machines/calibration.txt $(D)/share/grecosim/machines/
 	install -m 644 src/greco/po.cl $(D)/share/grecosim/kernels/
-	$(if $(MODELS),install -d $(D)/share/grecosim/models && install -m 644 $(MODELS) $(D)/share/grecosim/models/)
+	install -d $(D)/share/grecosim/models
+	install -m 644 $(MODELS) $(D)/share/grecosim/models/
 	install -m 644 $(MANDIR_B)/*.1 $(D)/share/man/man1/
 	install -m 644 $(COMPLETION) $(D)/share/bash-completion/completions/grecosim
-	@if [ -n "$(PY_SITE)" ] && [ -d src/python/grecosim ]; then \
+	@if [ -n "$(PY_SITE)" ]; then \
 	    echo "install -d $(D)/$(PY_SITE)/grecosim"; install -d $(D)/$(PY_SITE)/grecosim && \
 	    install -m 644 src/python/grecosim/*.py $(D)/$(PY_SITE)/grecosim/; \
-	else echo "install: no $(PYTHON): the Python module is not installed"; fi
+	else echo "install: no $(PYTHON) found: the Python module (src/python/grecosim) is not installed"; fi
 
 uninstall:
 	rm -f $(D)/bin/grecosim $(D)/lib/libgrecosim.a $(D)/lib/libgrecosim.so.$(VERSION) $(D)/lib/$(SONAME) \

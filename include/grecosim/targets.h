@@ -45,5 +45,8 @@ gs_status gs_stl_load(const char *path, gs_mesh *m, gs_err *err);
 gs_status gs_obj_load(const char *path, gs_mesh *m, gs_err *err);
 /* Write a binary STL (used by tests and later by `convert`). */
 gs_status gs_stl_write(const char *path, const gs_mesh *m, gs_err *err);
+/* Write a Wavefront OBJ (atomically, file.h): v, vn when the mesh has normals, usemtl per
+ * material run, f; coordinates to 9 significant digits. */
+gs_status gs_obj_write(const char *path, const gs_mesh *m, gs_err *err);
 
 #endif

@@ -673,3 +673,34 @@ gs_status gs_obj_load(const char *path, gs_mesh *m, gs_err *err)
     *m = out;
     return GS_OK;
 }
+
+/* ---------------------------------------------------------------- writer ---- */
+
+gs_status gs_obj_write(const char *path, const gs_mesh *m, gs_err *err)
+{
+    gs_outfile o;
+    gs_status st;
+    size_t i;
+    int cur = -1;
+    if ((st = gs_outfile_open(&o, path, err)))
+        return st;
+    fprintf(o.f, "# grecosim OBJ: %zu vertices, %zu triangles, metres\n", m->nverts, m->nfaces);
+    for (i = 0; i < m->nverts; i++)
+        fprintf(o.f, "v %.9g %.9g %.9g\n", m->pos[i].x, m->pos[i].y, m->pos[i].z);
+    if (m->nrm)
+        for (i = 0; i < m->nverts; i++)
+            fprintf(o.f, "vn %.9g %.9g %.9g\n", m->nrm[i].x, m->nrm[i].y, m->nrm[i].z);
+    for (i = 0; i < m->nfaces; i++) {
+        int mat = m->mat ? m->mat[i] : 0;
+        const uint32_t *t = m->tri[i];
+        if (mat != cur && (size_t)mat < m->nmats) {
+            fprintf(o.f, "usemtl %s\n", m->mat_names ? m->mat_names[mat] : "default");
+            cur = mat;
+        }
+        if (m->nrm)
+            fprintf(o.f, "f %u//%u %u//%u %u//%u\n", t[0] + 1, t[0] + 1, t[1] + 1, t[1] + 1, t[2] + 1, t[2] + 1);
+        else
+            fprintf(o.f, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    return gs_outfile_commit(&o, err);
+}
