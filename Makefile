@@ -180,13 +180,18 @@ test: deps
 	@$(MAKE) --no-print-directory NODEPS=1 all tests
 	@sh tests/run.sh $(BUILD)
 
-tests: $(TESTS) $(BUILD)/tests/test_layers $(BUILD)/tests/test_install $(EXAMPLES)
+tests: $(TESTS) $(BUILD)/tests/test_layers $(BUILD)/tests/test_install $(BUILD)/tests/test_readme $(EXAMPLES)
 
 # make install into a temporary DESTDIR, then the installed tree used with the source tree out of
 # reach (tests/install.sh); a shell script, run by tests/run.sh with the test programs
 $(BUILD)/tests/test_install: tests/install.sh
 	@mkdir -p $(dir $@)
 	sed -e 's|@SRC@|$(CURDIR)|' -e 's|@SANITIZE@|$(SANITIZE)|' $< > $@
+	chmod +x $@
+# every build/grecosim command of README.md, run (tests/readme.sh)
+$(BUILD)/tests/test_readme: tests/readme.sh
+	@mkdir -p $(dir $@)
+	sed -e 's|@SRC@|$(CURDIR)|' $< > $@
 	chmod +x $@
 
 # The layer check (tools/check-layers.sh: nm over $(BUILD)/obj), run by tests/run.sh with the
