@@ -180,11 +180,16 @@ test: deps
 	@$(MAKE) --no-print-directory NODEPS=1 all tests
 	@sh tests/run.sh $(BUILD)
 
-tests: $(TESTS) $(BUILD)/tests/test_layers $(BUILD)/tests/test_install $(BUILD)/tests/test_readme $(EXAMPLES)
+tests: $(TESTS) $(BUILD)/tests/test_layers $(BUILD)/tests/test_install $(BUILD)/tests/test_readme $(BUILD)/tests/test_python $(EXAMPLES)
 
 # make install into a temporary DESTDIR, then the installed tree used with the source tree out of
 # reach (tests/install.sh); a shell script, run by tests/run.sh with the test programs
 $(BUILD)/tests/test_install: tests/install.sh
+	@mkdir -p $(dir $@)
+	sed -e 's|@SRC@|$(CURDIR)|' -e 's|@SANITIZE@|$(SANITIZE)|' $< > $@
+	chmod +x $@
+# the Python module against the command (tests/python.sh, tests/python_test.py)
+$(BUILD)/tests/test_python: tests/python.sh tests/python_test.py
 	@mkdir -p $(dir $@)
 	sed -e 's|@SRC@|$(CURDIR)|' -e 's|@SANITIZE@|$(SANITIZE)|' $< > $@
 	chmod +x $@

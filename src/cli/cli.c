@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "grecosim/data.h"
+#include "grecosim/load.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/osmesa.h"
 #include "grecosim/render.h"
@@ -217,90 +218,42 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
  * mesh as its metre copy), inch and foot multiply by their exact definitions. */
 gs_status cli_model_unit(const cli_cmd *cmd, double *mul, double *div, gs_err *err)
 {
-    static const struct {
-        const char *name;
-        double mul, div;
-    } units[] = {{"m", 1, 1}, {"cm", 1, 100}, {"mm", 1, 1000}, {"in", 0.0254, 1}, {"ft", 0.3048, 1}};
     const char *u = cli_get(cmd, "unit"), *sc = cli_get(cmd, "scale");
-    size_t k;
     *mul = *div = 1;
     if (u && sc)
         return gs_err_set(err, GS_ERR_ARG, "%s: give --unit or --scale, not both", cmd->name);
-    if (sc) {
-        if (gs_parse_double(sc, mul) || !(*mul > 0))
-            return gs_err_set(err, GS_ERR_ARG, "--scale: '%s' must be a positive number", sc);
-        return GS_OK;
-    }
-    if (!u)
-        return GS_OK;
-    for (k = 0; k < sizeof units / sizeof *units; k++)
-        if (strcmp(u, units[k].name) == 0) {
-            *mul = units[k].mul;
-            *div = units[k].div;
-            return GS_OK;
-        }
-    return gs_err_set(err, GS_ERR_ARG, "--unit: '%s' must be m, cm, mm, in or ft", u);
+    if (sc && (gs_parse_double(sc, mul) || !(*mul > 0)))
+        return gs_err_set(err, GS_ERR_ARG, "--scale: '%s' must be a positive number", sc);
+    if (u && gs_load_unit(u, mul, div))
+        return gs_err_set(err, GS_ERR_ARG, "--unit: '%s' must be m, cm, mm, in or ft", u);
+    return GS_OK;
 }
 
-void cli_scale_mesh(gs_mesh *m, double mul, double div)
-{
-    size_t i;
-    if (mul == 1 && div == 1)
-        return;
-    for (i = 0; i < m->nverts; i++) {
-        m->pos[i].x = m->pos[i].x * mul / div;
-        m->pos[i].y = m->pos[i].y * mul / div;
-        m->pos[i].z = m->pos[i].z * mul / div;
-    }
-}
 
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err)
 {
     const char *spec = cli_get(cmd, "target"), *model = cli_get(cmd, "model"), *cs = cli_get(cmd, "chord");
-    double chord = 0;
+    double chord = 0, mul = 1, div = 1;
     gs_status st;
     if (!spec == !model)
         return gs_err_set(err, GS_ERR_ARG, "%s: give exactly one of --target SPEC or --model FILE", cmd->name);
     if (cs && (gs_parse_double(cs, &chord) || !(chord > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--chord: '%s' must be a positive length in metres", cs);
-    if (model && gs_is_iges_path(model)) {
-        if (cli_get(cmd, "unit") || cli_get(cmd, "scale"))
-            return gs_err_set(err, GS_ERR_ARG, "%s: an IGES file carries its own unit: give no --unit or --scale", model);
-        return cli_load_iges(model, chord, fmax_hz, m, NULL, NULL, err);
-    }
-    if (model) {
-        double mul = 1, div = 1;
-        if ((st = cli_model_unit(cmd, &mul, &div, err)) || (st = gs_model_load(model, m, err)))
-            return st;
-        cli_scale_mesh(m, mul, div);
-        if (!cli_get(cmd, "unit") && !cli_get(cmd, "scale")) {
-            gs_vec3 lo, hi;
-            double size;
-            gs_mesh_bounds(m, &lo, &hi);
-            size = gs_v3_norm(gs_v3_sub(hi, lo));
-            if (size > CLI_MM_WARN_M)
-                cli_warn("%s is %.4g m across: if its unit is millimetres, give --unit mm (or --unit cm, in, ft, "
-                         "--scale S)",
-                         model, size);
-        }
-        return GS_OK;
-    }
-    if (chord <= 0 && fmax_hz > 0)
-        chord = GS_C0 / fmax_hz * GS_DEFAULT_CHORD_WAVELENGTHS;
-    if (chord <= 0) {
-        /* No frequency: a coarse build gives the size, then 1/2000 of its diagonal. */
+    if (model && gs_is_iges_path(model) && (cli_get(cmd, "unit") || cli_get(cmd, "scale")))
+        return gs_err_set(err, GS_ERR_ARG, "%s: an IGES file carries its own unit: give no --unit or --scale", model);
+    if ((st = cli_model_unit(cmd, &mul, &div, err)) ||
+        (st = gs_load_target(spec, model, fmax_hz, chord, mul, div, cli_iges_warn, NULL, m, err)))
+        return st;
+    if (model && !gs_is_iges_path(model) && !cli_get(cmd, "unit") && !cli_get(cmd, "scale")) {
         gs_vec3 lo, hi;
-        st = gs_target_build(spec, 1e9, m, err);
-        if (st)
-            return st;
+        double size;
         gs_mesh_bounds(m, &lo, &hi);
-        chord = gs_v3_norm(gs_v3_sub(hi, lo)) / 2000.0;
-        gs_mesh_release(m);
-        gs_mesh_init(m);
-        if (!(chord > 0))
-            chord = 1e-3;
+        size = gs_v3_norm(gs_v3_sub(hi, lo));
+        if (size > CLI_MM_WARN_M)
+            cli_warn("%s is %.4g m across: if its unit is millimetres, give --unit mm (or --unit cm, in, ft, --scale S)",
+                     model, size);
     }
-    return gs_target_build(spec, chord, m, err);
+    return GS_OK;
 }
 
 /* ---- IGES models (--model FILE.igs) ---- */
@@ -311,31 +264,10 @@ void cli_iges_warn(const char *msg, void *ud)
     cli_warn("%s", msg);
 }
 
-double cli_nurbs_chord(const gs_nurbs_model *md, double chord_m, double fmax_hz)
-{
-    double size;
-    if (chord_m > 0)
-        return chord_m;
-    if (fmax_hz > 0)
-        return GS_C0 / fmax_hz * GS_DEFAULT_CHORD_WAVELENGTHS;
-    size = gs_nurbs_model_size(md);
-    return size > 0 ? size / 2000.0 : 1e-3;
-}
-
 gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh *m, gs_nurbs_model *keep,
                         gs_tess_report *rep, gs_err *err)
 {
-    gs_nurbs_model md;
-    gs_status st;
-    gs_nurbs_model_init(&md);
-    if ((st = gs_iges_read(path, &md, NULL, cli_iges_warn, NULL, err)))
-        return st;
-    st = gs_nurbs_model_tessellate(&md, cli_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
-    if (!st && keep)
-        *keep = md;
-    else
-        gs_nurbs_model_release(&md);
-    return st;
+    return gs_load_iges(path, chord_m, fmax_hz, m, keep, rep, cli_iges_warn, NULL, err);
 }
 
 gs_status cli_load_machine(const cli_cmd *cmd, gs_machine *m, gs_err *err)

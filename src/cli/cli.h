@@ -62,16 +62,14 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
  * frequency fmax_hz (0 if none): chord = --chord, or lambda/300, or without a frequency 1/2000 of
  * the target's size. */
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err);
-/* --unit / --scale of cmd: metres = x * mul / div; and that applied to a mesh's positions. */
+/* --unit / --scale of cmd: metres = x * mul / div (gs_load_target applies it). */
 gs_status cli_model_unit(const cli_cmd *cmd, double *mul, double *div, gs_err *err);
-void cli_scale_mesh(gs_mesh *m, double mul, double div);
 /* IGES models: warnings through cli_warn (a gs_warn_fn); the chord for a NURBS model (chord_m if
  * > 0, else lambda/300 at fmax_hz, else 1/2000 of the model's size); read and tessellate path
  * (the model kept in *keep, init'ed, when keep is not NULL; the report in *rep if not NULL). */
 struct gs_nurbs_model;
 struct gs_tess_report;
 void cli_iges_warn(const char *msg, void *ud);
-double cli_nurbs_chord(const struct gs_nurbs_model *md, double chord_m, double fmax_hz);
 gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh *m, struct gs_nurbs_model *keep,
                         struct gs_tess_report *rep, gs_err *err);
 /* --machine FILE or the built-in default. */

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "cli.h"
+#include "grecosim/load.h"
 #include "grecosim/exr.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/targets.h"
@@ -58,7 +59,7 @@ static int info_iges(cli_cmd *cmd, const char *path)
            "dependent surfaces not rendered)\n", path, ii.unit_m, ii.entities, ii.skipped, ii.blanked);
     printf("  faces %d (%d trimmed), surfaces %d, trimming loops %d, materials %d, size %.6g m\n", md.nfaces, trimmed,
            surfaces, loops, md.nmats, gs_nurbs_model_size(&md));
-    chord = cli_nurbs_chord(&md, chord, freq);
+    chord = gs_load_nurbs_chord(&md, chord, freq);
     gs_mesh_init(&mesh);
     t0 = cli_now();
     st = gs_nurbs_model_tessellate(&md, chord, &mesh, &rep, &err);
