@@ -80,6 +80,9 @@ rcsargs="rcs --target almond --freq 9.92GHz --theta 90 --phi 0:30:15 --pol VV,HH
 check $? "build tree: grecosim $rcsargs"
 "$build/examples/rcs_sweep" plate:a=0.3,b=0.3 0:60:30 0 10e9 > "$tmp/ex-tree.txt"
 check $? "build tree: build/examples/rcs_sweep plate:a=0.3,b=0.3 0:60:30 0 10e9"
+pyline="import grecosim; print(grecosim.rcs(target='sphere:r=1', freq=3e9, theta=0, phi=0))"
+"$build/grecosim" rcs --target sphere:r=1 --freq 3e9 --theta 0 --phi 0 | cut -d, -f1-8 > "$tmp/py-tree.txt"
+pysite=$(ls -d "$P"/lib/python*/site-packages 2>/dev/null | head -1)
 mkdir -p "$tmp/work" "$tmp/cache"
 cp "$src/docs/examples/rcs_sweep.c" "$tmp/work/"
 
@@ -103,6 +106,11 @@ pkg-config --cflags --libs grecosim > pc.txt 2>&1 && \
 echo \$? > cc.rc
 LD_LIBRARY_PATH="$P/lib" ./rcs_sweep plate:a=0.3,b=0.3 0:60:30 0 10e9 > ex.txt 2>&1; echo \$? > ex.rc
 LD_LIBRARY_PATH="$P/lib" ldd ./rcs_sweep 2>/dev/null | grep libgrecosim > ldd.txt
+if [ -n "$pysite" ] && command -v python3 >/dev/null 2>&1; then
+    unset GRECOSIM_LIB
+    PYTHONPATH="$pysite" python3 -c "$pyline" > py.txt 2>&1; echo \$? > py.rc
+    PYTHONPATH="$pysite" python3 -c "import grecosim; print(grecosim.library_path)" > pylib.txt 2>&1
+fi
 EOS
 how=""
 if unshare -rm true 2>/dev/null; then
@@ -139,6 +147,13 @@ fi
 [ "$(cat "$w/ex.rc")" = 0 ] && cmp -s "$w/ex.txt" "$tmp/ex-tree.txt"
 check $? "the pkg-config build of docs/examples/rcs_sweep.c prints the build tree example's rows: $(tr '\n' ' ' < "$w/ex.txt")"
 grep -q "$P/lib/libgrecosim.so.0" "$w/ldd.txt"; check $? "it runs on the installed shared library: $(cat "$w/ldd.txt")"
+
+if [ -f "$w/py.rc" ]; then
+    [ "$(cat "$w/py.rc")" = 0 ] && cmp -s "$w/py.txt" "$tmp/py-tree.txt" && grep -q "^$P/lib/libgrecosim.so.0\$" "$w/pylib.txt"
+    check $? "installed Python module: python3 -c \"$pyline\" prints the CLI's header and row: $(tail -1 "$w/py.txt") (library $(cat "$w/pylib.txt"))"
+else
+    echo "note: no python3 or no installed module: the installed Python module not run"
+fi
 
 # ---- uninstall ----
 make -s -C "$src" NODEPS=1 BUILD="$build" uninstall DESTDIR="$stage" PREFIX="$prefix" > "$tmp/uninstall.log" 2>&1
