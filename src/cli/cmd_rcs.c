@@ -140,6 +140,33 @@ static void csv_db(char *buf, size_t n, double sigma_m2)
         buf[0] = 0;
 }
 
+/* One CSV row's fields, as text: the one formatting of the CSV and of --json. */
+typedef struct row_text {
+    char th[32], ph[32], fq[48], sig[32], db[32], re[32], im[32], go_m2[32], go_db[32], w[128];
+    const char *pol, *go_kind;
+} row_text;
+
+static void row_fields(const gs_rcs_row *r, int p, row_text *t)
+{
+    double complex s = r->S.s[p];
+    double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
+    snprintf(t->th, sizeof t->th, "%.10g", r->theta_deg);
+    snprintf(t->ph, sizeof t->ph, "%.10g", r->phi_deg);
+    csv_freq(t->fq, sizeof t->fq, r->freq_hz);
+    t->pol = gs_pol_name((gs_pol)p);
+    snprintf(t->sig, sizeof t->sig, "%.10e", sig);
+    csv_db(t->db, sizeof t->db, sig);
+    snprintf(t->re, sizeof t->re, "%.10e", creal(s));
+    snprintf(t->im, sizeof t->im, "%.10e", cimag(s));
+    t->go_m2[0] = t->go_db[0] = 0;
+    if (r->go_kind == GS_GO_POINT && r->go_m2 > 0) {
+        snprintf(t->go_m2, sizeof t->go_m2, "%.10e", r->go_m2);
+        csv_db(t->go_db, sizeof t->go_db, r->go_m2);
+    }
+    t->go_kind = gs_go_kind_name((gs_go_kind)r->go_kind);
+    gs_warn_join(r->warnings, ";", t->w, sizeof t->w);
+}
+
 static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t r;
@@ -147,25 +174,14 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
     fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s,warnings\n", go ? ",go_m2,go_dbsm,go_kind" : "");
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
-            double complex s = rows[r].S.s[p];
-            double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
-            char db[32], fq[48], w[128];
+            row_text t;
             if (!sel[p])
                 continue;
-            csv_db(db, sizeof db, sig);
-            csv_freq(fq, sizeof fq, rows[r].freq_hz);
-            fprintf(f, "%.10g,%.10g,%s,%s,%.10e,%s,%.10e,%.10e", rows[r].theta_deg, rows[r].phi_deg, fq,
-                    gs_pol_name((gs_pol)p), sig, db, creal(s), cimag(s));
-            if (go) {
-                if (rows[r].go_kind == GS_GO_POINT && rows[r].go_m2 > 0) {
-                    csv_db(db, sizeof db, rows[r].go_m2);
-                    fprintf(f, ",%.10e,%s,%s", rows[r].go_m2, db, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
-                } else {
-                    fprintf(f, ",,,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
-                }
-            }
-            gs_warn_join(rows[r].warnings, ";", w, sizeof w);
-            fprintf(f, ",%s\n", w);
+            row_fields(&rows[r], p, &t);
+            fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s", t.th, t.ph, t.fq, t.pol, t.sig, t.db, t.re, t.im);
+            if (go)
+                fprintf(f, ",%s,%s,%s", t.go_m2, t.go_db, t.go_kind);
+            fprintf(f, ",%s\n", t.w);
         }
 }
 
@@ -451,30 +467,20 @@ static void write_json(FILE *f, const cli_cmd *cmd, const gs_rcs_job *job, const
     first = 1;
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
-            double complex s = rows[r].S.s[p];
-            double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
-            char db[32], fq[48], w[128];
+            row_text t;
             if (!sel[p])
                 continue;
-            csv_db(db, sizeof db, sig);
-            csv_freq(fq, sizeof fq, rows[r].freq_hz);
-            gs_warn_join(rows[r].warnings, ";", w, sizeof w);
-            fprintf(f, "%s    {\"theta_deg\": %.10g, \"phi_deg\": %.10g, \"freq_hz\": %s, \"pol\": \"%s\", "
-                       "\"rcs_m2\": %.10e, \"rcs_dbsm\": %s, \"re\": %.10e, \"im\": %.10e",
-                    first ? "" : ",\n", rows[r].theta_deg, rows[r].phi_deg, fq, gs_pol_name((gs_pol)p), sig,
-                    db[0] ? db : "null", creal(s), cimag(s));
+            row_fields(&rows[r], p, &t);
+            /* the CSV's text; an empty field is null */
+            fprintf(f, "%s    {\"theta_deg\": %s, \"phi_deg\": %s, \"freq_hz\": %s, \"pol\": \"%s\", \"rcs_m2\": %s, "
+                       "\"rcs_dbsm\": %s, \"re\": %s, \"im\": %s",
+                    first ? "" : ",\n", t.th, t.ph, t.fq, t.pol, t.sig, t.db[0] ? t.db : "null", t.re, t.im);
             first = 0;
-            if (go) {
-                int pt = rows[r].go_kind == GS_GO_POINT && rows[r].go_m2 > 0;
-                csv_db(db, sizeof db, pt ? rows[r].go_m2 : 0);
-                if (pt)
-                    fprintf(f, ", \"go_m2\": %.10e, \"go_dbsm\": %s", rows[r].go_m2, db);
-                else
-                    fprintf(f, ", \"go_m2\": null, \"go_dbsm\": null");
-                fprintf(f, ", \"go_kind\": \"%s\"", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
-            }
+            if (go)
+                fprintf(f, ", \"go_m2\": %s, \"go_dbsm\": %s, \"go_kind\": \"%s\"", t.go_m2[0] ? t.go_m2 : "null",
+                        t.go_db[0] ? t.go_db : "null", t.go_kind);
             fprintf(f, ", \"warnings\": ");
-            json_str(f, w);
+            json_str(f, t.w);
             fprintf(f, "}");
         }
     fprintf(f, "\n  ]\n}\n");
