@@ -37,8 +37,11 @@ static int module_path(char *out, size_t cap)
     Dl_info info;
     char buf[PATH_MAX];
     const char *p = NULL;
-    if (dladdr(&module_anchor, &info) && info.dli_fname && strstr(info.dli_fname, ".so"))
-        p = info.dli_fname; /* in libgrecosim.so */
+    if (dladdr(&module_anchor, &info) && info.dli_fname) {
+        const char *base = strrchr(info.dli_fname, '/');
+        if (strstr(base ? base : info.dli_fname, ".so"))
+            p = info.dli_fname; /* in libgrecosim.so; else in a program: /proc/self/exe */
+    }
     if (p) {
         if (!realpath(p, buf))
             return -1;
