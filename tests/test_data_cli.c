@@ -72,8 +72,11 @@ int main(void)
             gt_check(rc == 2 && strstr(out, bad[i][1]) && gt_count_lines(out) == 1, "%s rcs --compute opencl: exit %d, %s",
                      bad[i][0], rc, out);
         }
-        snprintf(cmd, sizeof cmd, "XDG_CACHE_HOME=%s/xdg %s rcs --target sphere:r=0.5 --freq 3e9 --compute opencl", gt_tmpdir(),
-                 cli);
+        /* a fresh XDG_CACHE_HOME is also PoCL's: its cold compile leaks inside libpocl, which a
+         * sanitizer build would report (detect_leaks=0 for this run; ignored without ASan) */
+        snprintf(cmd, sizeof cmd,
+                 "ASAN_OPTIONS=detect_leaks=0 XDG_CACHE_HOME=%s/xdg %s rcs --target sphere:r=0.5 --freq 3e9 --compute opencl",
+                 gt_tmpdir(), cli);
         rc = gt_run(cmd, out, sizeof out);
         snprintf(cmd, sizeof cmd, "ls %s/xdg/grecosim/po-*.bin", gt_tmpdir());
         gt_check(rc == 0 && strstr(out, "grecosim: OpenCL: ") && gt_run(cmd, NULL, 0) == 0,
