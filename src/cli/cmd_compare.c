@@ -33,7 +33,7 @@ static cli_opt compare_opts[] = {
 cli_cmd cli_cmd_compare = {
     "compare",
     "(--target SPEC | --model FILE) --theta T --phi P [--freq F] [--res N] --a R --b R\n"
-    "                        [--machine FILE] [--json FILE]",
+    "                        [--machine NAME|FILE] [--json FILE]",
     "two renderers on the same view: coverage, depth, colour and RCS differences",
     "Render the same view with renderers A and B (fast, sim, osmesa: Mesa's OpenGL off-screen,\n"
     "fed the hardware's snapped vertices; osmesa-gl: object metres through GL's own matrices) and\n"

@@ -55,7 +55,7 @@ static cli_opt preview_opts[] = {
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_preview = {"preview",
-                           "(--target SPEC | --model FILE) [--freq F] [--machine FILE] [--renderer fast|sim]\n"
+                           "(--target SPEC | --model FILE) [--freq F] [--machine NAME|FILE] [--renderer fast|sim]\n"
                            "                        [--theta T --phi P] [--ppw P | --res N] [--size WxH]\n"
                            "                        [--frames N [--screenshot FILE.ppm]]",
                            "a live window on the frame buffer through the colour table, with the RCS",
