@@ -13,6 +13,7 @@
 static cli_opt info_opts[] = {
     {"file", "FILE.exr", "the OpenEXR file to describe (also accepted as the first argument)", NULL, NULL},
     {"model", "FILE", "a model to describe instead: .igs/.iges (IGES NURBS), .stl or .obj", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"chord", "M", "with an IGES model: chordal error of the tessellation, m (default size/2000)", NULL, NULL},
     {"freq", "F", "with an IGES model: tessellate for this frequency, Hz (chord wavelength/300)", NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL}};
@@ -75,14 +76,16 @@ static int info_iges(cli_cmd *cmd, const char *path)
     return CLI_EXIT_OK;
 }
 
-static int info_mesh(const char *path)
+static int info_mesh(const cli_cmd *cmd, const char *path)
 {
     gs_mesh m;
     gs_vec3 lo, hi;
     gs_err err = {{0}};
     gs_status st;
+    double mul, div;
     gs_mesh_init(&m);
-    if ((st = gs_model_load(path, &m, &err)))
+    if ((st = cli_model_unit(cmd, &mul, &div, &err)) ||
+        (st = gs_load_target(NULL, path, 0, 0, mul, div, NULL, NULL, &m, &err)))
         return cli_fail(st, &err);
     gs_mesh_bounds(&m, &lo, &hi);
     printf("%s: mesh, %zu triangles, %zu vertices, %zu materials, bounds (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g) m\n",
@@ -104,8 +107,11 @@ int cmd_info(cli_cmd *cmd)
         return cli_usage_error("info: give FILE.exr or --model FILE, not both");
     if (!model && path && gs_is_iges_path(path))
         model = path;
-    if (model)
-        return gs_is_iges_path(model) ? info_iges(cmd, model) : info_mesh(model);
+    if (model) {
+        if (gs_is_iges_path(model) && (cli_get(cmd, "unit") || cli_get(cmd, "scale")))
+            return cli_usage_error("%s: an IGES file carries its own unit: give no --unit or --scale", model);
+        return gs_is_iges_path(model) ? info_iges(cmd, model) : info_mesh(cmd, model);
+    }
     if (cli_get(cmd, "chord") || cli_get(cmd, "freq"))
         return cli_usage_error("info: --chord and --freq go with --model FILE");
     if (!path)
