@@ -3,7 +3,8 @@
  * --unit a model 1000 times too big draws the millimetre warning; --unit on an IGES model is
  * refused; frequency suffixes (9.92GHz == 9.92e9 to the byte), polarisation names in any case,
  * 'VV,' and hex numbers refused, subnormals parsed as numbers (gs_parse_double against the values
- * written in the test); --ppw 1 warns (the PO term's validity check); --quiet prints nothing. */
+ * written in the test); --ppw 1 warns (the PO term's validity check); --quiet prints nothing, and
+ * on a terminal (script(1)) shows no progress where the same run without it does. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -152,6 +153,23 @@ int main(void)
              gt_tmpdir());
     ra = gt_run(cmd, out_a, sizeof out_a);
     gt_check(ra == 0 && out_a[0] == 0, "rcs --quiet --out: nothing printed ('%s')", out_a);
+    /* the progress line shows on a terminal after a second: a pseudo-terminal from script(1) */
+    if (gt_run("command -v script >/dev/null 2>&1", NULL, 0) == 0) {
+        int shown, quiet;
+        const char *job = "rcs --target almond --freq 9.92e9 --theta 90 --phi 0:180:1 --renderer sim --machine vgx --threads 1";
+        snprintf(cmd, sizeof cmd, "script -qc '%s %s >/dev/null' /dev/null | tr '\\r' '\\n' | grep -c 'aspects,'", cli, job);
+        gt_run(cmd, out_a, sizeof out_a);
+        shown = atoi(out_a);
+        snprintf(cmd, sizeof cmd, "script -qc '%s %s --quiet >/dev/null' /dev/null | tr '\\r' '\\n' | grep -c 'aspects,'", cli,
+                 job);
+        gt_run(cmd, out_b, sizeof out_b);
+        quiet = atoi(out_b);
+        if (shown == 0) /* a machine fast enough to finish within the progress line's first second */
+            printf("note: the run without --quiet showed no progress (under a second?)\n");
+        gt_check(quiet == 0, "on a terminal: %d progress updates, with --quiet %d (%s)", shown, quiet, job);
+    } else {
+        printf("no script(1): the progress line on a terminal not checked\n");
+    }
     gt_cleanup_tmpdir();
     return gt_finish("test_units_cli");
 }
