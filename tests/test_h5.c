@@ -87,14 +87,23 @@ int main(void)
     n = 0;
     if (f && fgets(line, sizeof line, f))
         while (n < NROW && fgets(line, sizeof line, f)) {
-            char pol[8];
-            double sig, db;
-            int k = 0;
-            wn[n][0] = 0;
-            if (sscanf(line, "%lf,%lf,%lf,%7[^,],%lf,%lf,%31[^,],%31[^,],%n", &th[n], &ph[n], &fr[n], pol, &sig, &db, re[n],
-                       im[n], &k) >= 8) {
-                if (k > 0)
-                    sscanf(line + k, "%63[^\n]", wn[n]);
+            /* theta,phi,freq,pol,rcs_m2,rcs_dbsm (empty for a zero cross-section),re,im,warnings */
+            char *fld[16], *c = line;
+            int nf = 0;
+            line[strcspn(line, "\n")] = 0;
+            fld[nf++] = c;
+            for (; *c && nf < 16; c++)
+                if (*c == ',') {
+                    *c = 0;
+                    fld[nf++] = c + 1;
+                }
+            if (nf == 9) {
+                th[n] = strtod(fld[0], NULL);
+                ph[n] = strtod(fld[1], NULL);
+                fr[n] = strtod(fld[2], NULL);
+                snprintf(re[n], sizeof re[n], "%s", fld[6]);
+                snprintf(im[n], sizeof im[n], "%s", fld[7]);
+                snprintf(wn[n], sizeof wn[n], "%s", fld[8]);
                 n++;
             }
         }
@@ -109,14 +118,14 @@ int main(void)
     gt_check(i == 2 * NROW, "h5dump /S: %zu values (%d = 36 x 4 x 2)", i, 2 * NROW);
     for (i = 0; i < n && i < NROW; i++) {
         char a[32], b[32];
-        snprintf(a, sizeof a, "%.10g", v[2 * i]);
-        snprintf(b, sizeof b, "%.10g", v[2 * i + 1]);
+        snprintf(a, sizeof a, "%.10e", v[2 * i]);
+        snprintf(b, sizeof b, "%.10e", v[2 * i + 1]);
         if (strcmp(a, re[i]) || strcmp(b, im[i])) {
             if (bad++ < 3)
                 printf("  row %zu: h5 %s %s, CSV %s %s\n", i, a, b, re[i], im[i]);
         }
     }
-    gt_check(bad == 0, "S re, im of all %d rows: HDF5 (h5dump, 17 digits, printed to 10) equal the CSV's (%zu differ)",
+    gt_check(bad == 0, "S re, im of all %d rows: HDF5 (h5dump, 17 digits, printed as the CSV's %%.10e) equal the CSV's (%zu differ)",
              NROW, bad);
     printf("  first row: h5 %.17g %.17g, CSV %s %s\n", v[0], v[1], re[0], im[0]);
 
@@ -167,7 +176,7 @@ int main(void)
     if (system("python3 -c 'import h5py' >/dev/null 2>&1") == 0) {
         snprintf(cmd, sizeof cmd,
                  "python3 -c \"import h5py; f = h5py.File('%s', 'r'); S = f['S'][...,0] + 1j * f['S'][...,1]; "
-                 "print('%%.10g %%.10g' %% (S[0,0,0].real, S[0,0,0].imag))\"",
+                 "print('%%.10e %%.10e' %% (S[0,0,0].real, S[0,0,0].imag))\"",
                  h5);
         rc = gt_run(cmd, out, sizeof out);
         {

@@ -26,6 +26,17 @@ static void bad(const char *args, const char *expect)
              "rcs %s -> exit %d, %d line(s), message: %.*s", args, rc, gt_count_lines(out), (int)strcspn(out, "\n"), out);
 }
 
+/* theta,phi,freq,pol,rcs_m2,rcs_dbsm,re,im of a CSV row; the dBsm field is empty for a zero
+ * cross-section (docs/conventions.md, Files).  1 if the row parsed. */
+static int parse_row(const char *s, double *th, double *ph, double *f, char pol[8], double *sig, double *re, double *im)
+{
+    int n = 0;
+    if (sscanf(s, "%lf,%lf,%lf,%2s,%lf,%n", th, ph, f, pol, sig, &n) != 5 || n == 0)
+        return 0;
+    s = strchr(s + n, ',');
+    return s && sscanf(s + 1, "%lf,%lf", re, im) == 2;
+}
+
 /* Read a CSV (header + rows) into a static buffer; returns its text or NULL. */
 static char *slurp(const char *path)
 {
@@ -78,11 +89,11 @@ int main(void)
     {
         /* S_HV = S_VH on every row, and VV differs from HH off normal incidence (TM vs TE) */
         double th, ph, f, sig, re, im, hv[2] = {0, 0};
-        char pol[8], db[32];
+        char pol[8];
         const char *p = strchr(first, '\n');
         int rows = 0, recip = 1, split = 0;
         double vv = 0;
-        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,%31[^,],%lf,%lf", &th, &ph, &f, pol, &sig, db, &re, &im) == 8) {
+        while (p && parse_row(p + 1, &th, &ph, &f, pol, &sig, &re, &im)) {
             rows++;
             if (strcmp(pol, "VV") == 0)
                 vv = sig;

@@ -1,7 +1,7 @@
 #!/bin/sh
 # A signature sweep of 10^6 CSV rows (1000 aspects x 1000 frequencies, VV) written as CSV and as
 # HDF5 by `grecosim rcs`, the HDF5 read back by h5dump and compared value for value with the CSV
-# (S re and im, h5dump's 17 digits printed to the CSV's 10); prints both sizes and run times.
+# (S re and im, h5dump's 17 digits printed as the CSV's %.10e); prints both sizes and run times.
 # Too slow for `make test` (about a minute on 2 cores); docs/formats.md quotes its output.
 #   sh tools/h5-million.sh [BUILD]
 set -e
@@ -20,7 +20,7 @@ csv=$(wc -c < "$d/s.csv")
 h5=$(wc -c < "$d/s.h5")
 h5dump -y -w 0 -m %.17g -d /S "$d/s.h5" | awk '/DATA \{/ {on = 1; next} on && /}/ {exit}
     on { gsub(/[ ,]/, ""); if ($0 != "") { v[n++] = $0 } }
-    END { for (i = 0; i < n; i += 2) printf "%.10g,%.10g\n", v[i], v[i + 1] }' > "$d/h5.txt"
+    END { for (i = 0; i < n; i += 2) printf "%.10e,%.10e\n", v[i], v[i + 1] }' > "$d/h5.txt"
 t3=$(date +%s.%N)
 tail -n +2 "$d/s.csv" | cut -d, -f7,8 > "$d/csv.txt"
 n=$(wc -l < "$d/h5.txt")

@@ -62,13 +62,14 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
  * frequency fmax_hz (0 if none): chord = --chord, or lambda/300, or without a frequency 1/2000 of
  * the target's size. */
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err);
+/* --unit / --scale of cmd: metres = x * mul / div (gs_load_target applies it). */
+gs_status cli_model_unit(const cli_cmd *cmd, double *mul, double *div, gs_err *err);
 /* IGES models: warnings through cli_warn (a gs_warn_fn); the chord for a NURBS model (chord_m if
  * > 0, else lambda/300 at fmax_hz, else 1/2000 of the model's size); read and tessellate path
  * (the model kept in *keep, init'ed, when keep is not NULL; the report in *rep if not NULL). */
 struct gs_nurbs_model;
 struct gs_tess_report;
 void cli_iges_warn(const char *msg, void *ud);
-double cli_nurbs_chord(const struct gs_nurbs_model *md, double chord_m, double fmax_hz);
 gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh *m, struct gs_nurbs_model *keep,
                         struct gs_tess_report *rep, gs_err *err);
 /* --machine FILE or the built-in default. */
@@ -81,13 +82,29 @@ gs_status cli_view(const cli_cmd *cmd, const gs_mesh *m, int default_res, gs_vie
  * --freq or --res), as cli_view fits it; theta_deg, phi_deg may be NULL. */
 gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, double *theta_deg, double *phi_deg,
                        gs_err *err);
-/* The chain flags every command that computes RCS takes: --quad sinc|plain, --silhouette on|off,
+/* The unit flags of --model (STL and OBJ): --unit m|cm|mm|in|ft, --scale S; cli_load_target
+ * applies them (and warns, without them, of a model over CLI_MM_WARN_M across: millimetres read
+ * as metres?). */
+#define CLI_MM_WARN_M 100.0
+#define CLI_UNIT_OPTS                                                                                                  \
+    {"unit", "m|cm|mm|in|ft", "length unit of an STL or OBJ --model (default m; IGES files carry their own)", NULL, NULL}, \
+        {"scale", "S", "multiply an STL or OBJ --model's coordinates by S to get metres (instead of --unit)", NULL, NULL}
+
+/* The chain flags every command that computes RCS takes: --facets auto|exact|pixels, --quad sinc|plain, --silhouette on|off,
  * --subpixel-edges on|off, --edges mec|bitmap|none, into o (after gs_aspect_opts_init).  Returns 0 or
  * CLI_EXIT_USAGE after the message. */
 int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o);
 /* Their option entries, for a command's cli_opt table. */
 #define CLI_TERM_OPTS                                                                                                  \
-    {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},                       \
+    {"facets", "auto|exact|pixels",                                                                                    \
+     "flat faces by the exact PO integral over their visible polygons, visibility from the machine's colour-index "    \
+     "face-ID frame (auto, the default: a face is flat when the mesh has no vertex normals or its three vertex "       \
+     "normals equal its face normal within 0.08 deg; curved faces keep the pixel sum, and so does every face with "   \
+     "--quad plain or beyond the 16,777,215 faces a 24-bit index names), exact (the same, an error where the "        \
+     "face-ID frame cannot be drawn), or pixels (every face by the pixel sum); flat faces are never tapered by the "   \
+     "silhouette window",                                                                                              \
+     NULL, NULL},                                                                                                      \
+        {"quad", "Q", "pixel quadrature: sinc (tangent-plane facet, default) or plain", NULL, NULL},                       \
         {"silhouette", "on|off",                                                                                       \
          "with --quad sinc: add the silhouette term of PO from the model, faded out where k R < 15 (none below 5) "     \
          "with a warning (default on)",                                                                                \
