@@ -26,6 +26,7 @@ while IFS= read -r c; do
     case "$c" in *"--compute opencl"*) has opencl || need=OpenCL ;; esac
     case "$c" in *osmesa*) has osmesa || need=OSMesa ;; esac
     case "$c" in *.exr*) has openexr || need=OpenEXR ;; esac
+    case "$c" in *.h5*) has hdf5 || need=HDF5 ;; esac
     pre=""
     case "$c" in
     *" preview "*)
