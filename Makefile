@@ -236,6 +236,11 @@ $(BUILD)/precision: tools/precision.c tests/physics.h $(LIB)
 $(BUILD)/features: FORCE
 	@mkdir -p $(BUILD)
 	@echo '$(FEATURES)' | cmp -s - $@ || echo '$(FEATURES)' > $@
+# The compiler flags as last used: a change (a merge that adds -fPIC or an include folder) rebuilds
+# every object, so no object built with other flags is linked in.
+$(BUILD)/cflags: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(CC) $(ALL_CFLAGS)' | cmp -s - $@ || echo '$(CC) $(ALL_CFLAGS)' > $@
 FORCE:
 
 $(LIB): $(LIB_OBJ)
@@ -347,7 +352,7 @@ $(BUILD)/examples/%: docs/examples/%.c $(BUILD)/include/.stamp $(LIB)
 $(BUILD)/bench%: tools/bench%.c $(LIB)
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
-$(BUILD)/obj/%.o: %.c $(BUILD)/features
+$(BUILD)/obj/%.o: %.c $(BUILD)/features $(BUILD)/cflags
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
 
