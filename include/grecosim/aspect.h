@@ -161,6 +161,12 @@ typedef struct gs_aspect_in {
     double f0_hz, df_hz;
     double freq_max_hz;        /* the highest frequency of the job (edge sampling, ray density) */
     int threads;               /* threads for the frame-wide work (decode, pixel sums) */
+    /* ---- bistatic (include/grecosim/bistatic.h): theta_deg, phi_deg, v and fb are the
+     * transmitter's ---- */
+    int bistatic;              /* 1: the receiver is at (rx_theta_deg, rx_phi_deg) and seen in fb_rx */
+    double rx_theta_deg, rx_phi_deg;
+    const gs_view *v_rx;       /* the receiver's view and frame (visibility) */
+    const gs_frame *fb_rx;
 } gs_aspect_in;
 
 /* Host time of one evaluation, seconds. */
@@ -205,6 +211,20 @@ void gs_aspect_pixel_terms(const gs_aspect *a, double freq_hz, double complex *p
 /* (po must be zeroed by the caller; only covered pixels are written.) */
 /* The decoded frame of the last evaluation (for displays of the per-pixel sum). */
 const gs_po_frame *gs_aspect_po_frame(const gs_aspect *a);
+
+/* ---- bistatic aspects ----
+ * With in->bistatic the po term sums the bistatic PO of include/grecosim/bistatic.h over the
+ * transmitter's frame, lit and seen by the receiver's, in all four polarisations; the other terms
+ * are monostatic-only (the silhouette and sub-pixel edge terms are end-point forms of the
+ * monostatic integral, the edge currents are Michaeli's backscatter reduction, the materials'
+ * weights and the rays' launch are formed for backscatter, and GO's specular points are the
+ * monostatic ones): gs_aspect_eval refuses a bistatic aspect with any of them active (GS_ERR_ARG
+ * naming it), and gs_aspect_opts_bistatic turns them off.  A bistatic aspect whose receiver is
+ * the transmitter (the same theta and phi) is the monostatic aspect: its rows are the monostatic
+ * chain's, bit for bit. */
+void gs_aspect_opts_bistatic(gs_aspect_opts *o);
+/* The name of the first active term of a that is monostatic-only, or NULL. */
+const char *gs_aspect_monostatic_only(const gs_aspect *a);
 
 /* The chain's term names, in order, NULL-terminated (for messages and docs). */
 const char *const *gs_aspect_term_names(void);

@@ -159,6 +159,8 @@ typedef struct gs_rcs_row {
     int go_kind;               /* gs_go_kind: GS_GO_POINT, _NONE, _SINGLY, _FLAT (0 if not asked) */
     unsigned warnings;         /* GS_WARN_* bits (include/grecosim/aspect.h): the terms that left their
                                   regime at this aspect and frequency and were faded or dropped */
+    double rx_theta_deg, rx_phi_deg; /* the receiver's direction (include/grecosim/bistatic.h): the
+                                  radar's own (theta, phi) in a monostatic run */
 } gs_rcs_row;
 
 #define GS_MAX_THREADS 64 /* threads of one job, or of one aspect's frame-wide work */

@@ -47,6 +47,13 @@ typedef struct gs_rcs_job {
      * threads, one at a time); may be NULL (default). */
     void (*progress)(size_t done, size_t total, void *ud);
     void *progress_ud;
+    /* ---- bistatic (include/grecosim/bistatic.h): theta_deg, phi_deg are the transmitter's ---- */
+    int bistatic;              /* 1: a receiver apart from the transmitter, its frame rendered beside the
+                                  transmitter's; the rows run theta, phi, rx_theta, rx_phi, then frequency;
+                                  the terms must hold bistatically (gs_aspect_opts_bistatic) */
+    int rx_ref;                /* GS_RX_ABSOLUTE (default), GS_RX_SPECULAR, GS_RX_FORWARD: what the rx
+                                  sweeps are relative to (gs_bi_rx_direction) */
+    gs_sweep rx_theta_deg, rx_phi_deg; /* the receiver's sweeps, degrees (default 0, 0) */
 } gs_rcs_job;
 #define GS_RCS_JOB_MAGIC 0x6a6f6231u
 
@@ -71,8 +78,8 @@ typedef struct gs_rcs_times {
 /* The number of cores, at most GS_MAX_THREADS. */
 int gs_default_threads(void);
 
-/* Run the job; *rows (malloc'd, caller frees) receives theta-major, then phi, then frequency
- * rows, *nrows their count. */
+/* Run the job; *rows (malloc'd, caller frees) receives theta-major, then phi, (bistatic: then
+ * rx_theta, then rx_phi,) then frequency rows, *nrows their count. */
 gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs_rcs_times *times,
                      gs_err *err);
 
@@ -80,7 +87,8 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs
  *
  * gs_eval renders and evaluates one aspect as gs_rcs_run does (the same view fit, frames,
  * re-render and chain), on the calling thread, so its rows equal gs_rcs_run's, bit for bit.
- * The job's theta and phi sweeps are not used; its frequencies are. */
+ * The job's theta and phi sweeps are not used; its frequencies are (and for a bistatic job its
+ * receiver: the first value of each rx sweep, relative as job->rx_ref says). */
 typedef struct gs_eval gs_eval;
 gs_status gs_eval_open(gs_eval **e, const gs_rcs_job *job, gs_err *err);
 void gs_eval_close(gs_eval *e);

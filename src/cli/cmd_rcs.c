@@ -6,6 +6,7 @@
 
 #include "grecosim/run.h"
 #include "cli.h"
+#include "grecosim/bistatic.h"
 #include "grecosim/curvature.h"
 #include "grecosim/exr.h"
 #include "grecosim/io.h"
@@ -20,6 +21,14 @@ static cli_opt rcs_opts[] = {
     {"theta", "A", "theta sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"pol", "P", "VV, HH, HV, VH, a comma list of them, or all (default VV)", NULL, NULL},
+    /* ---- bistatic ---- */
+    {"bistatic", NULL, "bistatic RCS: the transmitter at --tx-theta/--tx-phi (= --theta/--phi), the receiver swept by --rx-theta/--rx-phi; physical optics only (the other terms are monostatic-only); CSV columns rx_theta_deg,rx_phi_deg after phi_deg (docs/conventions.md, Bistatic)", NULL, NULL},
+    {"tx-theta", "A", "with --bistatic: the transmitter's theta sweep, degrees (the same as --theta)", NULL, NULL},
+    {"tx-phi", "A", "with --bistatic: the transmitter's phi sweep, degrees (the same as --phi)", NULL, NULL},
+    {"rx-theta", "A", "with --bistatic: the receiver's theta sweep, degrees, or its offset with --rx specular|forward (default 0)", NULL, NULL},
+    {"rx-phi", "A", "with --bistatic: the receiver's phi sweep, degrees, or its offset with --rx specular|forward (default 0)", NULL, NULL},
+    {"rx", "abs|specular|forward", "with --bistatic: --rx-theta/--rx-phi are the receiver's direction (abs, default), or offsets from the specular direction (theta, phi + 180) or the forward direction (180 - theta, phi + 180)", NULL, NULL},
+    /* ---- end bistatic ---- */
     {"ppw", "P", "pixels per wavelength at the highest frequency (default 16)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent instead of --ppw", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
@@ -49,7 +58,7 @@ static cli_opt rcs_opts[] = {
 
 cli_cmd cli_cmd_rcs = {"rcs",
                        "(--target SPEC | --model FILE) --freq F [--theta A] [--phi A] [--pol P] [options]",
-                       "monostatic RCS sweeps over aspect, frequency and polarisation (CSV, SVG)",
+                       "monostatic and bistatic RCS sweeps over aspect, frequency and polarisation (CSV, SVG)",
                        "Monostatic radar cross section by GRECO: one accelerator frame per aspect, physical\n"
                        "optics summed over its pixels for every frequency, plus edge diffraction by\n"
                        "equivalent edge currents on the model's edges (--edges).  CSV columns:\n"
@@ -108,11 +117,12 @@ static void fmt_go(char *buf, size_t n, const gs_rcs_row *r)
         snprintf(buf, n, "%.4f", gs_dbsm(r->go_m2));
 }
 
-static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
+static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go, int bi)
 {
     size_t r;
     int p;
-    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s,warnings\n", go ? ",go_m2,go_dbsm,go_kind" : "");
+    fprintf(f, "theta_deg,phi_deg,%sfreq_hz,pol,rcs_m2,rcs_dbsm,re,im%s,warnings\n", bi ? "rx_theta_deg,rx_phi_deg," : "",
+            go ? ",go_m2,go_dbsm,go_kind" : "");
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
             double complex s = rows[r].S.s[p];
@@ -121,8 +131,11 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
             if (!sel[p])
                 continue;
             fmt_db(db, sizeof db, gs_dbsm(sig));
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%s,%.10g,%.10g", rows[r].theta_deg, rows[r].phi_deg,
-                    rows[r].freq_hz, gs_pol_name((gs_pol)p), sig, db, creal(s), cimag(s));
+            fprintf(f, "%.10g,%.10g,", rows[r].theta_deg, rows[r].phi_deg);
+            if (bi)
+                fprintf(f, "%.10g,%.10g,", rows[r].rx_theta_deg, rows[r].rx_phi_deg);
+            fprintf(f, "%.10g,%s,%.10g,%s,%.10g,%.10g", rows[r].freq_hz, gs_pol_name((gs_pol)p), sig, db, creal(s),
+                    cimag(s));
             if (go) {
                 char gdb[32];
                 fmt_go(gdb, sizeof gdb, &rows[r]);
@@ -339,6 +352,82 @@ fail:
 }
 /* ---- end materials ---- */
 
+/* ---- bistatic ----
+ * --tx-theta/--tx-phi are --theta/--phi (one or the other); the rx sweeps and --rx need
+ * --bistatic. */
+static int bistatic_flags(cli_cmd *cmd, gs_rcs_job *job)
+{
+    static const char *const alias[2][2] = {{"tx-theta", "theta"}, {"tx-phi", "phi"}};
+    static const char *const rx_only[] = {"rx-theta", "rx-phi", "rx", "tx-theta", "tx-phi"};
+    gs_err err = {{0}};
+    gs_status st;
+    const char *ref = cli_get(cmd, "rx");
+    size_t i;
+    int k;
+    job->bistatic = cli_get(cmd, "bistatic") != NULL;
+    for (i = 0; i < sizeof rx_only / sizeof *rx_only; i++)
+        if (!job->bistatic && cli_get(cmd, rx_only[i]))
+            return cli_usage_error("--%s: needs --bistatic", rx_only[i]);
+    if (!job->bistatic)
+        return 0;
+    for (k = 0; k < 2; k++) {
+        cli_opt *o;
+        if (!cli_get(cmd, alias[k][0]))
+            continue;
+        if (cli_get(cmd, alias[k][1]))
+            return cli_usage_error("--%s and --%s are the same sweep: give one", alias[k][0], alias[k][1]);
+        for (o = cmd->opts; o->name; o++)
+            if (strcmp(o->name, alias[k][1]) == 0)
+                o->value = cli_get(cmd, alias[k][0]);
+    }
+    if (!ref || strcmp(ref, "abs") == 0)
+        job->rx_ref = GS_RX_ABSOLUTE;
+    else if (strcmp(ref, "specular") == 0)
+        job->rx_ref = GS_RX_SPECULAR;
+    else if (strcmp(ref, "forward") == 0)
+        job->rx_ref = GS_RX_FORWARD;
+    else
+        return cli_usage_error("--rx: '%s' must be abs, specular or forward", ref);
+    if ((st = gs_sweep_parse(cli_get(cmd, "rx-theta") ? cli_get(cmd, "rx-theta") : "0", "--rx-theta",
+                             &job->rx_theta_deg, &err)) ||
+        (st = gs_sweep_parse(cli_get(cmd, "rx-phi") ? cli_get(cmd, "rx-phi") : "0", "--rx-phi", &job->rx_phi_deg, &err)))
+        return cli_fail(st, &err);
+    return 0;
+}
+
+/* The terms of a bistatic run: physical optics only.  A monostatic-only term asked for by name is
+ * an error; the ones on by default are turned off, said once. */
+static int bistatic_terms(cli_cmd *cmd, gs_rcs_job *job)
+{
+    static const char *const mono[] = {"silhouette", "subpixel-edges", "edges", "bounces", "go-check",
+                                       "material", "materials", "exr"};
+    size_t i;
+    if (!job->bistatic)
+        return 0;
+    for (i = 0; i < sizeof mono / sizeof *mono; i++) {
+        const char *v = cli_get(cmd, mono[i]);
+        if (!v)
+            continue;
+        if ((strcmp(mono[i], "silhouette") == 0 || strcmp(mono[i], "subpixel-edges") == 0) && strcmp(v, "off") == 0)
+            continue;
+        if (strcmp(mono[i], "edges") == 0 && strcmp(v, "none") == 0)
+            continue;
+        if (strcmp(mono[i], "bounces") == 0 && strcmp(v, "1") == 0)
+            continue;
+        return cli_usage_error("--%s: monostatic only; --bistatic sums physical optics alone (docs/conventions.md, "
+                               "Bistatic)",
+                               mono[i]);
+    }
+    if (cli_get(cmd, "compute") && strcmp(cli_get(cmd, "compute"), "c") != 0)
+        return cli_usage_error("--compute: --bistatic sums in C only");
+    if (!cli_get(cmd, "quiet"))
+        cli_warn("bistatic: physical optics only (the silhouette, sub-pixel edge and edge-current terms are "
+                 "monostatic-only and off)");
+    gs_aspect_opts_bistatic(&job->terms);
+    return 0;
+}
+/* ---- end bistatic ---- */
+
 static void say_warning(const char *text, void *ud)
 {
     (void)ud;
@@ -369,6 +458,8 @@ int cmd_rcs(cli_cmd *cmd)
     gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
     if (!cli_get(cmd, "freq"))
         return cli_usage_error("rcs: --freq is required (Hz)");
+    if ((rc = bistatic_flags(cmd, &job)))
+        return rc;
     if ((st = gs_sweep_parse(cli_get(cmd, "freq"), "--freq", &job.freq_hz, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "theta") ? cli_get(cmd, "theta") : "0", "--theta", &job.theta_deg, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "phi") ? cli_get(cmd, "phi") : "0", "--phi", &job.phi_deg, &err)))
@@ -385,7 +476,7 @@ int cmd_rcs(cli_cmd *cmd)
         return rc;
     if (cli_get(cmd, "ppw") && cli_get(cmd, "res"))
         return cli_usage_error("rcs: give --ppw or --res, not both");
-    if ((rc = cli_terms(cmd, &job.terms)))
+    if ((rc = cli_terms(cmd, &job.terms)) || (rc = bistatic_terms(cmd, &job)))
         return rc;
     if (out && !gs_path_has_ext(out, ".csv"))
         return cli_usage_error("--out: '%s' must end in .csv", out);
@@ -514,7 +605,7 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        write_csv(of.f, rows, nrows, sel, job.terms.go_check.on);
+        write_csv(of.f, rows, nrows, sel, job.terms.go_check.on, job.bistatic);
         if ((st = gs_outfile_commit(&of, &err))) {
             if (plot)
                 remove(plot);
@@ -540,7 +631,7 @@ int cmd_rcs(cli_cmd *cmd)
                 printf("wrote %s\n", exr);
         }
     } else {
-        write_csv(stdout, rows, nrows, sel, job.terms.go_check.on);
+        write_csv(stdout, rows, nrows, sel, job.terms.go_check.on, job.bistatic);
         if (fflush(stdout) != 0)
             rc = cli_usage_error("standard output: write failed");
     }

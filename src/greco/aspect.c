@@ -197,6 +197,7 @@ void gs_aspect_close(gs_aspect *a)
     free(a->ctx.subpix_on);
     free(a->ctx.ipo);
     free(a->ctx.freqs);
+    free(a->ctx.ibi);
     free(a);
 }
 
@@ -255,7 +256,7 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     if (nf > c->cap) {
         double *sf = realloc(c->sil_fade, nf * sizeof *sf);
         unsigned char *so;
-        double complex *ip;
+        double complex *ip, *bi;
         double *fr;
         if (sf)
             c->sil_fade = sf;
@@ -268,7 +269,10 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
         fr = realloc(c->freqs, nf * sizeof *fr);
         if (fr)
             c->freqs = fr;
-        if (!sf || !so || !ip || !fr)
+        bi = realloc(c->ibi, 4 * nf * sizeof *bi);
+        if (bi)
+            c->ibi = bi;
+        if (!sf || !so || !ip || !fr || !bi)
             return gs_err_set(err, GS_ERR_NOMEM, "aspect: out of memory");
         c->cap = nf;
     }
@@ -283,6 +287,15 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     c->sil_partial = 0;
     c->has_plain = 0;
     c->polarimetric = 0;
+    /* a receiver at the transmitter is the monostatic aspect */
+    c->bistatic = in->bistatic && !(in->rx_theta_deg == in->theta_deg && in->rx_phi_deg == in->phi_deg);
+    if (c->bistatic) {
+        const char *mono = gs_aspect_monostatic_only(a);
+        if (mono)
+            return gs_err_set(err, GS_ERR_ARG, "bistatic: the %s term is monostatic-only (turn it off)", mono);
+        if (!in->fb_rx || !in->v_rx)
+            return gs_err_set(err, GS_ERR_ARG, "bistatic: no receiver frame");
+    }
     for (f = 0; f < nf; f++) {
         c->sil_fade[f] = 1.0;
         c->subpix_on[f] = 1;
@@ -293,6 +306,13 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
         rows[f].freq_hz = in->freq_hz[f];
         rows[f].go_m2 = NAN;
         rows[f].go_kind = 0;
+        rows[f].rx_theta_deg = in->bistatic ? in->rx_theta_deg : in->theta_deg;
+        rows[f].rx_phi_deg = in->bistatic ? in->rx_phi_deg : in->phi_deg;
+        if (c->bistatic) {
+            int p;
+            for (p = 0; p < GS_NPOL; p++)
+                c->ibi[4 * f + (size_t)p] = 0;
+        }
     }
     po_size_check(c, a->size_m);
     /* every term prepares before any adds */
@@ -312,8 +332,17 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     for (i = 0; i <= NTERM; i++) {
         if (!done_s && (i == NTERM || chain[i]->stage == GS_TERM_S)) {
             /* the surface integral becomes S, in one place */
-            for (f = 0; f < nf; f++)
-                gs_po_smatrix_pec(c->ipo[f], in->freq_hz[f], &rows[f].S);
+            for (f = 0; f < nf; f++) {
+                if (c->bistatic) {
+                    /* S_pq = -j (2 sqrt(pi) / lambda) I_pq (include/grecosim/bistatic.h) */
+                    double complex scale = -I * 2.0 * sqrt(GS_PI) * in->freq_hz[f] / GS_C0;
+                    int p;
+                    for (p = 0; p < GS_NPOL; p++)
+                        rows[f].S.s[p] = scale * c->ibi[4 * f + (size_t)p];
+                } else {
+                    gs_po_smatrix_pec(c->ipo[f], in->freq_hz[f], &rows[f].S);
+                }
+            }
             done_s = 1;
         }
         if (i == NTERM)
@@ -325,6 +354,25 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
     for (f = 0; f < nf; f++)
         out->meas.warnings |= rows[f].warnings;
     return GS_OK;
+}
+
+void gs_aspect_opts_bistatic(gs_aspect_opts *o)
+{
+    o->silhouette.on = 0;
+    o->subpixel_edges.on = 0;
+    o->materials.mats = NULL;
+    o->go_check.on = 0;
+    o->sbr.bounces = 1;
+    o->edge_currents.mode = GS_EDGES_NONE;
+}
+
+const char *gs_aspect_monostatic_only(const gs_aspect *a)
+{
+    size_t i;
+    for (i = 0; i < NTERM; i++)
+        if (a->on[i] && chain[i] != &gs_term_po)
+            return chain[i]->name;
+    return NULL;
 }
 
 gs_status gs_aspect_plain_frame(gs_aspect_ctx *c, const gs_po_frame **pf, gs_err *err)

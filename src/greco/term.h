@@ -34,6 +34,9 @@ typedef struct gs_aspect_ctx {
     double *freqs;             /* a copy of the last aspect's nfreq frequencies, Hz */
     size_t nfreq;
     size_t cap;                /* allocated length of sil_fade, subpix_on, ipo, freqs */
+    int bistatic;              /* this aspect is bistatic (in->bistatic, receiver not the transmitter):
+                                  po fills ibi, from which the rows' S are formed */
+    double complex *ibi;       /* 4 nfreq bistatic surface integrals I_pq, m^2 ([4 f + gs_pol]) */
 } gs_aspect_ctx;
 
 #define GS_TERM_SURFACE 0 /* adds to ctx->ipo */

@@ -10,6 +10,7 @@
  */
 #include "term.h"
 
+#include "grecosim/bistatic.h"
 #include "grecosim/po_cl.h"
 
 #include <math.h>
@@ -20,6 +21,7 @@ typedef struct po_state {
     gs_cl *cl;                 /* OpenCL context (GS_COMPUTE_OPENCL), opened on first use */
     double complex *plain;     /* nfreq: the sum without the window (a faded silhouette) */
     size_t cap;
+    gs_bi_frame bi;            /* a bistatic aspect's lit-and-seen pixels */
 } po_state;
 
 /* Platform and device discovery is not safe to run in two threads at once. */
@@ -38,9 +40,16 @@ static gs_status po_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     int window = c->o->silhouette.on && c->model;
     size_t f;
     gs_status st;
-    (void)state;
+    po_state *s = state;
     if ((st = gs_po_frame_decode_mt(&c->pf, in->fb, in->v, window, in->threads, err)))
         return st;
+    /* bistatic: the transmitter's lit pixels that the receiver's frame sees */
+    if (c->bistatic) {
+        if (c->o->po.compute != GS_COMPUTE_C)
+            return gs_err_set(err, GS_ERR_ARG, "bistatic: the PO sum runs in C only (--compute c)");
+        if ((st = gs_bi_frame_build(&s->bi, &c->pf, in->fb, in->v, in->fb_rx, in->v_rx, err)))
+            return st;
+    }
     /* a handful of pixels cannot sum the target's area and phase: ask for a finer frame */
     {
         int across = in->v->width > in->v->height ? in->v->width : in->v->height;
@@ -96,6 +105,10 @@ static gs_status po_add(void *state, gs_aspect_ctx *c, gs_err *err)
     int any_window = 0;
     if (c->polarimetric)
         return GS_OK;
+    if (c->bistatic) {
+        gs_bi_integral(&s->bi, c->o->po.quad, c->in->freq_hz, nf, c->ibi, c->in->threads);
+        return GS_OK;
+    }
     if (!c->sil_partial || !c->pf.has_w)
         return po_sum(s, c, &c->pf, c->ipo, err);
     /* the window faded with the silhouette term */
@@ -131,6 +144,7 @@ static void po_release(void *state)
     if (s->cl)
         gs_cl_close(s->cl);
     free(s->plain);
+    gs_bi_frame_release(&s->bi);
 }
 
 const gs_term gs_term_po = {"po", GS_TERM_SURFACE, sizeof(po_state), po_active, NULL, po_prepare, po_add, po_release};

@@ -4,6 +4,7 @@
  */
 #include "grecosim/run.h"
 
+#include "grecosim/bistatic.h"
 #include "grecosim/bvh.h"
 #include "grecosim/sbr.h"
 
@@ -114,6 +115,10 @@ void gs_rcs_job_init(gs_rcs_job *job, const gs_mesh *mesh, const gs_machine *mac
     job->req.margin_px = 2;
     gs_aspect_opts_init(&job->terms);
     job->threads = gs_default_threads();
+    job->bistatic = 0;
+    job->rx_ref = GS_RX_ABSOLUTE;
+    job->rx_theta_deg = gs_sweep_point(0);
+    job->rx_phi_deg = gs_sweep_point(0);
 }
 
 int gs_default_threads(void)
@@ -146,6 +151,8 @@ struct gs_eval {
     int16_t *id_class;         /* per pixel of fb: the class from ip */
     size_t id_cap;
     gs_view v;
+    gs_frame fb_rx;            /* bistatic: the receiver's frame and view */
+    gs_view v_rx;
     double *freqs;             /* the job's frequencies */
     gs_aspect_in in;
     int render_threads;        /* threads for the fast renderer's bands and the frame-wide sums */
@@ -173,13 +180,14 @@ static void eval_release(gs_eval *e)
 {
     gs_aspect_close(e->chain);
     gs_frame_release(&e->fb);
+    gs_frame_release(&e->fb_rx);
     gs_idpass_release(&e->ip);
     free(e->id_class);
 }
 
 /* Fit, render the frames the chain wants, evaluate. */
-static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req *req, gs_rcs_row *rows,
-                             gs_rcs_times *tm, gs_aspect_out *out, gs_err *err)
+static gs_status eval_frames(gs_eval *e, double th, double ph, const double *rx, const gs_view_req *req,
+                             gs_rcs_row *rows, gs_rcs_times *tm, gs_aspect_out *out, gs_err *err)
 {
     const gs_rcs_job *job = e->job;
     gs_render_stats rs;
@@ -207,6 +215,26 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req
         return st;
     tm->sim_cycles += rs.sim_cycles;
     tm->sim_frame_s += rs.sim_frame_s;
+    /* bistatic: the receiver's frame (visibility), with the same request */
+    e->in.bistatic = rx != NULL;
+    if (rx) {
+        int cap_r = 0;
+        if ((st = gs_view_fit(&e->v_rx, job->mesh, rx[0] * GS_PI / 180.0, rx[1] * GS_PI / 180.0, req, &cap_r, err)))
+            return st;
+        tm->capped |= cap_r;
+        memset(&rs, 0, sizeof rs);
+        st = e->render == gs_render_fast && e->render_threads > 1
+                 ? gs_render_fast_mt(job->machine, job->mesh, &e->v_rx, &e->fb_rx, &rs, e->render_threads, err)
+                 : e->render(job->machine, job->mesh, &e->v_rx, &e->fb_rx, &rs, err);
+        if (st)
+            return st;
+        tm->sim_cycles += rs.sim_cycles;
+        tm->sim_frame_s += rs.sim_frame_s;
+        e->in.rx_theta_deg = rx[0];
+        e->in.rx_phi_deg = rx[1];
+        e->in.v_rx = &e->v_rx;
+        e->in.fb_rx = &e->fb_rx;
+    }
     e->in.id_class = NULL;
     if (gs_aspect_frames_wanted(e->chain) & GS_FRAME_ID) {
         /* the material ID pass: a second frame on the machine */
@@ -245,8 +273,8 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const gs_view_req
 }
 
 /* One aspect: the frames, the chain, and a finer frame where the chain asks for one. */
-static gs_status eval_one(gs_eval *e, double th, double ph, const gs_view_req *req0, gs_rcs_row *rows,
-                          gs_rcs_times *tm, gs_err *err)
+static gs_status eval_one(gs_eval *e, double th, double ph, const double *rx, const gs_view_req *req0,
+                          gs_rcs_row *rows, gs_rcs_times *tm, gs_err *err)
 {
     gs_view_req req = *req0;
     gs_aspect_out out;
@@ -254,7 +282,7 @@ static gs_status eval_one(gs_eval *e, double th, double ph, const gs_view_req *r
     int margin = req.margin_px < 0 ? 0 : req.margin_px, across;
 
     req.freq_hz = gs_sweep_max(&e->job->freq_hz);
-    if ((st = eval_frames(e, th, ph, &req, rows, tm, &out, err)))
+    if ((st = eval_frames(e, th, ph, rx, &req, rows, tm, &out, err)))
         return st;
     across = (e->v.width > e->v.height ? e->v.width : e->v.height) - 2 * margin;
     if (out.want_res > across && !(req.max_res > 0 && across >= req.max_res - 2 * margin)) {
@@ -263,7 +291,7 @@ static gs_status eval_one(gs_eval *e, double th, double ph, const gs_view_req *r
         gs_aspect_measures_merge(&tm->meas, &out.meas);
         req.res = out.want_res;
         tm->rerendered++;
-        if ((st = eval_frames(e, th, ph, &req, rows, tm, &out, err)))
+        if ((st = eval_frames(e, th, ph, rx, &req, rows, tm, &out, err)))
             return st;
         for (f = 0; f < e->in.nfreq; f++)
             rows[f].warnings |= carry;
@@ -302,6 +330,15 @@ static void times_add(gs_rcs_times *into, const gs_rcs_times *t)
 static gs_status job_check(const gs_rcs_job *job, double **freqs, gs_err *err)
 {
     size_t nf = job->freq_hz.n, naspect = job->theta_deg.n * job->phi_deg.n, f;
+    if (job->magic == GS_RCS_JOB_MAGIC && job->bistatic) {
+        if (job->rx_ref != GS_RX_ABSOLUTE && job->rx_ref != GS_RX_SPECULAR && job->rx_ref != GS_RX_FORWARD)
+            return gs_err_set(err, GS_ERR_ARG, "rcs job: unknown receiver reference %d", job->rx_ref);
+        if (job->rx_theta_deg.n == 0 || job->rx_phi_deg.n == 0 ||
+            job->rx_theta_deg.n * job->rx_phi_deg.n > (size_t)GS_SWEEP_MAX / (naspect ? naspect : 1))
+            return gs_err_set(err, GS_ERR_ARG, "sweep: %zu aspects x %zu receivers is too many", naspect,
+                              job->rx_theta_deg.n * job->rx_phi_deg.n);
+        naspect *= job->rx_theta_deg.n * job->rx_phi_deg.n;
+    }
     *freqs = NULL;
     if (job->magic != GS_RCS_JOB_MAGIC)
         return gs_err_set(err, GS_ERR_ARG, "rcs job: not set up by gs_rcs_job_init");
@@ -361,8 +398,17 @@ static void *rcs_work(void *arg)
         }
         a = sh->next++;
         pthread_mutex_unlock(&sh->lock);
-        w->st = eval_one(&w->e, gs_sweep_value(&job->theta_deg, a / np), gs_sweep_value(&job->phi_deg, a % np),
-                         &job->req, sh->rows + a * sh->nf, &w->tm, &w->err);
+        if (job->bistatic) {
+            /* aspect a: transmitter a / nr, receiver a % nr (rx_theta-major) */
+            size_t nr = job->rx_theta_deg.n * job->rx_phi_deg.n, at = a / nr, ar = a % nr;
+            double th = gs_sweep_value(&job->theta_deg, at / np), ph = gs_sweep_value(&job->phi_deg, at % np), rx[2];
+            gs_bi_rx_direction(job->rx_ref, th, ph, gs_sweep_value(&job->rx_theta_deg, ar / job->rx_phi_deg.n),
+                               gs_sweep_value(&job->rx_phi_deg, ar % job->rx_phi_deg.n), &rx[0], &rx[1]);
+            w->st = eval_one(&w->e, th, ph, rx, &job->req, sh->rows + a * sh->nf, &w->tm, &w->err);
+        } else {
+            w->st = eval_one(&w->e, gs_sweep_value(&job->theta_deg, a / np), gs_sweep_value(&job->phi_deg, a % np),
+                             NULL, &job->req, sh->rows + a * sh->nf, &w->tm, &w->err);
+        }
         pthread_mutex_lock(&sh->lock);
         if (w->st)
             sh->stop = 1;
@@ -395,7 +441,7 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         goto done;
     sh.job = job;
     sh.nf = job->freq_hz.n;
-    sh.naspect = job->theta_deg.n * job->phi_deg.n;
+    sh.naspect = job->theta_deg.n * job->phi_deg.n * (job->bistatic ? job->rx_theta_deg.n * job->rx_phi_deg.n : 1);
     nthr = job->threads > 0 ? job->threads : 1;
     if (nthr > GS_MAX_THREADS)
         nthr = GS_MAX_THREADS;
@@ -518,7 +564,14 @@ gs_status gs_eval_aspect(gs_eval *e, double theta_deg, double phi_deg, const gs_
     gs_rcs_times tm;
     gs_status st;
     times_init(&tm);
-    st = eval_one(e, theta_deg, phi_deg, req ? req : &e->job->req, rows, &tm, err);
+    if (e->job->bistatic) {
+        double rx[2];
+        gs_bi_rx_direction(e->job->rx_ref, theta_deg, phi_deg, gs_sweep_value(&e->job->rx_theta_deg, 0),
+                           gs_sweep_value(&e->job->rx_phi_deg, 0), &rx[0], &rx[1]);
+        st = eval_one(e, theta_deg, phi_deg, rx, req ? req : &e->job->req, rows, &tm, err);
+    } else {
+        st = eval_one(e, theta_deg, phi_deg, NULL, req ? req : &e->job->req, rows, &tm, err);
+    }
     if (times)
         *times = tm;
     return st;

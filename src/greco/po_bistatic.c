@@ -1,0 +1,248 @@
+/*
+ * Bistatic physical optics over two frames (include/grecosim/bistatic.h).
+ */
+#include "grecosim/bistatic.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void gs_bi_frame_init(gs_bi_frame *bf) { memset(bf, 0, sizeof *bf); }
+
+void gs_bi_frame_release(gs_bi_frame *bf)
+{
+    free(bf->g_m);
+    free(bf->ux);
+    free(bf->uy);
+    free(bf->amp);
+    gs_bi_frame_init(bf);
+}
+
+void gs_bi_basis(double theta_deg, double phi_deg, gs_vec3 *r, gs_vec3 *V, gs_vec3 *H)
+{
+    double t = theta_deg * GS_PI / 180.0, p = phi_deg * GS_PI / 180.0;
+    *r = gs_radar_dir(t, p);
+    *V = gs_theta_hat(t, p);
+    *H = gs_phi_hat(t, p);
+}
+
+double gs_bi_angle_deg(double theta_t_deg, double phi_t_deg, double theta_r_deg, double phi_r_deg)
+{
+    gs_vec3 t, r, a, b;
+    gs_bi_basis(theta_t_deg, phi_t_deg, &t, &a, &b);
+    gs_bi_basis(theta_r_deg, phi_r_deg, &r, &a, &b);
+    /* atan2 of |t x r| and t . r: accurate at small angles too */
+    return atan2(gs_v3_norm(gs_v3_cross(t, r)), gs_v3_dot(t, r)) * 180.0 / GS_PI;
+}
+
+void gs_bi_rx_direction(int ref, double theta_t_deg, double phi_t_deg, double d_theta_deg, double d_phi_deg,
+                        double *theta_r_deg, double *phi_r_deg)
+{
+    double th, ph;
+    if (ref == GS_RX_ABSOLUTE) {
+        *theta_r_deg = d_theta_deg;
+        *phi_r_deg = d_phi_deg;
+        return;
+    }
+    th = (ref == GS_RX_SPECULAR ? theta_t_deg : 180.0 - theta_t_deg) + d_theta_deg;
+    ph = phi_t_deg + 180.0 + d_phi_deg;
+    th = fmod(th, 360.0);
+    if (th < 0)
+        th += 360.0;
+    if (th > 180.0) { /* over the pole */
+        th = 360.0 - th;
+        ph += 180.0;
+    }
+    ph = fmod(ph, 360.0);
+    if (ph < 0)
+        ph += 360.0;
+    *theta_r_deg = th;
+    *phi_r_deg = ph;
+}
+
+static gs_status bi_reserve(gs_bi_frame *bf, size_t n, gs_err *err)
+{
+    if (n > bf->cap) {
+        double *g = realloc(bf->g_m, n * sizeof *g), *ux, *uy, *amp;
+        if (g)
+            bf->g_m = g;
+        ux = realloc(bf->ux, n * sizeof *ux);
+        if (ux)
+            bf->ux = ux;
+        uy = realloc(bf->uy, n * sizeof *uy);
+        if (uy)
+            bf->uy = uy;
+        amp = realloc(bf->amp, 4 * n * sizeof *amp);
+        if (amp)
+            bf->amp = amp;
+        if (!g || !ux || !uy || !amp) {
+            gs_bi_frame_release(bf);
+            return gs_err_set(err, GS_ERR_NOMEM, "bistatic PO: out of memory for %zu pixels", n);
+        }
+        bf->cap = n;
+    }
+    return GS_OK;
+}
+
+/* Height toward the receiver of receiver pixel (i, j); -inf when uncovered or outside the frame
+ * (nothing there hides anything). */
+static double rx_height(const gs_frame *fb, const gs_view *v, uint32_t zc, int i, int j)
+{
+    uint32_t z;
+    if (i < 0 || j < 0 || i >= fb->width || j >= fb->height)
+        return -INFINITY;
+    z = fb->z[(size_t)j * (size_t)fb->width + (size_t)i];
+    if (z == zc)
+        return -INFINITY;
+    return gs_view_height(v, fb, z);
+}
+
+gs_status gs_bi_frame_build(gs_bi_frame *bf, const gs_po_frame *pf, const gs_frame *fbt, const gs_view *vt, const gs_frame *fbr,
+                            const gs_view *vr, gs_err *err)
+{
+    gs_vec3 t, r, Vt, Ht, Vr, Hr, ep[2], eq[2];
+    double rx, ry, rz, ep_t[2], epq[2][2], eqs[2][3];
+    double D = pf->pixel_m;
+    uint32_t zc = gs_frame_zclear(fbr);
+    double step_r = (vr->hmax_m - vr->hmin_m) / (double)zc, tol;
+    size_t i, n = 0;
+    int a, b;
+    gs_status st;
+
+    bf->n = 0;
+    bf->lit = pf->n;
+    bf->pixel_m = D;
+    if ((st = bi_reserve(bf, pf->n ? pf->n : 1, err)))
+        return st;
+    gs_bi_basis(vt->theta_rad * 180.0 / GS_PI, vt->phi_rad * 180.0 / GS_PI, &t, &Vt, &Ht);
+    gs_bi_basis(vr->theta_rad * 180.0 / GS_PI, vr->phi_rad * 180.0 / GS_PI, &r, &Vr, &Hr);
+    t = vt->ez;
+    r = vr->ez;
+    rx = gs_v3_dot(r, vt->ex);
+    ry = gs_v3_dot(r, vt->ey);
+    rz = gs_v3_dot(r, vt->ez);
+    ep[0] = Vr;
+    ep[1] = Hr;
+    eq[0] = Vt;
+    eq[1] = Ht;
+    for (a = 0; a < 2; a++) {
+        ep_t[a] = gs_v3_dot(ep[a], t);
+        for (b = 0; b < 2; b++)
+            epq[a][b] = gs_v3_dot(ep[a], eq[b]);
+        eqs[a][0] = gs_v3_dot(eq[a], vt->ex);
+        eqs[a][1] = gs_v3_dot(eq[a], vt->ey);
+        eqs[a][2] = gs_v3_dot(eq[a], vt->ez);
+    }
+    /* the depth tolerance: GS_BI_DEPTH_TOL steps of either frame's depth code */
+    {
+        double step_t = (vt->hmax_m - vt->hmin_m) / (double)gs_frame_zclear(fbt);
+        tol = GS_BI_DEPTH_TOL * fmax(step_r, step_t);
+    }
+    for (i = 0; i < pf->n; i++) {
+        size_t p = pf->pix[i];
+        int pi = (int)(p % (size_t)vt->width), pj = (int)(p / (size_t)vt->width);
+        double x, y, h = pf->h_m[i], fu, fv, hp, hmin = INFINITY, hmax = -INFINITY, c[2];
+        gs_vec3 X;
+        int iu, iv, di, dj;
+        gs_view_pixel_xy(vt, pi, pj, &x, &y);
+        X = gs_v3_add(gs_v3_add(gs_v3_scale(vt->ex, x), gs_v3_scale(vt->ey, y)), gs_v3_scale(vt->ez, h));
+        /* into the receiver's frame: the four pixel centres around the projection */
+        fu = (gs_v3_dot(X, vr->ex) - vr->x0_m) / vr->pixel_m - 0.5;
+        fv = (gs_v3_dot(X, vr->ey) - vr->y0_m) / vr->pixel_m - 0.5;
+        hp = gs_v3_dot(X, vr->ez);
+        iu = (int)floor(fu);
+        iv = (int)floor(fv);
+        for (dj = 0; dj <= 1; dj++)
+            for (di = 0; di <= 1; di++) {
+                double hh = rx_height(fbr, vr, zc, iu + di, iv + dj);
+                if (hh > -INFINITY) {
+                    hmin = fmin(hmin, hh);
+                    hmax = fmax(hmax, hh);
+                }
+            }
+        /* hidden from the receiver: behind the lowest surrounding height by more than the depth
+         * tolerance, a quarter pixel, and the heights' spread over the cell (the surface's slope
+         * times a pixel: the frames' vertices are snapped to their own sub-pixel grids) */
+        if (hmin < INFINITY && hp < hmin - tol - GS_BI_PIXEL_TOL * vr->pixel_m - (hmax - hmin))
+            continue;
+        bf->g_m[n] = (1.0 + rz) * h + rx * x + ry * y;
+        bf->ux[n] = rx - (1.0 + rz) * pf->sx[i];
+        bf->uy[n] = ry - (1.0 + rz) * pf->sy[i];
+        /* (n . e_q) / (n . t) with n / n_z = (s_x, s_y, 1) in the transmitter's screen axes */
+        for (b = 0; b < 2; b++)
+            c[b] = pf->sx[i] * eqs[b][0] + pf->sy[i] * eqs[b][1] + eqs[b][2];
+        {
+            double w = D * D * (pf->w && pf->has_w ? pf->w[i] : 1.0);
+            bf->amp[GS_POL_VV * pf->n + n] = w * (epq[0][0] - ep_t[0] * c[0]);
+            bf->amp[GS_POL_HH * pf->n + n] = w * (epq[1][1] - ep_t[1] * c[1]);
+            bf->amp[GS_POL_HV * pf->n + n] = w * (epq[1][0] - ep_t[1] * c[0]); /* receive H, transmit V */
+            bf->amp[GS_POL_VH * pf->n + n] = w * (epq[0][1] - ep_t[0] * c[1]);
+        }
+        n++;
+    }
+    /* compact the amplitudes to stride n */
+    for (a = 1; a < GS_NPOL; a++)
+        memmove(bf->amp + (size_t)a * n, bf->amp + (size_t)a * pf->n, n * sizeof *bf->amp);
+    bf->n = n;
+    return GS_OK;
+}
+
+static double sinc(double u) { return fabs(u) < 1e-8 ? 1.0 : sin(u) / u; }
+
+/* The sums at one frequency. */
+static void bi_sum1(const gs_bi_frame *bf, gs_quad quad, double f, double complex out[GS_NPOL])
+{
+    double k = 2.0 * GS_PI * f / GS_C0, hk = 0.5 * k * bf->pixel_m;
+    double re[GS_NPOL] = {0}, im[GS_NPOL] = {0};
+    size_t i, n = bf->n;
+    int p;
+    for (i = 0; i < n; i++) {
+        double ph = k * bf->g_m[i], q = 1.0, c = cos(ph), s = sin(ph);
+        if (quad == GS_QUAD_SINC)
+            q = sinc(hk * bf->ux[i]) * sinc(hk * bf->uy[i]);
+        c *= q;
+        s *= q;
+        for (p = 0; p < GS_NPOL; p++) {
+            double a = bf->amp[(size_t)p * n + i];
+            re[p] += a * c;
+            im[p] += a * s;
+        }
+    }
+    for (p = 0; p < GS_NPOL; p++)
+        out[p] = re[p] + im[p] * I;
+}
+
+typedef struct bi_job {
+    const gs_bi_frame *bf;
+    gs_quad quad;
+    const double *freq_hz;
+    size_t f0, f1;
+    double complex *out;
+} bi_job;
+
+static void *bi_work(void *arg)
+{
+    bi_job *j = arg;
+    size_t f;
+    for (f = j->f0; f < j->f1; f++)
+        bi_sum1(j->bf, j->quad, j->freq_hz[f], j->out + 4 * f);
+    return NULL;
+}
+
+void gs_bi_integral(const gs_bi_frame *bf, gs_quad quad, const double *freq_hz, size_t nfreq, double complex *I_out,
+                    int threads)
+{
+    bi_job jobs[GS_PAR_MAX];
+    int nt = threads < 1 ? 1 : threads > GS_PAR_MAX ? GS_PAR_MAX : threads, k;
+    if ((size_t)nt > nfreq)
+        nt = nfreq ? (int)nfreq : 1;
+    for (k = 0; k < nt; k++) {
+        jobs[k].bf = bf;
+        jobs[k].quad = quad;
+        jobs[k].freq_hz = freq_hz;
+        jobs[k].f0 = nfreq * (size_t)k / (size_t)nt;
+        jobs[k].f1 = nfreq * (size_t)(k + 1) / (size_t)nt;
+        jobs[k].out = I_out;
+    }
+    gs_run_parallel(nt, bi_work, jobs, sizeof jobs[0]);
+}
