@@ -16,31 +16,49 @@
  * receiver's (V_r, H_r at r): the full S in the two antennas' own bases.  At r = t it is the
  * monostatic S of include/grecosim/greco.h (e_p . t = 0, I_VV = I_HH = I, I_HV = I_VH = 0).
  *
- * On the pixel image.  The transmitter's frame gives the lit surface: each covered pixel is a
- * patch of projected area D^2 = (n . t) dS with height h = t . x and the decoded tangent plane
- * (slopes s_x = n_x/n_z, s_y = n_y/n_z in the transmitter's screen axes).  In those axes
- * V_t = (0, -1, 0) and H_t = (1, 0, 0), so (n . e_q)/(n . t) is -s_y for V and s_x for H, and the
- * pixel's term is
+ * On the pixel image.  Both frames are summed, each over its own share of the surface.  A
+ * frame's covered pixel (the transmitter's or the receiver's: direction d, the other o) is a
+ * patch of projected area D^2 = (n . d) dS with height h = d . x and the decoded tangent plane
+ * (slopes s_x = n_x/n_z, s_y = n_y/n_z in that frame's screen axes), so its term is
  *
- *   D^2 [ (e_p . e_q) - (e_p . t) c_q ] e^{j k g} sinc(k D u_x / 2) sinc(k D u_y / 2)
+ *   w D^2 [ (e_p . e_q)(n . t)/n_z - (e_p . t)(n . e_q)/n_z ] e^{j k g} sinc(k D u_x / 2) sinc(k D u_y / 2)
  *
- * with g = (1 + r_z) h + r_x x + r_y y the path (t + r) . x (r_x, r_y, r_z: r in the
- * transmitter's screen axes, x, y the pixel centre) and u = grad g over the pixel's tangent
- * plane: u_x = r_x - (1 + r_z) s_x, u_y = r_y - (1 + r_z) s_y (the exact integral of the linear
- * phase over the pixel square; at r = t it is the monostatic sinc(k D s_x) sinc(k D s_y)).
+ * with (n . v)/n_z = s_x v_x + s_y v_y + v_z for v in the frame's axes, g = (1 + o_z) h + o_x x +
+ * o_y y the path (t + r) . x (x, y the pixel centre), and u = grad g over the pixel's tangent
+ * plane: u_x = o_x - (1 + o_z) s_x, u_y = o_y - (1 + o_z) s_y (the exact integral of the linear
+ * phase over the pixel square; at r = t the monostatic sinc(k D s_x) sinc(k D s_y)).  The share w
+ * of the transmitter's frame is (n . t)^2 / ((n . t)^2 + (n . r)^2) (1 where the surface faces
+ * away from the receiver: a sheet seen from behind), the receiver's frame has the rest (0 where
+ * the surface faces away from the transmitter): each frame carries the surface mostly where it
+ * sees it at the steeper angle, neither frame's grazing band carries weight (there the tangent
+ * plane fails, and the transmitter's term (e_p . t)(n . e_q)/(n . t) grows without bound), and at
+ * small bistatic angles both frames share the surface evenly.  The two shares, each from its
+ * own frame's decoded normal (8-bit colour: about 0.004 of error), add to 1 within about half
+ * the sum of the two normals' errors.
+
+ * Matching the two frames.  A pixel's centre point x (from its screen position and its depth) is
+ * projected into the other frame.  It is lit (seen) when no surface of that frame lies in front
+ * of it: its height towards the other antenna is compared with the heights of the four pixels of
+ * the other frame whose centres surround its projection (the bilinear neighbourhood), and it
+ * passes if it is no lower than the lowest of the covered ones less a tolerance (an uncovered
+ * pixel hides nothing: a point facing the other antenna on the other frame's outline, some of
+ * the four uncovered, passes, since the one or two covered heights there are the steep rim; a
+ * point facing away with no covered pixel around it is the far side of a body just outside the
+ * other frame's outline: hidden).  Where the pixel's decoded normal faces the other antenna the tolerance
+ * is GS_BI_DEPTH_TOL depth steps of the coarser frame, GS_BI_PIXEL_TOL of the other frame's pixel
+ * and the spread of the four heights (the surface's slope over one pixel); where it faces away (a
+ * sheet seen from behind, or the far side of a closed body just beyond the other antenna's
+ * silhouette, which the nearer side hides by only 2 a eps at angle eps past it) only the depth
+ * steps and GS_BI_SNAP_TOL of the spread (each frame snaps the vertices to its own sub-pixel
+ * grid), so that a sheet passes as itself and the far side of a body of radius a is told from the
+ * near side from eps ~ sqrt(GS_BI_SNAP_TOL D / (2 a)).  Accuracy: the point is matched to within
+ * the other frame's pixel (its four surrounding centres); the decision is right everywhere but in
+ * a band about one pixel of the other frame wide along its occlusion boundaries.  Thin sheets (a
+ * plate) are seen from either side.
  *
- * Matching the two frames.  The pixel's centre point x (from its screen position and its depth)
- * is projected into the receiver's frame.  It is seen when no surface of that frame lies in front
- * of it: its height r . x is compared with the heights of the four receiver pixels whose centres
- * surround its projection (the bilinear neighbourhood); it is seen if it is no lower than the
- * lowest of the covered ones less a tolerance: GS_BI_DEPTH_TOL depth steps of the coarser frame,
- * GS_BI_PIXEL_TOL receiver pixels, and the spread of the four heights (the surface's slope over
- * one pixel, since each frame snaps the vertices to its own sub-pixel grid); an uncovered
- * receiver pixel hides nothing.  A point on the visible surface lies within the range of the
- * surface's heights at the surrounding centres, so the test decides every point right except in
- * a band about one receiver pixel wide along the receiver's occlusion boundaries (its silhouette
- * and the edges of what hides what), where the height range over one pixel cell reaches behind
- * the point.  Thin sheets (a plate) are seen from either side.
+ * Cross-polarisation floor: the decoded normals carry the colour quantisation (8 bits: about
+ * 0.004), so a flat plate's cross-polar terms, zero in exact PO in its plane of incidence, come
+ * out about 45 to 50 dB below the co-polar peak.
  */
 #ifndef GRECOSIM_BISTATIC_H
 #define GRECOSIM_BISTATIC_H
@@ -50,16 +68,17 @@
 #include "grecosim/greco.h"
 
 #define GS_BI_DEPTH_TOL 2.0 /* depth steps of the coarser of the two frames */
-#define GS_BI_PIXEL_TOL 0.25 /* receiver pixels (as a height) */
+#define GS_BI_PIXEL_TOL 0.25 /* receiver pixels (as a height), facing the receiver */
+#define GS_BI_SNAP_TOL 0.01  /* of the heights' spread over the cell, facing away */
 
 /* The bistatic pixel terms of one transmitter frame and receiver frame, compacted to the lit and
  * seen pixels, for every frequency.  Owner: gs_bi_frame_*; released by gs_bi_frame_release. */
 typedef struct gs_bi_frame {
-    size_t n;                  /* lit and seen pixels */
+    size_t n;                  /* lit and seen pixels of both frames with a share */
     size_t lit;                /* covered pixels of the transmitter's frame */
     double *g_m;               /* n paths (t + r) . x, m */
-    double *ux, *uy;           /* n phase gradients over the pixel (dimensionless), see above */
-    double *amp;               /* 4 n real amplitudes D^2 [...], m^2, indexed [gs_pol * n + i] */
+    double *ux, *uy;           /* n phase gradients over the pixel times D (m), see above */
+    double *amp;               /* 4 n real amplitudes w D^2 [...], m^2, indexed [gs_pol * n + i] */
     double pixel_m;            /* D of the transmitter's frame */
     size_t cap;
 } gs_bi_frame;
@@ -72,12 +91,12 @@ void gs_bi_basis(double theta_deg, double phi_deg, gs_vec3 *r, gs_vec3 *V, gs_ve
 
 /*
  * PURPOSE  The lit-and-seen pixel terms of one bistatic aspect.
- * INPUT    pf: the transmitter's frame decoded without the silhouette window
- *          (gs_po_frame_decode) from fbt with view vt; fbr, vr: the receiver's frame and view.
+ * INPUT    pt: the transmitter's frame fbt (view vt) decoded without the silhouette window
+ *          (gs_po_frame_decode); pr: the receiver's frame fbr (view vr) decoded the same way.
  * OUTPUT   bf.  GS_ERR_NOMEM.
  */
-gs_status gs_bi_frame_build(gs_bi_frame *bf, const gs_po_frame *pf, const gs_frame *fbt, const gs_view *vt,
-                            const gs_frame *fbr, const gs_view *vr, gs_err *err);
+gs_status gs_bi_frame_build(gs_bi_frame *bf, const gs_po_frame *pt, const gs_frame *fbt, const gs_view *vt,
+                            const gs_po_frame *pr, const gs_frame *fbr, const gs_view *vr, gs_err *err);
 
 /* I_pq (m^2) at each of nfreq frequencies, into I_out[4 f + gs_pol], with GS_QUAD_SINC the
  * tangent-plane quadrature (GS_QUAD_PLAIN: without the sinc factors), on up to `threads` threads

@@ -84,9 +84,9 @@ static gs_status bi_reserve(gs_bi_frame *bf, size_t n, gs_err *err)
     return GS_OK;
 }
 
-/* Height toward the receiver of receiver pixel (i, j); -inf when uncovered or outside the frame
+/* Height toward its antenna of pixel (i, j) of a frame; -inf when uncovered or outside the frame
  * (nothing there hides anything). */
-static double rx_height(const gs_frame *fb, const gs_view *v, uint32_t zc, int i, int j)
+static double other_height(const gs_frame *fb, const gs_view *v, uint32_t zc, int i, int j)
 {
     uint32_t z;
     if (i < 0 || j < 0 || i >= fb->width || j >= fb->height)
@@ -97,92 +97,114 @@ static double rx_height(const gs_frame *fb, const gs_view *v, uint32_t zc, int i
     return gs_view_height(v, fb, z);
 }
 
-gs_status gs_bi_frame_build(gs_bi_frame *bf, const gs_po_frame *pf, const gs_frame *fbt, const gs_view *vt, const gs_frame *fbr,
-                            const gs_view *vr, gs_err *err)
+/* One frame's part: the covered pixels of frame a (pa decoded from fba, view va) that the other
+ * frame b (fbb, vb) does not hide, each weighted by its share (of_tx: a is the transmitter's
+ * frame), appended to bf from slot n; returns the new count.  The amplitudes go to bf->amp with
+ * stride cap. */
+static size_t bi_part(gs_bi_frame *bf, size_t n, int of_tx, const gs_po_frame *pa, const gs_frame *fba,
+                      const gs_view *va, const gs_frame *fbb, const gs_view *vb, const gs_vec3 ep[2], const gs_vec3 eq[2],
+                      gs_vec3 t)
 {
-    gs_vec3 t, r, Vt, Ht, Vr, Hr, ep[2], eq[2];
-    double rx, ry, rz, ep_t[2], epq[2][2], eqs[2][3];
-    double D = pf->pixel_m;
-    uint32_t zc = gs_frame_zclear(fbr);
-    double step_r = (vr->hmax_m - vr->hmin_m) / (double)zc, tol;
-    size_t i, n = 0;
+    double ox = gs_v3_dot(vb->ez, va->ex), oy = gs_v3_dot(vb->ez, va->ey), oz = gs_v3_dot(vb->ez, va->ez);
+    double tx_ = gs_v3_dot(t, va->ex), ty_ = gs_v3_dot(t, va->ey), tz_ = gs_v3_dot(t, va->ez);
+    double eqa[2][3], ep_t[2], epq[2][2], D = pa->pixel_m, tol;
+    uint32_t zb = gs_frame_zclear(fbb);
+    size_t i;
     int a, b;
-    gs_status st;
-
-    bf->n = 0;
-    bf->lit = pf->n;
-    bf->pixel_m = D;
-    if ((st = bi_reserve(bf, pf->n ? pf->n : 1, err)))
-        return st;
-    gs_bi_basis(vt->theta_rad * 180.0 / GS_PI, vt->phi_rad * 180.0 / GS_PI, &t, &Vt, &Ht);
-    gs_bi_basis(vr->theta_rad * 180.0 / GS_PI, vr->phi_rad * 180.0 / GS_PI, &r, &Vr, &Hr);
-    t = vt->ez;
-    r = vr->ez;
-    rx = gs_v3_dot(r, vt->ex);
-    ry = gs_v3_dot(r, vt->ey);
-    rz = gs_v3_dot(r, vt->ez);
-    ep[0] = Vr;
-    ep[1] = Hr;
-    eq[0] = Vt;
-    eq[1] = Ht;
     for (a = 0; a < 2; a++) {
         ep_t[a] = gs_v3_dot(ep[a], t);
         for (b = 0; b < 2; b++)
             epq[a][b] = gs_v3_dot(ep[a], eq[b]);
-        eqs[a][0] = gs_v3_dot(eq[a], vt->ex);
-        eqs[a][1] = gs_v3_dot(eq[a], vt->ey);
-        eqs[a][2] = gs_v3_dot(eq[a], vt->ez);
+        eqa[a][0] = gs_v3_dot(eq[a], va->ex);
+        eqa[a][1] = gs_v3_dot(eq[a], va->ey);
+        eqa[a][2] = gs_v3_dot(eq[a], va->ez);
     }
-    /* the depth tolerance: GS_BI_DEPTH_TOL steps of either frame's depth code */
-    {
-        double step_t = (vt->hmax_m - vt->hmin_m) / (double)gs_frame_zclear(fbt);
-        tol = GS_BI_DEPTH_TOL * fmax(step_r, step_t);
-    }
-    for (i = 0; i < pf->n; i++) {
-        size_t p = pf->pix[i];
-        int pi = (int)(p % (size_t)vt->width), pj = (int)(p / (size_t)vt->width);
-        double x, y, h = pf->h_m[i], fu, fv, hp, hmin = INFINITY, hmax = -INFINITY, c[2];
+    /* the depth tolerance: GS_BI_DEPTH_TOL steps of the coarser frame's depth code */
+    tol = GS_BI_DEPTH_TOL * fmax((va->hmax_m - va->hmin_m) / (double)gs_frame_zclear(fba),
+                                 (vb->hmax_m - vb->hmin_m) / (double)zb);
+    for (i = 0; i < pa->n; i++) {
+        size_t p = pa->pix[i];
+        int pi = (int)(p % (size_t)va->width), pj = (int)(p / (size_t)va->width);
+        double sx = pa->sx[i], sy = pa->sy[i], x, y, h = pa->h_m[i], fu, fv, hp, hmin = INFINITY, hmax = -INFINITY;
+        double no = sx * ox + sy * oy + oz, nt = sx * tx_ + sy * ty_ + tz_, w, c[2];
         gs_vec3 X;
-        int iu, iv, di, dj;
-        gs_view_pixel_xy(vt, pi, pj, &x, &y);
-        X = gs_v3_add(gs_v3_add(gs_v3_scale(vt->ex, x), gs_v3_scale(vt->ey, y)), gs_v3_scale(vt->ez, h));
-        /* into the receiver's frame: the four pixel centres around the projection */
-        fu = (gs_v3_dot(X, vr->ex) - vr->x0_m) / vr->pixel_m - 0.5;
-        fv = (gs_v3_dot(X, vr->ey) - vr->y0_m) / vr->pixel_m - 0.5;
-        hp = gs_v3_dot(X, vr->ez);
+        int iu, iv, di, dj, outline = 0;
+        /* n . (this frame's direction) / n_z is 1: the share (n.d)^2 / ((n.t)^2 + (n.r)^2) =
+         * 1 / (1 + no^2).  A
+         * receiver pixel facing away from the transmitter is unlit, or a sheet lit from its other
+         * side, which the transmitter's frame holds (its share there is 1) */
+        w = no > 0 ? 1.0 / (1.0 + no * no) : of_tx ? 1.0 : 0.0;
+        if (w <= 0)
+            continue;
+        gs_view_pixel_xy(va, pi, pj, &x, &y);
+        X = gs_v3_add(gs_v3_add(gs_v3_scale(va->ex, x), gs_v3_scale(va->ey, y)), gs_v3_scale(va->ez, h));
+        /* into the other frame: the four pixel centres around the projection */
+        fu = (gs_v3_dot(X, vb->ex) - vb->x0_m) / vb->pixel_m - 0.5;
+        fv = (gs_v3_dot(X, vb->ey) - vb->y0_m) / vb->pixel_m - 0.5;
+        hp = gs_v3_dot(X, vb->ez);
         iu = (int)floor(fu);
         iv = (int)floor(fv);
         for (dj = 0; dj <= 1; dj++)
             for (di = 0; di <= 1; di++) {
-                double hh = rx_height(fbr, vr, zc, iu + di, iv + dj);
+                double hh = other_height(fbb, vb, zb, iu + di, iv + dj);
                 if (hh > -INFINITY) {
                     hmin = fmin(hmin, hh);
                     hmax = fmax(hmax, hh);
+                } else {
+                    outline = 1;
                 }
             }
-        /* hidden from the receiver: behind the lowest surrounding height by more than the depth
-         * tolerance, a quarter pixel, and the heights' spread over the cell (the surface's slope
-         * times a pixel: the frames' vertices are snapped to their own sub-pixel grids) */
-        if (hmin < INFINITY && hp < hmin - tol - GS_BI_PIXEL_TOL * vr->pixel_m - (hmax - hmin))
-            continue;
-        bf->g_m[n] = (1.0 + rz) * h + rx * x + ry * y;
-        bf->ux[n] = rx - (1.0 + rz) * pf->sx[i];
-        bf->uy[n] = ry - (1.0 + rz) * pf->sy[i];
-        /* (n . e_q) / (n . t) with n / n_z = (s_x, s_y, 1) in the transmitter's screen axes */
-        for (b = 0; b < 2; b++)
-            c[b] = pf->sx[i] * eqs[b][0] + pf->sy[i] * eqs[b][1] + eqs[b][2];
-        {
-            double w = D * D * (pf->w && pf->has_w ? pf->w[i] : 1.0);
-            bf->amp[GS_POL_VV * pf->n + n] = w * (epq[0][0] - ep_t[0] * c[0]);
-            bf->amp[GS_POL_HH * pf->n + n] = w * (epq[1][1] - ep_t[1] * c[1]);
-            bf->amp[GS_POL_HV * pf->n + n] = w * (epq[1][0] - ep_t[1] * c[0]); /* receive H, transmit V */
-            bf->amp[GS_POL_VH * pf->n + n] = w * (epq[0][1] - ep_t[0] * c[1]);
+        /* hidden from the other antenna: behind the lowest surrounding height by more than the
+         * tolerance (include/grecosim/bistatic.h) */
+        if (hmin < INFINITY && !(outline && no > 0)) {
+            double spread = hmax - hmin;
+            double lim = no > 0 ? tol + GS_BI_PIXEL_TOL * vb->pixel_m + spread : tol + GS_BI_SNAP_TOL * spread;
+            if (hp < hmin - lim)
+                continue;
+        } else if (no <= 0) {
+            continue; /* facing away and outside the other frame's outline: the far side of a body */
         }
+        bf->g_m[n] = (1.0 + oz) * h + ox * x + oy * y;
+        bf->ux[n] = D * (ox - (1.0 + oz) * sx);
+        bf->uy[n] = D * (oy - (1.0 + oz) * sy);
+        /* (n . e_q) / n_z and (n . t) / n_z with n / n_z = (s_x, s_y, 1) in this frame's axes */
+        for (b = 0; b < 2; b++)
+            c[b] = sx * eqa[b][0] + sy * eqa[b][1] + eqa[b][2];
+        w *= D * D;
+        bf->amp[GS_POL_VV * bf->cap + n] = w * (epq[0][0] * nt - ep_t[0] * c[0]);
+        bf->amp[GS_POL_HH * bf->cap + n] = w * (epq[1][1] * nt - ep_t[1] * c[1]);
+        bf->amp[GS_POL_HV * bf->cap + n] = w * (epq[1][0] * nt - ep_t[1] * c[0]); /* receive H, transmit V */
+        bf->amp[GS_POL_VH * bf->cap + n] = w * (epq[0][1] * nt - ep_t[0] * c[1]);
         n++;
     }
+    return n;
+}
+
+gs_status gs_bi_frame_build(gs_bi_frame *bf, const gs_po_frame *pt, const gs_frame *fbt, const gs_view *vt,
+                            const gs_po_frame *pr, const gs_frame *fbr, const gs_view *vr, gs_err *err)
+{
+    gs_vec3 t, r, Vt, Ht, Vr, Hr, ep[2], eq[2];
+    size_t n;
+    int a;
+    gs_status st;
+
+    bf->n = 0;
+    bf->lit = pt->n;
+    bf->pixel_m = pt->pixel_m;
+    if ((st = bi_reserve(bf, pt->n + pr->n ? pt->n + pr->n : 1, err)))
+        return st;
+    gs_bi_basis(vt->theta_rad * 180.0 / GS_PI, vt->phi_rad * 180.0 / GS_PI, &t, &Vt, &Ht);
+    gs_bi_basis(vr->theta_rad * 180.0 / GS_PI, vr->phi_rad * 180.0 / GS_PI, &r, &Vr, &Hr);
+    t = vt->ez;
+    ep[0] = Vr;
+    ep[1] = Hr;
+    eq[0] = Vt;
+    eq[1] = Ht;
+    n = bi_part(bf, 0, 1, pt, fbt, vt, fbr, vr, ep, eq, t);
+    n = bi_part(bf, n, 0, pr, fbr, vr, fbt, vt, ep, eq, t);
     /* compact the amplitudes to stride n */
     for (a = 1; a < GS_NPOL; a++)
-        memmove(bf->amp + (size_t)a * n, bf->amp + (size_t)a * pf->n, n * sizeof *bf->amp);
+        memmove(bf->amp + (size_t)a * n, bf->amp + (size_t)a * bf->cap, n * sizeof *bf->amp);
     bf->n = n;
     return GS_OK;
 }
@@ -192,7 +214,7 @@ static double sinc(double u) { return fabs(u) < 1e-8 ? 1.0 : sin(u) / u; }
 /* The sums at one frequency. */
 static void bi_sum1(const gs_bi_frame *bf, gs_quad quad, double f, double complex out[GS_NPOL])
 {
-    double k = 2.0 * GS_PI * f / GS_C0, hk = 0.5 * k * bf->pixel_m;
+    double k = 2.0 * GS_PI * f / GS_C0, hk = 0.5 * k;
     double re[GS_NPOL] = {0}, im[GS_NPOL] = {0};
     size_t i, n = bf->n;
     int p;

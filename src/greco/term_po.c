@@ -22,6 +22,7 @@ typedef struct po_state {
     double complex *plain;     /* nfreq: the sum without the window (a faded silhouette) */
     size_t cap;
     gs_bi_frame bi;            /* a bistatic aspect's lit-and-seen pixels */
+    gs_po_frame pf_rx;         /* a bistatic aspect's receiver frame, decoded */
 } po_state;
 
 /* Platform and device discovery is not safe to run in two threads at once. */
@@ -47,7 +48,8 @@ static gs_status po_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     if (c->bistatic) {
         if (c->o->po.compute != GS_COMPUTE_C)
             return gs_err_set(err, GS_ERR_ARG, "bistatic: the PO sum runs in C only (--compute c)");
-        if ((st = gs_bi_frame_build(&s->bi, &c->pf, in->fb, in->v, in->fb_rx, in->v_rx, err)))
+        if ((st = gs_po_frame_decode_mt(&s->pf_rx, in->fb_rx, in->v_rx, 0, in->threads, err)) ||
+            (st = gs_bi_frame_build(&s->bi, &c->pf, in->fb, in->v, &s->pf_rx, in->fb_rx, in->v_rx, err)))
             return st;
     }
     /* a handful of pixels cannot sum the target's area and phase: ask for a finer frame */
@@ -145,6 +147,7 @@ static void po_release(void *state)
         gs_cl_close(s->cl);
     free(s->plain);
     gs_bi_frame_release(&s->bi);
+    gs_po_frame_release(&s->pf_rx);
 }
 
 const gs_term gs_term_po = {"po", GS_TERM_SURFACE, sizeof(po_state), po_active, NULL, po_prepare, po_add, po_release};
