@@ -19,7 +19,10 @@ RULES='
 hw/            src/            src/util/
 src/util/      *               src/util/
 src/greco/     src/render/fast.o,src/render/sim_render.o,src/render/osmesa.o,src/render/idpass.o,src/render/driver.o,src/render/workload.o,src/run/,src/cli/   -
+src/radar/     *               src/util/
 '
+# (src/radar: range profiles and ISAR images are formed from the samples they are given, with
+# the utilities alone.)
 # (src/greco: the GRECO aspect pipeline is given its frames; it calls no renderer (the fast, the
 # cycle-level and the OSMesa ones, the ID pass, the host driver) and nothing of the run layer or
 # the CLI above it.  It does use src/render/view.o, the radar's view: depth code -> height and

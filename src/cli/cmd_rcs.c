@@ -57,7 +57,7 @@ static cli_opt rcs_opts[] = {
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_rcs = {"rcs",
-                       "(--target SPEC | --model FILE) --freq F [--theta A] [--phi A] [--pol P] [options]",
+                       "(--target SPEC | --model FILE) --freq F [--theta A] [--phi A] [--pol P] [--bistatic [--rx abs|specular|forward] --rx-theta A --rx-phi A] [options]",
                        "monostatic and bistatic RCS sweeps over aspect, frequency and polarisation (CSV, SVG)",
                        "Monostatic radar cross section by GRECO: one accelerator frame per aspect, physical\n"
                        "optics summed over its pixels for every frequency, plus edge diffraction by\n"
@@ -67,7 +67,9 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "also go_m2,go_dbsm,go_kind: the GO estimate pi |R1 R2| summed over the aspect's\n"
                        "specular points, and point, none (no specular point resolved), singly (one radius\n"
                        "beyond the image's resolution: a cylinder's line) or flat (a plate); go_m2 and\n"
-                       "go_dbsm are nan unless point.",
+                       "go_dbsm are nan unless point.  --bistatic: the receiver apart from the transmitter\n"
+                       "(one frame rendered from each), physical optics only, the full S in the two\n"
+                       "antennas' own bases; CSV columns rx_theta_deg,rx_phi_deg after phi_deg.",
                        rcs_opts,
                        cmd_rcs};
 
