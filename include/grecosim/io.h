@@ -16,6 +16,8 @@ gs_status gs_image_write_colour(const char *path, const gs_frame *fb, gs_err *er
 /* The depth buffer as a 16-bit grey image, top row first: covered pixels 1 + 65534 (1 - d) for
  * window depth d (near is bright), background 0.  .pgm (binary P5, maxval 65535), .png. */
 gs_status gs_image_write_depth(const char *path, const gs_frame *fb, gs_err *err);
+/* An 8-bit RGB image (w x h, 3 bytes a pixel, top row first): .ppm always, .png with libpng. */
+gs_status gs_image_write_rgb8(const char *path, int w, int h, const uint8_t *rgb, gs_err *err);
 /* 1 if this build can write PNG. */
 int gs_image_have_png(void);
 
