@@ -49,6 +49,9 @@ gs_status gs_exr_write_frame(const char *path, const gs_frame *fb, const gs_view
  * channel order; subsampled channels, tiled and deep files are refused.  Errors: GS_ERR_IO when
  * the file cannot be opened or read, GS_ERR_PARSE "FILE: why" when it is not a (complete) EXR.
  * On failure img is left empty. */
+/* nch FLOAT channels named names[] of a w x h image, planes[c] top row first, ZIP compressed. */
+gs_status gs_exr_write_image(const char *path, int w, int h, int nch, const char *const *names,
+                             const float *const *planes, gs_err *err);
 gs_status gs_exr_read(const char *path, gs_exr_image *img, gs_err *err);
 void gs_exr_image_release(gs_exr_image *img);
 /* The channel called name, or NULL. */

@@ -70,6 +70,13 @@ gs_status gs_exr_write_frame(const char *path, const gs_frame *fb, const gs_view
     return gs_err_set(err, GS_ERR_ARG, NO_EXR);
 }
 
+gs_status gs_exr_write_image(const char *path, int w, int h, int nch, const char *const *names,
+                             const float *const *planes, gs_err *err)
+{
+    (void)path, (void)w, (void)h, (void)nch, (void)names, (void)planes;
+    return gs_err_set(err, GS_ERR_ARG, NO_EXR);
+}
+
 gs_status gs_exr_read(const char *path, gs_exr_image *img, gs_err *err)
 {
     (void)path;
@@ -154,20 +161,110 @@ static gs_status exr_error(gs_err *err, gs_status st, const char *path, exr_resu
 enum { CH_NX, CH_NY, CH_NZ, CH_Z, CH_A, CH_RE, CH_IM, CH_N };
 static const char *const ch_names[CH_N] = {"N.x", "N.y", "N.z", "Z", "A", "re", "im"};
 
-gs_status gs_exr_write_frame(const char *path, const gs_frame *fb, const gs_view *v, const double complex *po,
-                             gs_err *err)
+/* nch float planes (w x h, top row first) named names[] into path, one scanline part, ZIP; the
+ * view's attributes when v is not NULL. */
+static gs_status write_planes(const char *path, size_t w, size_t h, int nch, const char *const *names,
+                              const float *const *planes, const gs_view *v, gs_err *err)
 {
     gs_outfile o;
     exr_stream s;
     exr_context_t ctxt = NULL;
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
-    int have_enc = 0, part = 0, c, use[CH_N];
-    float *plane[CH_N] = {NULL};
-    size_t w, h, npix, p;
+    int have_enc = 0, part = 0, c;
     exr_result_t rv = EXR_ERR_SUCCESS;
     gs_status st;
     int32_t lpc = 0, y;
+
+    if ((st = gs_outfile_open(&o, path, err)))
+        return st;
+    memset(&s, 0, sizeof s);
+    s.f = o.f;
+    s.fd = -1;
+    init.user_data = &s;
+    init.write_fn = on_write;
+    init.error_handler_fn = on_error;
+
+#define TRY(call)                                                                                                      \
+    do {                                                                                                               \
+        if ((rv = (call)) != EXR_ERR_SUCCESS)                                                                          \
+            goto exr_fail;                                                                                             \
+    } while (0)
+
+    TRY(exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init));
+    TRY(exr_add_part(ctxt, NULL, EXR_STORAGE_SCANLINE, &part));
+    TRY(exr_initialize_required_attr_simple(ctxt, part, (int32_t)w, (int32_t)h, EXR_COMPRESSION_ZIP));
+    for (c = 0; c < nch; c++)
+        TRY(exr_add_channel(ctxt, part, names[c], EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1));
+    if (v) {
+        TRY(exr_attr_set_double(ctxt, part, "grecosim.pixel_m", v->pixel_m));
+        TRY(exr_attr_set_double(ctxt, part, "grecosim.theta_deg", v->theta_rad * 180.0 / GS_PI));
+        TRY(exr_attr_set_double(ctxt, part, "grecosim.phi_deg", v->phi_rad * 180.0 / GS_PI));
+        TRY(exr_attr_set_double(ctxt, part, "grecosim.hmin_m", v->hmin_m));
+        TRY(exr_attr_set_double(ctxt, part, "grecosim.hmax_m", v->hmax_m));
+    }
+    TRY(exr_write_header(ctxt));
+    TRY(exr_get_scanlines_per_chunk(ctxt, part, &lpc));
+    if (lpc < 1) {
+        rv = EXR_ERR_INVALID_ARGUMENT;
+        goto exr_fail;
+    }
+    for (y = 0; (size_t)y < h; y += lpc) {
+        exr_chunk_info_t ci;
+        int k;
+        TRY(exr_write_scanline_chunk_info(ctxt, part, y, &ci));
+        TRY(exr_encoding_initialize(ctxt, part, &ci, &enc));
+        have_enc = 1;
+        for (k = 0; k < enc.channel_count; k++) {
+            exr_coding_channel_info_t *ch = &enc.channels[k];
+            for (c = 0; c < nch; c++)
+                if (strcmp(ch->channel_name, names[c]) == 0)
+                    break;
+            if (c == nch) {
+                rv = EXR_ERR_INVALID_ARGUMENT;
+                goto exr_fail;
+            }
+            ch->encode_from_ptr = (const uint8_t *)(planes[c] + (size_t)(ci.start_y) * w);
+            ch->user_pixel_stride = (int32_t)sizeof(float);
+            ch->user_line_stride = (int32_t)(w * sizeof(float));
+            ch->user_data_type = EXR_PIXEL_FLOAT;
+            ch->user_bytes_per_element = (int16_t)sizeof(float);
+        }
+        TRY(exr_encoding_choose_default_routines(ctxt, part, &enc));
+        TRY(exr_encoding_run(ctxt, part, &enc));
+        have_enc = 0;
+        TRY(exr_encoding_destroy(ctxt, &enc));
+    }
+    rv = exr_finish(&ctxt);
+    ctxt = NULL;
+    if (rv != EXR_ERR_SUCCESS)
+        goto exr_fail;
+#undef TRY
+    if (s.io_errno) {
+        gs_outfile_abort(&o);
+        return gs_err_set(err, GS_ERR_IO, "%s: write failed: %s", path, strerror(s.io_errno));
+    }
+    return gs_outfile_commit(&o, err);
+
+exr_fail:
+    if (have_enc)
+        exr_encoding_destroy(ctxt, &enc);
+    if (ctxt)
+        exr_finish(&ctxt);
+    gs_outfile_abort(&o);
+    if (s.io_errno)
+        return gs_err_set(err, GS_ERR_IO, "%s: write failed: %s", path, strerror(s.io_errno));
+    return exr_error(err, rv == EXR_ERR_OUT_OF_MEMORY ? GS_ERR_NOMEM : GS_ERR_INTERNAL, path, rv, &s);
+}
+
+gs_status gs_exr_write_frame(const char *path, const gs_frame *fb, const gs_view *v, const double complex *po,
+                             gs_err *err)
+{
+    int c, use[CH_N];
+    float *plane[CH_N] = {NULL};
+    size_t w, h, npix, p;
+    gs_status st;
+    int32_t y;
 
     if (!fb || !fb->z || !fb->rgb || fb->width <= 0 || fb->height <= 0)
         return gs_err_set(err, GS_ERR_ARG, "%s: empty frame", path ? path : "EXR");
@@ -212,93 +309,28 @@ gs_status gs_exr_write_frame(const char *path, const gs_frame *fb, const gs_view
         }
     }
 
-    if ((st = gs_outfile_open(&o, path, err))) {
+    {
+        const char *names[CH_N];
+        const float *planes[CH_N];
+        int n = 0;
         for (c = 0; c < CH_N; c++)
-            free(plane[c]);
-        return st;
-    }
-    memset(&s, 0, sizeof s);
-    s.f = o.f;
-    s.fd = -1;
-    init.user_data = &s;
-    init.write_fn = on_write;
-    init.error_handler_fn = on_error;
-
-#define TRY(call)                                                                                                      \
-    do {                                                                                                               \
-        if ((rv = (call)) != EXR_ERR_SUCCESS)                                                                          \
-            goto exr_fail;                                                                                             \
-    } while (0)
-
-    TRY(exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init));
-    TRY(exr_add_part(ctxt, NULL, EXR_STORAGE_SCANLINE, &part));
-    TRY(exr_initialize_required_attr_simple(ctxt, part, (int32_t)w, (int32_t)h, EXR_COMPRESSION_ZIP));
-    for (c = 0; c < CH_N; c++)
-        if (use[c])
-            TRY(exr_add_channel(ctxt, part, ch_names[c], EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1));
-    if (v) {
-        TRY(exr_attr_set_double(ctxt, part, "grecosim.pixel_m", v->pixel_m));
-        TRY(exr_attr_set_double(ctxt, part, "grecosim.theta_deg", v->theta_rad * 180.0 / GS_PI));
-        TRY(exr_attr_set_double(ctxt, part, "grecosim.phi_deg", v->phi_rad * 180.0 / GS_PI));
-        TRY(exr_attr_set_double(ctxt, part, "grecosim.hmin_m", v->hmin_m));
-        TRY(exr_attr_set_double(ctxt, part, "grecosim.hmax_m", v->hmax_m));
-    }
-    TRY(exr_write_header(ctxt));
-    TRY(exr_get_scanlines_per_chunk(ctxt, part, &lpc));
-    if (lpc < 1) {
-        rv = EXR_ERR_INVALID_ARGUMENT;
-        goto exr_fail;
-    }
-    for (y = 0; (size_t)y < h; y += lpc) {
-        exr_chunk_info_t ci;
-        int k;
-        TRY(exr_write_scanline_chunk_info(ctxt, part, y, &ci));
-        TRY(exr_encoding_initialize(ctxt, part, &ci, &enc));
-        have_enc = 1;
-        for (k = 0; k < enc.channel_count; k++) {
-            exr_coding_channel_info_t *ch = &enc.channels[k];
-            for (c = 0; c < CH_N; c++)
-                if (use[c] && strcmp(ch->channel_name, ch_names[c]) == 0)
-                    break;
-            if (c == CH_N) {
-                rv = EXR_ERR_INVALID_ARGUMENT;
-                goto exr_fail;
+            if (use[c]) {
+                names[n] = ch_names[c];
+                planes[n++] = plane[c];
             }
-            ch->encode_from_ptr = (const uint8_t *)(plane[c] + (size_t)(ci.start_y) * w);
-            ch->user_pixel_stride = (int32_t)sizeof(float);
-            ch->user_line_stride = (int32_t)(w * sizeof(float));
-            ch->user_data_type = EXR_PIXEL_FLOAT;
-            ch->user_bytes_per_element = (int16_t)sizeof(float);
-        }
-        TRY(exr_encoding_choose_default_routines(ctxt, part, &enc));
-        TRY(exr_encoding_run(ctxt, part, &enc));
-        have_enc = 0;
-        TRY(exr_encoding_destroy(ctxt, &enc));
+        st = write_planes(path, w, h, n, names, planes, v, err);
     }
-    rv = exr_finish(&ctxt);
-    ctxt = NULL;
-    if (rv != EXR_ERR_SUCCESS)
-        goto exr_fail;
-#undef TRY
     for (c = 0; c < CH_N; c++)
         free(plane[c]);
-    if (s.io_errno) {
-        gs_outfile_abort(&o);
-        return gs_err_set(err, GS_ERR_IO, "%s: write failed: %s", path, strerror(s.io_errno));
-    }
-    return gs_outfile_commit(&o, err);
+    return st;
+}
 
-exr_fail:
-    if (have_enc)
-        exr_encoding_destroy(ctxt, &enc);
-    if (ctxt)
-        exr_finish(&ctxt);
-    for (c = 0; c < CH_N; c++)
-        free(plane[c]);
-    gs_outfile_abort(&o);
-    if (s.io_errno)
-        return gs_err_set(err, GS_ERR_IO, "%s: write failed: %s", path, strerror(s.io_errno));
-    return exr_error(err, rv == EXR_ERR_OUT_OF_MEMORY ? GS_ERR_NOMEM : GS_ERR_INTERNAL, path, rv, &s);
+gs_status gs_exr_write_image(const char *path, int w, int h, int nch, const char *const *names,
+                             const float *const *planes, gs_err *err)
+{
+    if (w <= 0 || h <= 0 || nch <= 0)
+        return gs_err_set(err, GS_ERR_ARG, "%s: empty image", path ? path : "EXR");
+    return write_planes(path, (size_t)w, (size_t)h, nch, names, planes, NULL, err);
 }
 
 /* ---- reading ---- */
