@@ -128,5 +128,6 @@ extern cli_cmd cli_cmd_rcs, cli_cmd_render, cli_cmd_targets, cli_cmd_profile, cl
 extern cli_cmd cli_cmd_convert;
 int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_ssi;
+extern cli_cmd cli_cmd_isar, cli_cmd_hrrp; /* src/cli/cmd_isar.c */
 
 #endif
