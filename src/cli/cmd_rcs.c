@@ -45,7 +45,11 @@ static cli_opt rcs_opts[] = {
     {"ray-density", "R", "with --bounces >= 2: rays per wavelength along each screen axis at the highest frequency (default 10; each pixel launches ceil(R D/lambda)^2 rays, at most 16 x 16)", NULL, NULL},
     /* ---- end multiple reflections ---- */
     {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
-    {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
+    {"plot", "FILE.svg", "plot dBsm against the longest sweep (angle or frequency), one line per value of the other swept variables; two angle sweeps at one frequency as an image; a single row as one point, said so", NULL, NULL},
+    {"polar", NULL, "with --plot: a polar plot (the angle around, dBsm out from the centre)", NULL, NULL},
+    {"title", "TEXT", "with --plot: the plot's title", NULL, NULL},
+    {"xlim", "MIN:MAX", "with --plot: the x axis' limits (degrees or GHz)", NULL, NULL},
+    {"ylim", "MIN:MAX", "with --plot: the dBsm axis' limits (polar: the centre and the rim; image: the colour bar's span)", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
     {"quiet", NULL, "with --out: print nothing but errors and warnings", NULL, NULL},
     /* ---- materials (issue 8 section 1) ---- */
@@ -154,85 +158,153 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
         }
 }
 
-/* The plot: x is the longest sweep (phi, then theta, then frequency); one line per value of the
- * other swept variables and polarisation. */
-static gs_status write_plot(const char *path, const gs_rcs_job *job, const gs_rcs_row *rows, size_t nrows,
-                            const int sel[GS_NPOL], gs_err *err)
-{
-    size_t nt = job->theta_deg.n, np = job->phi_deg.n, nf = job->freq_hz.n, nx, nlines, l, i;
-    int xvar; /* 0 phi, 1 theta, 2 freq */
-    int npol = 0, p;
-    double *xs = NULL, *ys = NULL;
-    char(*labels)[96] = NULL;
-    gs_plot_series *ser = NULL;
-    gs_status st;
-    const char *xlabel;
+/* ---- plots ----
+ * The rows' sweeps, slowest first: theta, phi, (bistatic) rx_theta, rx_phi, then frequency.  x is
+ * the longest (ties: rx_phi, rx_theta, phi, theta, frequency), one line per value of the other
+ * swept variables and polarisation; two angle sweeps and one frequency are an image (the first
+ * selected polarisation); a single row is one point, and the plot says so. */
+typedef struct plot_look {
+    int polar;
+    const char *title;
+    double xlim[2], ylim[2];   /* NAN: automatic */
+} plot_look;
 
+#define PLOT_DIMS 5
+#define PLOT_MAX_LINES 64
+static const char *const dim_name[PLOT_DIMS] = {"theta", "phi", "rx_theta", "rx_phi", "f"};
+static const char *const dim_label[PLOT_DIMS] = {"theta (deg)", "phi (deg)", "rx theta (deg)", "rx phi (deg)",
+                                                 "frequency (GHz)"};
+
+static double dim_value(const gs_rcs_row *r, int d)
+{
+    switch (d) {
+    case 0: return r->theta_deg;
+    case 1: return r->phi_deg;
+    case 2: return r->rx_theta_deg;
+    case 3: return r->rx_phi_deg;
+    default: return r->freq_hz / 1e9;
+    }
+}
+
+static double row_db(const gs_rcs_row *r, int p)
+{
+    double complex s = r->S.s[p];
+    return gs_dbsm(creal(s) * creal(s) + cimag(s) * cimag(s));
+}
+
+static gs_status write_plot(const char *path, const gs_rcs_job *job, const gs_rcs_row *rows, size_t nrows,
+                            const int sel[GS_NPOL], const plot_look *look, gs_err *err)
+{
+    size_t n[PLOT_DIMS], stride[PLOT_DIMS], nx, nlines, l, i, k;
+    static const int pref[PLOT_DIMS] = {3, 2, 1, 0, 4};
+    int xvar, d, p, npol = 0, swept = 0, first_pol = -1;
+    double *xs = NULL, *ys = NULL;
+    char(*labels)[128] = NULL;
+    gs_plot_series *ser = NULL;
+    gs_plot_opts o;
+    gs_status st;
+    char note[160], title[160];
+
+    n[0] = job->theta_deg.n;
+    n[1] = job->phi_deg.n;
+    n[2] = job->bistatic ? job->rx_theta_deg.n : 1;
+    n[3] = job->bistatic ? job->rx_phi_deg.n : 1;
+    n[4] = job->freq_hz.n;
+    stride[4] = 1;
+    for (d = PLOT_DIMS - 2; d >= 0; d--)
+        stride[d] = stride[d + 1] * n[d + 1];
+    for (d = 0; d < PLOT_DIMS; d++)
+        swept += n[d] > 1;
     for (p = 0; p < GS_NPOL; p++)
-        npol += sel[p];
-    if (np >= nt && np >= nf && np > 1)
-        xvar = 0;
-    else if (nt >= nf && nt > 1)
-        xvar = 1;
-    else
-        xvar = nf > 1 ? 2 : 0;
-    nx = xvar == 0 ? np : xvar == 1 ? nt : nf;
+        if (sel[p]) {
+            npol++;
+            if (first_pol < 0)
+                first_pol = p;
+        }
+    snprintf(title, sizeof title, "%s", look->title ? look->title
+                                        : job->bistatic ? "Bistatic RCS (grecosim)" : "Monostatic RCS (grecosim)");
+    /* two angle sweeps, one frequency: an image */
+    if (swept == 2 && n[4] == 1 && !look->polar) {
+        int dy = -1, dx = -1;
+        gs_plot_image im;
+        double *v = malloc(nrows * sizeof *v), vmax = -INFINITY;
+        for (d = 0; d < 4; d++)
+            if (n[d] > 1) {
+                if (dy < 0)
+                    dy = d;
+                else
+                    dx = d;
+            }
+        if (!v)
+            return gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
+        for (i = 0; i < n[dy]; i++)
+            for (k = 0; k < n[dx]; k++) {
+                double db = row_db(&rows[i * stride[dy] + k * stride[dx]], first_pol);
+                v[i * n[dx] + k] = db;
+                if (db > vmax)
+                    vmax = db;
+            }
+        im.nx = (int)n[dx];
+        im.ny = (int)n[dy];
+        im.x0 = dim_value(&rows[0], dx);
+        im.dx = dim_value(&rows[stride[dx]], dx) - im.x0;
+        im.y0 = dim_value(&rows[0], dy);
+        im.dy = dim_value(&rows[stride[dy]], dy) - im.y0;
+        im.v = v;
+        im.vmax = isfinite(look->ylim[1]) ? look->ylim[1] : isfinite(vmax) ? ceil(vmax) : 0;
+        im.vrange = isfinite(look->ylim[0]) && look->ylim[0] < im.vmax ? im.vmax - look->ylim[0] : 40;
+        im.vlabel = "dBsm";
+        {
+            size_t len = strlen(title);
+            snprintf(title + len, sizeof title - len, ", %s at %g GHz", gs_pol_name((gs_pol)first_pol),
+                     rows[0].freq_hz / 1e9);
+        }
+        st = gs_plot_svg_image(path, title, dim_label[dx], dim_label[dy], &im, err);
+        free(v);
+        return st;
+    }
+    xvar = pref[0];
+    for (d = 1; d < PLOT_DIMS; d++)
+        if (n[pref[d]] > n[xvar])
+            xvar = pref[d];
+    if (swept == 0)
+        xvar = 4;
+    if (look->polar && xvar == 4 && n[4] > 1)
+        return gs_err_set(err, GS_ERR_ARG, "--polar: the plot's x is the frequency; polar plots are of angle sweeps");
+    nx = n[xvar];
     nlines = (nrows / nx) * (size_t)npol;
-    xs = malloc(nrows * npol * sizeof *xs);
-    ys = malloc(nrows * npol * sizeof *ys);
+    if (nlines > PLOT_MAX_LINES)
+        return gs_err_set(err, GS_ERR_ARG, "--plot: %zu lines (at most %d): sweep fewer values beside %s or plot fewer "
+                                           "polarisations",
+                          nlines, PLOT_MAX_LINES, dim_name[xvar]);
+    xs = malloc(nrows * (size_t)npol * sizeof *xs);
+    ys = malloc(nrows * (size_t)npol * sizeof *ys);
     labels = malloc(nlines * sizeof *labels);
     ser = malloc(nlines * sizeof *ser);
     if (!xs || !ys || !labels || !ser) {
         st = gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
         goto done;
     }
-    /* rows are ordered theta, phi, freq (freq fastest). */
     l = 0;
-    for (i = 0; i < nrows / nx; i++) {
-        /* line i: the fixed indices of the two other variables */
-        size_t it, ip, iff, k;
-        if (xvar == 0) {
-            it = i / nf;
-            iff = i % nf;
-            ip = 0;
-        } else if (xvar == 1) {
-            ip = i / nf;
-            iff = i % nf;
-            it = 0;
-        } else {
-            it = i / np;
-            ip = i % np;
-            iff = 0;
-        }
+    for (i = 0; i < nrows; i++) {
+        const gs_rcs_row *r0 = &rows[i];
+        /* a line starts at every row whose x index is 0 */
+        if ((i / stride[xvar]) % nx != 0)
+            continue;
         for (p = 0; p < GS_NPOL; p++) {
             double *x = xs + l * nx, *y = ys + l * nx;
-            char fixed[80];
+            size_t len = 0;
             if (!sel[p])
                 continue;
             for (k = 0; k < nx; k++) {
-                size_t t2 = xvar == 1 ? k : it, p2 = xvar == 0 ? k : ip, f2 = xvar == 2 ? k : iff;
-                const gs_rcs_row *r = &rows[(t2 * np + p2) * nf + f2];
-                double complex s = r->S.s[p];
-                x[k] = xvar == 0 ? r->phi_deg : xvar == 1 ? r->theta_deg : r->freq_hz / 1e9;
-                y[k] = gs_dbsm(creal(s) * creal(s) + cimag(s) * cimag(s));
-                if (k == 0) {
-                    if (xvar == 2)
-                        snprintf(fixed, sizeof fixed, "th %g ph %g", r->theta_deg, r->phi_deg);
-                    else if (xvar == 0)
-                        snprintf(fixed, sizeof fixed, "%g GHz%s", r->freq_hz / 1e9, nt > 1 ? "" : "");
-                    else
-                        snprintf(fixed, sizeof fixed, "%g GHz", r->freq_hz / 1e9);
-                    if (xvar == 0 && nt > 1) {
-                        size_t len = strlen(fixed);
-                        snprintf(fixed + len, sizeof fixed - len, " th %g", r->theta_deg);
-                    }
-                    if (xvar == 1 && np > 1) {
-                        size_t len = strlen(fixed);
-                        snprintf(fixed + len, sizeof fixed - len, " ph %g", r->phi_deg);
-                    }
-                }
+                x[k] = dim_value(&r0[k * stride[xvar]], xvar);
+                y[k] = row_db(&r0[k * stride[xvar]], p);
             }
-            snprintf(labels[l], sizeof labels[l], "%s %s", gs_pol_name((gs_pol)p), fixed);
+            len += (size_t)snprintf(labels[l], sizeof labels[l], "%s", gs_pol_name((gs_pol)p));
+            for (d = 0; d < PLOT_DIMS && len < sizeof labels[l]; d++)
+                if (d != xvar && n[d] > 1)
+                    len += (size_t)snprintf(labels[l] + len, sizeof labels[l] - len, " %s %g", dim_name[d],
+                                            dim_value(r0, d));
             ser[l].label = labels[l];
             ser[l].n = nx;
             ser[l].x = x;
@@ -240,8 +312,33 @@ static gs_status write_plot(const char *path, const gs_rcs_job *job, const gs_rc
             l++;
         }
     }
-    xlabel = xvar == 0 ? "phi (deg)" : xvar == 1 ? "theta (deg)" : "frequency (GHz)";
-    st = gs_plot_svg(path, "Monostatic RCS (grecosim)", xlabel, "RCS (dBsm)", ser, l, err);
+    gs_plot_opts_init(&o);
+    o.title = title;
+    o.xlabel = dim_label[xvar];
+    o.ylabel = "RCS (dBsm)";
+    o.polar = look->polar;
+    o.xmin = look->xlim[0];
+    o.xmax = look->xlim[1];
+    o.ymin = look->ylim[0];
+    o.ymax = look->ylim[1];
+    if (nrows == 1) {
+        /* one row: the plot says so (a point, and its value in the note) */
+        char db[32];
+        fmt_db(db, sizeof db, row_db(&rows[0], first_pol));
+        snprintf(note, sizeof note, "a single point: theta %g, phi %g, %g GHz: %s %s dBsm (sweep an angle or the "
+                                    "frequency for a curve)",
+                 rows[0].theta_deg, rows[0].phi_deg, rows[0].freq_hz / 1e9, gs_pol_name((gs_pol)first_pol), db);
+        o.note = note;
+    } else {
+        /* the fixed values of the unswept variables */
+        size_t len = (size_t)snprintf(note, sizeof note, "at");
+        for (d = 0; d < PLOT_DIMS && len < sizeof note; d++)
+            if (n[d] == 1 && (d < 2 || d == 4 || job->bistatic))
+                len += (size_t)snprintf(note + len, sizeof note - len, " %s %g%s", dim_name[d], dim_value(&rows[0], d),
+                                        d == 4 ? " GHz" : "");
+        o.note = len > 3 ? note : NULL;
+    }
+    st = gs_plot_svg_opts(path, &o, ser, l, err);
 done:
     free(xs);
     free(ys);
@@ -249,6 +346,32 @@ done:
     free(ser);
     return st;
 }
+
+/* --polar, --title, --xlim A:B, --ylim A:B (dB) */
+static int plot_flags(const cli_cmd *cmd, plot_look *look)
+{
+    static const char *const lim[2] = {"xlim", "ylim"};
+    int k;
+    look->polar = cli_get(cmd, "polar") != NULL;
+    look->title = cli_get(cmd, "title");
+    look->xlim[0] = look->xlim[1] = look->ylim[0] = look->ylim[1] = NAN;
+    for (k = 0; k < 2; k++) {
+        const char *v = cli_get(cmd, lim[k]);
+        char buf[128], *c;
+        double *out = k ? look->ylim : look->xlim;
+        if (!v)
+            continue;
+        if (strlen(v) >= sizeof buf || !(c = strchr(strcpy(buf, v), ':')))
+            return cli_usage_error("--%s: '%s' must be MIN:MAX", lim[k], v);
+        *c = 0;
+        if (gs_parse_double(buf, &out[0]) || gs_parse_double(c + 1, &out[1]) || !(out[1] > out[0]))
+            return cli_usage_error("--%s: '%s' must be MIN:MAX with MIN < MAX", lim[k], v);
+    }
+    if ((look->polar || look->title || cli_get(cmd, "xlim") || cli_get(cmd, "ylim")) && !cli_get(cmd, "plot"))
+        return cli_usage_error("--polar, --title, --xlim and --ylim shape the --plot: give --plot FILE.svg");
+    return 0;
+}
+/* ---- end plots ---- */
 
 /* The EXR of the job's single aspect: the frame and chain of gs_rcs_run again, through the
  * one-aspect evaluator (the same view, frames and re-render), with each covered pixel's PO term at
@@ -455,6 +578,7 @@ int cmd_rcs(cli_cmd *cmd)
     cli_progress prog;
     gs_outfile of;
     gs_material *mats = NULL;
+    plot_look look;
 
     gs_mesh_init(&mesh);
     gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
@@ -478,7 +602,7 @@ int cmd_rcs(cli_cmd *cmd)
         return rc;
     if (cli_get(cmd, "ppw") && cli_get(cmd, "res"))
         return cli_usage_error("rcs: give --ppw or --res, not both");
-    if ((rc = cli_terms(cmd, &job.terms)) || (rc = bistatic_terms(cmd, &job)))
+    if ((rc = cli_terms(cmd, &job.terms)) || (rc = bistatic_terms(cmd, &job)) || (rc = plot_flags(cmd, &look)))
         return rc;
     if (out && !gs_path_has_ext(out, ".csv"))
         return cli_usage_error("--out: '%s' must end in .csv", out);
@@ -596,7 +720,7 @@ int cmd_rcs(cli_cmd *cmd)
         }
         wrote_exr = 1;
     }
-    if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &err))) {
+    if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &look, &err))) {
         rc = cli_fail(st, &err);
         goto done;
     }
