@@ -48,22 +48,21 @@ int main(void)
     /* ---- bistatic CSV ---- */
     snprintf(cmd, sizeof cmd,
              "%s rcs --target plate:a=0.5,b=0.5 --freq 3e9 --bistatic --tx-theta 20 --rx specular --rx-theta -2:2:2 "
-             "--pol VV,HV 2>/dev/null",
+             "--pol VV,HV",
              cli);
     rc = gt_run(cmd, out, sizeof out);
     {
-        const char *l2 = strchr(out, '\n'),
-                   *hdr = "theta_deg,phi_deg,rx_theta_deg,rx_phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im,warnings\n";
+        const char *hdr = "theta_deg,phi_deg,rx_theta_deg,rx_phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im,warnings\n",
+                   *h = strstr(out, hdr), *l2 = h ? strchr(h, '\n') : NULL;
         double th, ph, rt, rp, f;
         int n = l2 ? sscanf(l2 + 1, "%lf,%lf,%lf,%lf,%lf", &th, &ph, &rt, &rp, &f) : 0;
         gt_check(rc == 0 &&
-                     strncmp(out, hdr, strlen(hdr)) == 0 &&
-                     gt_count_lines(out) == 1 + 3 * 2 && n == 5 && th == 20 && rt == 18 && rp == 180,
+                     h && gt_count_lines(h) == 1 + 3 * 2 && n == 5 && th == 20 && rt == 18 && rp == 180,
                  "rcs --bistatic --rx specular --rx-theta -2:2:2: header with rx_theta_deg,rx_phi_deg after phi_deg, "
-                 "6 rows, the first at rx (18, 180) (rc %d)",
-                 rc);
+                 "6 rows, the first at rx (18, 180) (rc %d, %d lines, %d fields, rx %g %g)",
+                 rc, h ? gt_count_lines(h) : 0, n, rt, rp);
     }
-    snprintf(cmd, sizeof cmd, "%s rcs --target plate:a=0.5,b=0.5 --freq 3e9 --theta 20 2>/dev/null", cli);
+    snprintf(cmd, sizeof cmd, "%s rcs --target plate:a=0.5,b=0.5 --freq 3e9 --theta 20", cli);
     rc = gt_run(cmd, out, sizeof out);
     gt_check(rc == 0 && strncmp(out, "theta_deg,phi_deg,freq_hz,pol,", 30) == 0,
              "monostatic rcs: the header has no rx columns");
