@@ -27,6 +27,9 @@
         {"centre", "X,Y,Z", "the image's centre (phase reference), m (default the centre of the model's bounding box)", \
          NULL, NULL},                                                                                                  \
         {"dynamic-range", "DB", "dB below the peak that the image's colours span (default 40)", NULL, NULL},          \
+        {"extent", "M", "keep only the cells within M/2 metres of the centre along the axes in metres (default: "    \
+                        "the whole unambiguous window)",                                                              \
+         NULL, NULL},                                                                                                  \
         {"title", "TEXT", "the figure's title", NULL, NULL},                                                           \
         {"out", "FILE", "the figure: .png (with axes in metres and a dB colour bar), .ppm, or .exr (one float "        \
                         "channel Y of dB); .h5 is not yet (the HDF5 writer)",                                          \
@@ -101,7 +104,7 @@ typedef struct radar_run {
     gs_rcs_job job;
     gs_window win;
     int pad, pol;
-    double dr_db;
+    double dr_db, extent_m;
     double *freq, *phi;
     double complex *S;
     gs_radar_data d;
@@ -153,6 +156,7 @@ static int radar_setup(cli_cmd *cmd, radar_run *r, size_t min_phi)
         return cli_usage_error("--pol: '%s' must be one of VV, HH, HV, VH", pol);
     r->pol = p;
     if ((rc = cli_long(cmd, "pad", 4, 1, 16, &pad)) || (rc = cli_double(cmd, "dynamic-range", 40, 1, &r->dr_db)) ||
+        (rc = cli_double(cmd, "extent", 0, 1, &r->extent_m)) ||
         (rc = cli_double(cmd, "ppw", 16, 1, &ppw)) || (rc = cli_long(cmd, "max-res", 4096, 8, GS_HW_MAX_VIEWPORT, &maxres)) ||
         (rc = cli_long(cmd, "threads", gs_default_threads(), 1, GS_MAX_THREADS, &nthr)) ||
         (rc = cli_long(cmd, "bounces", 1, 1, GS_SBR_MAX_BOUNCES, &nb)) ||
@@ -232,6 +236,37 @@ static int radar_setup(cli_cmd *cmd, radar_run *r, size_t min_phi)
     r->d.phi_deg = r->phi;
     r->d.theta_deg = gs_sweep_value(&r->job.theta_deg, 0);
     r->d.S = r->S;
+    return 0;
+}
+
+/* The cells of im within half of extent_m of the centre along its axes in metres (x; y too when
+ * both_axes), into *crop (a copy). */
+static int crop_image(const gs_radar_image *im, double extent_m, int both_axes, gs_radar_image *crop)
+{
+    int i0 = 0, i1 = im->nx - 1, j0 = 0, j1 = im->ny - 1, i, j;
+    *crop = *im;
+    crop->value = NULL;
+    if (extent_m > 0) {
+        while (i0 < im->nx - 1 && im->x0 + i0 * im->dx < -0.5 * extent_m)
+            i0++;
+        while (i1 > i0 && im->x0 + i1 * im->dx > 0.5 * extent_m)
+            i1--;
+        if (both_axes) {
+            while (j0 < im->ny - 1 && im->y0 + j0 * im->dy < -0.5 * extent_m)
+                j0++;
+            while (j1 > j0 && im->y0 + j1 * im->dy > 0.5 * extent_m)
+                j1--;
+        }
+    }
+    crop->nx = i1 - i0 + 1;
+    crop->ny = j1 - j0 + 1;
+    crop->x0 = im->x0 + i0 * im->dx;
+    crop->y0 = im->y0 + j0 * im->dy;
+    if (!(crop->value = malloc((size_t)crop->nx * (size_t)crop->ny * sizeof *crop->value)))
+        return cli_usage_error("image: out of memory");
+    for (j = 0; j < crop->ny; j++)
+        for (i = 0; i < crop->nx; i++)
+            crop->value[(size_t)j * crop->nx + i] = im->value[(size_t)(j + j0) * im->nx + (i + i0)];
     return 0;
 }
 
@@ -352,20 +387,22 @@ done:
 static int cmd_isar(cli_cmd *cmd)
 {
     radar_run r;
-    gs_radar_image im;
+    gs_radar_image im, crop;
     gs_err err = {{0}};
     gs_status st;
     int rc;
     gs_radar_image_init(&im);
+    gs_radar_image_init(&crop);
     if ((rc = radar_setup(cmd, &r, 2))) {
         radar_release(&r);
         return rc;
     }
     if ((st = gs_isar_form(&r.d, &r.win, r.pad, &im, &err)))
         rc = cli_fail(st, &err);
-    else
-        rc = radar_write(cmd, &r, &im, "down_m", "cross_m", 1, 0, "ISAR image (grecosim)", "cross range (m)",
+    else if (!(rc = crop_image(&im, r.extent_m, 1, &crop)))
+        rc = radar_write(cmd, &r, &crop, "down_m", "cross_m", 1, 0, "ISAR image (grecosim)", "cross range (m)",
                          "down range (m)");
+    gs_radar_image_release(&crop);
     gs_radar_image_release(&im);
     radar_release(&r);
     return rc;
@@ -374,20 +411,22 @@ static int cmd_isar(cli_cmd *cmd)
 static int cmd_hrrp(cli_cmd *cmd)
 {
     radar_run r;
-    gs_radar_image im;
+    gs_radar_image im, crop;
     gs_err err = {{0}};
     gs_status st;
     int rc;
     gs_radar_image_init(&im);
+    gs_radar_image_init(&crop);
     if ((rc = radar_setup(cmd, &r, 1))) {
         radar_release(&r);
         return rc;
     }
     if ((st = gs_hrrp_form(&r.d, &r.win, r.pad, &im, &err)))
         rc = cli_fail(st, &err);
-    else
-        rc = radar_write(cmd, &r, &im, "range_m", "phi_deg", 0, 1, "Range profiles (grecosim)", "range (m)",
+    else if (!(rc = crop_image(&im, r.extent_m, 0, &crop)))
+        rc = radar_write(cmd, &r, &crop, "range_m", "phi_deg", 0, 1, "Range profiles (grecosim)", "range (m)",
                          "phi (deg)");
+    gs_radar_image_release(&crop);
     gs_radar_image_release(&im);
     radar_release(&r);
     return rc;

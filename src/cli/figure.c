@@ -52,6 +52,8 @@ gs_status cli_figure_write(const char *path, const cli_grid *g, gs_err *err)
     pw = g->nx * sc;
     ph = g->ny * sc;
     W = FIG_LEFT + pw + FIG_RIGHT;
+    if (g->title && (int)strlen(g->title) * PREVIEW_CELL_W + 2 * FIG_LEFT > W) /* room for the title */
+        W = (int)strlen(g->title) * PREVIEW_CELL_W + 2 * FIG_LEFT;
     H = FIG_TOP + ph + FIG_BOTTOM;
     buf = malloc((size_t)W * (size_t)H * 3);
     flip = malloc((size_t)W * (size_t)H * 3);
