@@ -54,8 +54,9 @@ int main(void)
         size_t n = fread(out, 1, sizeof out - 1, f);
         out[n] = 0;
         fclose(f);
-        gt_check(strstr(out, "<svg") && strstr(out, "RCS (dBsm)") && strstr(out, "phi (deg)") && strstr(out, "<polyline"),
-                 "svg has axes labelled 'phi (deg)' and 'RCS (dBsm)' and a line");
+        gt_check(strstr(out, "<svg") && strstr(out, "RCS (dBsm)") && strstr(out, "phi (deg)") && strstr(out, "<path") &&
+                     strstr(out, " d=\"M"),
+                 "svg has axes labelled 'phi (deg)' and 'RCS (dBsm)' and a line (a path, broken where the RCS is zero)");
     }
     snprintf(cmd, sizeof cmd, "%s render --target cylinder --theta 90 --res 64 --colour %s/c.ppm --depth %s/d.pgm", cli,
              gt_tmpdir(), gt_tmpdir());

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/file.h"
 #include "grecosim/radar.h"
 #include "testutil.h"
 
@@ -18,25 +19,13 @@ static int one_line(const char *s)
     return nl && nl[1] == 0;
 }
 
+/* The file's text (malloc'd), or NULL. */
 static char *slurp(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    long n;
-    char *b;
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    b = malloc((size_t)n + 1);
-    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    if (b)
-        b[n] = 0;
-    fclose(f);
-    return b;
+    char *b = NULL;
+    size_t n;
+    gs_err err;
+    return gs_read_file(path, &b, &n, &err) ? NULL : b;
 }
 
 int main(void)

@@ -384,7 +384,8 @@ done:
     return rc;
 }
 
-static int cmd_isar(cli_cmd *cmd)
+/* isar (an image: at least 2 angles) or hrrp (profiles: 1 or more) */
+static int radar_cmd(cli_cmd *cmd, int image)
 {
     radar_run r;
     gs_radar_image im, crop;
@@ -393,41 +394,22 @@ static int cmd_isar(cli_cmd *cmd)
     int rc;
     gs_radar_image_init(&im);
     gs_radar_image_init(&crop);
-    if ((rc = radar_setup(cmd, &r, 2))) {
+    if ((rc = radar_setup(cmd, &r, image ? 2 : 1))) {
         radar_release(&r);
         return rc;
     }
-    if ((st = gs_isar_form(&r.d, &r.win, r.pad, &im, &err)))
+    if ((st = image ? gs_isar_form(&r.d, &r.win, r.pad, &im, &err) : gs_hrrp_form(&r.d, &r.win, r.pad, &im, &err)))
         rc = cli_fail(st, &err);
-    else if (!(rc = crop_image(&im, r.extent_m, 1, &crop)))
-        rc = radar_write(cmd, &r, &crop, "down_m", "cross_m", 1, 0, "ISAR image (grecosim)", "cross range (m)",
-                         "down range (m)");
+    else if (!(rc = crop_image(&im, r.extent_m, image, &crop)))
+        rc = image ? radar_write(cmd, &r, &crop, "down_m", "cross_m", 1, 0, "ISAR image (grecosim)", "cross range (m)",
+                                 "down range (m)")
+                   : radar_write(cmd, &r, &crop, "range_m", "phi_deg", 0, 1, "Range profiles (grecosim)", "range (m)",
+                                 "phi (deg)");
     gs_radar_image_release(&crop);
     gs_radar_image_release(&im);
     radar_release(&r);
     return rc;
 }
 
-static int cmd_hrrp(cli_cmd *cmd)
-{
-    radar_run r;
-    gs_radar_image im, crop;
-    gs_err err = {{0}};
-    gs_status st;
-    int rc;
-    gs_radar_image_init(&im);
-    gs_radar_image_init(&crop);
-    if ((rc = radar_setup(cmd, &r, 1))) {
-        radar_release(&r);
-        return rc;
-    }
-    if ((st = gs_hrrp_form(&r.d, &r.win, r.pad, &im, &err)))
-        rc = cli_fail(st, &err);
-    else if (!(rc = crop_image(&im, r.extent_m, 0, &crop)))
-        rc = radar_write(cmd, &r, &crop, "range_m", "phi_deg", 0, 1, "Range profiles (grecosim)", "range (m)",
-                         "phi (deg)");
-    gs_radar_image_release(&crop);
-    gs_radar_image_release(&im);
-    radar_release(&r);
-    return rc;
-}
+static int cmd_isar(cli_cmd *cmd) { return radar_cmd(cmd, 1); }
+static int cmd_hrrp(cli_cmd *cmd) { return radar_cmd(cmd, 0); }
