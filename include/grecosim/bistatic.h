@@ -75,19 +75,14 @@
  * seen pixels, for every frequency.  Owner: gs_bi_frame_*; released by gs_bi_frame_release. */
 typedef struct gs_bi_frame {
     size_t n;                  /* lit and seen pixels of both frames with a share */
-    size_t lit;                /* covered pixels of the transmitter's frame */
     double *g_m;               /* n paths (t + r) . x, m */
     double *ux, *uy;           /* n phase gradients over the pixel times D (m), see above */
     double *amp;               /* 4 n real amplitudes w D^2 [...], m^2, indexed [gs_pol * n + i] */
-    double pixel_m;            /* D of the transmitter's frame */
     size_t cap;
 } gs_bi_frame;
 
 void gs_bi_frame_init(gs_bi_frame *bf);
 void gs_bi_frame_release(gs_bi_frame *bf);
-
-/* Unit vectors of a direction (degrees): r, V = theta-hat, H = phi-hat. */
-void gs_bi_basis(double theta_deg, double phi_deg, gs_vec3 *r, gs_vec3 *V, gs_vec3 *H);
 
 /*
  * PURPOSE  The lit-and-seen pixel terms of one bistatic aspect.
@@ -115,8 +110,5 @@ void gs_bi_integral(const gs_bi_frame *bf, gs_quad quad, const double *freq_hz, 
 #define GS_RX_FORWARD 2
 void gs_bi_rx_direction(int ref, double theta_t_deg, double phi_t_deg, double d_theta_deg, double d_phi_deg,
                         double *theta_r_deg, double *phi_r_deg);
-
-/* The bistatic angle between the two directions, degrees. */
-double gs_bi_angle_deg(double theta_t_deg, double phi_t_deg, double theta_r_deg, double phi_r_deg);
 
 #endif

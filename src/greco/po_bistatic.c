@@ -18,23 +18,6 @@ void gs_bi_frame_release(gs_bi_frame *bf)
     gs_bi_frame_init(bf);
 }
 
-void gs_bi_basis(double theta_deg, double phi_deg, gs_vec3 *r, gs_vec3 *V, gs_vec3 *H)
-{
-    double t = theta_deg * GS_PI / 180.0, p = phi_deg * GS_PI / 180.0;
-    *r = gs_radar_dir(t, p);
-    *V = gs_theta_hat(t, p);
-    *H = gs_phi_hat(t, p);
-}
-
-double gs_bi_angle_deg(double theta_t_deg, double phi_t_deg, double theta_r_deg, double phi_r_deg)
-{
-    gs_vec3 t, r, a, b;
-    gs_bi_basis(theta_t_deg, phi_t_deg, &t, &a, &b);
-    gs_bi_basis(theta_r_deg, phi_r_deg, &r, &a, &b);
-    /* atan2 of |t x r| and t . r: accurate at small angles too */
-    return atan2(gs_v3_norm(gs_v3_cross(t, r)), gs_v3_dot(t, r)) * 180.0 / GS_PI;
-}
-
 void gs_bi_rx_direction(int ref, double theta_t_deg, double phi_t_deg, double d_theta_deg, double d_phi_deg,
                         double *theta_r_deg, double *phi_r_deg)
 {
@@ -183,23 +166,19 @@ static size_t bi_part(gs_bi_frame *bf, size_t n, int of_tx, const gs_po_frame *p
 gs_status gs_bi_frame_build(gs_bi_frame *bf, const gs_po_frame *pt, const gs_frame *fbt, const gs_view *vt,
                             const gs_po_frame *pr, const gs_frame *fbr, const gs_view *vr, gs_err *err)
 {
-    gs_vec3 t, r, Vt, Ht, Vr, Hr, ep[2], eq[2];
+    gs_vec3 t = vt->ez, ep[2], eq[2];
     size_t n;
     int a;
     gs_status st;
 
     bf->n = 0;
-    bf->lit = pt->n;
-    bf->pixel_m = pt->pixel_m;
     if ((st = bi_reserve(bf, pt->n + pr->n ? pt->n + pr->n : 1, err)))
         return st;
-    gs_bi_basis(vt->theta_rad * 180.0 / GS_PI, vt->phi_rad * 180.0 / GS_PI, &t, &Vt, &Ht);
-    gs_bi_basis(vr->theta_rad * 180.0 / GS_PI, vr->phi_rad * 180.0 / GS_PI, &r, &Vr, &Hr);
-    t = vt->ez;
-    ep[0] = Vr;
-    ep[1] = Hr;
-    eq[0] = Vt;
-    eq[1] = Ht;
+    /* the receiver's basis and the transmitter's (docs/conventions.md, Bistatic) */
+    ep[0] = gs_theta_hat(vr->theta_rad, vr->phi_rad);
+    ep[1] = gs_phi_hat(vr->theta_rad, vr->phi_rad);
+    eq[0] = gs_theta_hat(vt->theta_rad, vt->phi_rad);
+    eq[1] = gs_phi_hat(vt->theta_rad, vt->phi_rad);
     n = bi_part(bf, 0, 1, pt, fbt, vt, fbr, vr, ep, eq, t);
     n = bi_part(bf, n, 0, pr, fbr, vr, fbt, vt, ep, eq, t);
     /* compact the amplitudes to stride n */
