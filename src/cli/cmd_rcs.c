@@ -405,11 +405,14 @@ done:
     return st;
 }
 
-static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
+static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go, int bi)
 {
     size_t step = nrows > 12 ? (nrows + 11) / 12 : 1, r;
     int p;
-    printf("%9s %9s %12s", "theta", "phi", "freq_GHz");
+    printf("%9s %9s ", "theta", "phi");
+    if (bi)
+        printf("%9s %9s ", "rx_theta", "rx_phi");
+    printf("%12s", "freq_GHz");
     for (p = 0; p < GS_NPOL; p++)
         if (sel[p])
             printf(" %9s", gs_pol_name((gs_pol)p));
@@ -417,7 +420,10 @@ static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS
         printf(" %9s %6s", "GO", "kind");
     printf("   (dBsm)\n");
     for (r = 0; r < nrows; r += step) {
-        printf("%9.3f %9.3f %12.6g", rows[r].theta_deg, rows[r].phi_deg, rows[r].freq_hz / 1e9);
+        printf("%9.3f %9.3f ", rows[r].theta_deg, rows[r].phi_deg);
+        if (bi)
+            printf("%9.3f %9.3f ", rows[r].rx_theta_deg, rows[r].rx_phi_deg);
+        printf("%12.6g", rows[r].freq_hz / 1e9);
         for (p = 0; p < GS_NPOL; p++)
             if (sel[p]) {
                 double complex s = rows[r].S.s[p];
@@ -739,9 +745,9 @@ int cmd_rcs(cli_cmd *cmd)
             goto done;
         }
         if (!cli_get(cmd, "quiet")) {
-            print_summary(rows, nrows, sel, job.terms.go_check.on);
+            print_summary(rows, nrows, sel, job.terms.go_check.on, job.bistatic);
             printf("%zu aspects x %zu frequencies; image up to %d x %d px; %zu triangles\n",
-                   job.theta_deg.n * job.phi_deg.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
+                   nrows / job.freq_hz.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
             if (job.terms.sbr.bounces >= 2) /* ---- multiple reflections ---- */
                 printf("multiple reflections: up to %d bounces, tracer %s, %.3g s of ray tracing\n", job.terms.sbr.bounces,
                        gs_tracer_kind_name(job.terms.sbr.tracer != GS_TRACER_AUTO ? (gs_tracer_kind)job.terms.sbr.tracer
