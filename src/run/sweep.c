@@ -185,12 +185,29 @@ static void eval_release(gs_eval *e)
     free(e->id_class);
 }
 
+/* Render v into fb, counting the simulated cycles into tm. */
+static gs_status render_frame(gs_eval *e, const gs_view *v, gs_frame *fb, gs_rcs_times *tm, gs_err *err)
+{
+    const gs_rcs_job *job = e->job;
+    gs_render_stats rs;
+    gs_status st;
+    memset(&rs, 0, sizeof rs);
+    /* spare threads (fewer aspects than threads): the fast renderer in bands (the same frame) */
+    st = e->render == gs_render_fast && e->render_threads > 1
+             ? gs_render_fast_mt(job->machine, job->mesh, v, fb, &rs, e->render_threads, err)
+             : e->render(job->machine, job->mesh, v, fb, &rs, err);
+    if (st)
+        return st;
+    tm->sim_cycles += rs.sim_cycles;
+    tm->sim_frame_s += rs.sim_frame_s;
+    return GS_OK;
+}
+
 /* Fit, render the frames the chain wants, evaluate. */
 static gs_status eval_frames(gs_eval *e, double th, double ph, const double *rx, const gs_view_req *req,
                              gs_rcs_row *rows, gs_rcs_times *tm, gs_aspect_out *out, gs_err *err)
 {
     const gs_rcs_job *job = e->job;
-    gs_render_stats rs;
     double t0, ppw;
     int capped = 0;
     gs_status st;
@@ -206,30 +223,16 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const double *rx,
     if (ppw < tm->min_ppw)
         tm->min_ppw = ppw;
     t0 = now_s();
-    memset(&rs, 0, sizeof rs);
-    /* spare threads (fewer aspects than threads): the fast renderer in bands (the same frame) */
-    st = e->render == gs_render_fast && e->render_threads > 1
-             ? gs_render_fast_mt(job->machine, job->mesh, &e->v, &e->fb, &rs, e->render_threads, err)
-             : e->render(job->machine, job->mesh, &e->v, &e->fb, &rs, err);
-    if (st)
+    if ((st = render_frame(e, &e->v, &e->fb, tm, err)))
         return st;
-    tm->sim_cycles += rs.sim_cycles;
-    tm->sim_frame_s += rs.sim_frame_s;
     /* bistatic: the receiver's frame (visibility), with the same request */
     e->in.bistatic = rx != NULL;
     if (rx) {
         int cap_r = 0;
-        if ((st = gs_view_fit(&e->v_rx, job->mesh, rx[0] * GS_PI / 180.0, rx[1] * GS_PI / 180.0, req, &cap_r, err)))
+        if ((st = gs_view_fit(&e->v_rx, job->mesh, rx[0] * GS_PI / 180.0, rx[1] * GS_PI / 180.0, req, &cap_r, err)) ||
+            (st = render_frame(e, &e->v_rx, &e->fb_rx, tm, err)))
             return st;
         tm->capped |= cap_r;
-        memset(&rs, 0, sizeof rs);
-        st = e->render == gs_render_fast && e->render_threads > 1
-                 ? gs_render_fast_mt(job->machine, job->mesh, &e->v_rx, &e->fb_rx, &rs, e->render_threads, err)
-                 : e->render(job->machine, job->mesh, &e->v_rx, &e->fb_rx, &rs, err);
-        if (st)
-            return st;
-        tm->sim_cycles += rs.sim_cycles;
-        tm->sim_frame_s += rs.sim_frame_s;
         e->in.rx_theta_deg = rx[0];
         e->in.rx_phi_deg = rx[1];
         e->in.v_rx = &e->v_rx;
