@@ -58,7 +58,7 @@
  *
  * Cross-polarisation floor: the decoded normals carry the colour quantisation (8 bits: about
  * 0.004), so a flat plate's cross-polar terms, zero in exact PO in its plane of incidence, come
- * out about 45 to 50 dB below the co-polar peak.
+ * out 65 to 75 dB under the co-polar 5 to 10 deg off specular (docs/conventions.md, Bistatic).
  */
 #ifndef GRECOSIM_BISTATIC_H
 #define GRECOSIM_BISTATIC_H
