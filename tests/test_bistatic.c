@@ -121,8 +121,8 @@ static void sphere_ref(double a, double f, v3 t, v3 r, v3 ep[2], v3 eq[2], doubl
 }
 
 /* The plate's pixels per wavelength: the bistatic chain has no sub-pixel edge term, so the
- * plate's edges sit on the pixel grid; at 16 the plane-of-incidence cut measured 0.572 dB at
- * +13.25 deg (a -20 dB sidelobe), at 32 0.35 dB. */
+ * plate's edges sit on the pixel grid; at 16 the plane-of-incidence cut measured 0.565 dB at
+ * -13.5 deg (a sidelobe 20 dB down), at 32 0.35 dB. */
 #ifndef PLATE_PPW
 #define PLATE_PPW 32
 #endif
