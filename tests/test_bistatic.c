@@ -1,7 +1,7 @@
 /* Bistatic PO (include/grecosim/bistatic.h) through gs_rcs_run against references computed here
  * (REFERENCES section 9), the polarisation factors derived in this file from J = 2 n x H_inc
  * with cross products:
- *   - a 1 m plate lit from theta 30 deg at 3 GHz, 32 px/lambda: the closed form
+ *   - a 1 m plate lit from theta 30 deg at 3 GHz, 16 px/lambda: the closed form
  *     a b sinc(k a q_x/2) sinc(k b q_y/2), q = t + r, around the specular direction (+-14 deg) in
  *     the plane of incidence and across it, within 0.5 dB wherever it is no more than 25 dB below
  *     its peak;
@@ -120,11 +120,12 @@ static void sphere_ref(double a, double f, v3 t, v3 r, v3 ep[2], v3 eq[2], doubl
         sig[p] = 4 * PH_PI / (lambda * lambda) * (creal(acc[p]) * creal(acc[p]) + cimag(acc[p]) * cimag(acc[p]));
 }
 
-/* The plate's pixels per wavelength: the bistatic chain has no sub-pixel edge term, so the
- * plate's edges sit on the pixel grid; at 16 the plane-of-incidence cut measured 0.565 dB at
- * -13.5 deg (a sidelobe 20 dB down), at 32 0.35 dB. */
+/* The plate's pixels per wavelength (the command's default).  With the sub-pixel edge term off
+ * the plate's edges sit on the pixel grid: at 16 the plane-of-incidence cut measured 0.565 dB at
+ * -13.5 deg (a sidelobe 20 dB down), at 32 0.35 dB; with it (gs_aspect_opts_bistatic keeps it)
+ * 0.03 dB at either. */
 #ifndef PLATE_PPW
-#define PLATE_PPW 32
+#define PLATE_PPW 16
 #endif
 static double sig_of(const gs_rcs_row *r, int p)
 {

@@ -214,12 +214,13 @@ const gs_po_frame *gs_aspect_po_frame(const gs_aspect *a);
 
 /* ---- bistatic aspects ----
  * With in->bistatic the po term sums the bistatic PO of include/grecosim/bistatic.h over the
- * transmitter's frame, lit and seen by the receiver's, in all four polarisations; the other terms
- * are monostatic-only (the silhouette and sub-pixel edge terms are end-point forms of the
- * monostatic integral, the edge currents are Michaeli's backscatter reduction, the materials'
- * weights and the rays' launch are formed for backscatter, and GO's specular points are the
- * monostatic ones): gs_aspect_eval refuses a bistatic aspect with any of them active (GS_ERR_ARG
- * naming it), and gs_aspect_opts_bistatic turns them off.  A bistatic aspect whose receiver is
+ * transmitter's and the receiver's frames, lit by one and seen by the other, in all four
+ * polarisations, and subpixel_edges adds both frames' edge polygons with the bistatic phase; the
+ * other terms are monostatic-only (the silhouette term is an end-point form of the monostatic
+ * integral, the edge currents are Michaeli's backscatter reduction, the materials' weights and
+ * the rays' launch are formed for backscatter, and GO's specular points are the monostatic ones):
+ * gs_aspect_eval refuses a bistatic aspect with any of them active (GS_ERR_ARG naming it), and
+ * gs_aspect_opts_bistatic turns them off.  A bistatic aspect whose receiver is
  * the transmitter (the same theta and phi) is the monostatic aspect: its rows are the monostatic
  * chain's, bit for bit. */
 void gs_aspect_opts_bistatic(gs_aspect_opts *o);

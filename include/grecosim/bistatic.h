@@ -56,6 +56,10 @@
  * a band about one pixel of the other frame wide along its occlusion boundaries.  Thin sheets (a
  * plate) are seen from either side.
  *
+ * Sub-pixel edges (gs_bi_edges_add): each frame's gs_edgefix polygons, the strips between the
+ * model's edges and that frame's pixel grid, integrated exactly with the bistatic phase over their
+ * face's plane and weighted as a pixel of that face.
+ *
  * Cross-polarisation floor: the decoded normals carry the colour quantisation (8 bits: about
  * 0.004), so a flat plate's cross-polar terms, zero in exact PO in its plane of incidence, come
  * out 65 to 75 dB under the co-polar 5 to 10 deg off specular (docs/conventions.md, Bistatic).
@@ -92,6 +96,15 @@ void gs_bi_frame_release(gs_bi_frame *bf);
  */
 gs_status gs_bi_frame_build(gs_bi_frame *bf, const gs_po_frame *pt, const gs_frame *fbt, const gs_view *vt,
                             const gs_po_frame *pr, const gs_frame *fbr, const gs_view *vr, gs_err *err);
+
+/* The sub-pixel edge polygons ef of frame a (fba, va; of_tx: the transmitter's), extracted by
+ * gs_edgefix_extract, added to I_acc[4 f + gs_pol] at the frequencies with on[f] (on NULL: all):
+ * each polygon's exact integral of the bistatic phase over its plane, weighted as a pixel of its
+ * face's normal (amplitude and the frame's share), where the other frame (fbb, vb) does not hide
+ * its centroid; vt, vr the transmitter's and receiver's views. */
+void gs_bi_edges_add(const gs_edgefix *ef, int of_tx, const gs_frame *fba, const gs_view *va, const gs_frame *fbb,
+                     const gs_view *vb, const gs_view *vt, const gs_view *vr, const double *freq_hz,
+                     const unsigned char *on, size_t nfreq, double complex *I_acc);
 
 /* I_pq (m^2) at each of nfreq frequencies, into I_out[4 f + gs_pol], with GS_QUAD_SINC the
  * tangent-plane quadrature (GS_QUAD_PLAIN: without the sinc factors), on up to `threads` threads

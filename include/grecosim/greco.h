@@ -138,6 +138,9 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
 void gs_edgefix_integral(const gs_edgefix *ef, const double *freq_hz, size_t nfreq, double complex *I_acc);
 /* The correction (m^2) of polygon i that gs_edgefix_integral adds at frequency f. */
 double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i);
+/* Polygon i's sign times the integral over it of e^{j (ax dx + ay dy)} (m^2), (dx, dy) from its
+ * centroid (ax, ay in 1/m): gs_edgefix_term is e^{j 2 k h0} times this at a = 2 k (gx, gy). */
+double complex gs_edgefix_poly(const gs_edgefix *ef, size_t i, double ax, double ay);
 
 /* The contribution (m^2) of entry i of pf to the PO integral at frequency f (the terms that
  * gs_po_integral sums: D^2 e^{j 2 k h} times the quadrature and window weights). */

@@ -22,7 +22,7 @@ static cli_opt rcs_opts[] = {
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"pol", "P", "VV, HH, HV, VH, a comma list of them, or all (default VV)", NULL, NULL},
     /* ---- bistatic ---- */
-    {"bistatic", NULL, "bistatic RCS: the transmitter at --tx-theta/--tx-phi (= --theta/--phi), the receiver swept by --rx-theta/--rx-phi; physical optics only (the other terms are monostatic-only); CSV columns rx_theta_deg,rx_phi_deg after phi_deg (docs/conventions.md, Bistatic)", NULL, NULL},
+    {"bistatic", NULL, "bistatic RCS: the transmitter at --tx-theta/--tx-phi (= --theta/--phi), the receiver swept by --rx-theta/--rx-phi; physical optics with sub-pixel edges (the other terms are monostatic-only); CSV columns rx_theta_deg,rx_phi_deg after phi_deg (docs/conventions.md, Bistatic)", NULL, NULL},
     {"tx-theta", "A", "with --bistatic: the transmitter's theta sweep, degrees (the same as --theta)", NULL, NULL},
     {"tx-phi", "A", "with --bistatic: the transmitter's phi sweep, degrees (the same as --phi)", NULL, NULL},
     {"rx-theta", "A", "with --bistatic: the receiver's theta sweep, degrees, or its offset with --rx specular|forward (default 0)", NULL, NULL},
@@ -72,7 +72,7 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "specular points, and point, none (no specular point resolved), singly (one radius\n"
                        "beyond the image's resolution: a cylinder's line) or flat (a plate); go_m2 and\n"
                        "go_dbsm are nan unless point.  --bistatic: the receiver apart from the transmitter\n"
-                       "(one frame rendered from each), physical optics only, the full S in the two\n"
+                       "(one frame rendered from each), PO with sub-pixel edges, the full S in the two\n"
                        "antennas' own bases; CSV columns rx_theta_deg,rx_phi_deg after phi_deg.",
                        rcs_opts,
                        cmd_rcs};
@@ -526,12 +526,11 @@ static int bistatic_flags(cli_cmd *cmd, gs_rcs_job *job)
     return 0;
 }
 
-/* The terms of a bistatic run: physical optics only.  A monostatic-only term asked for by name is
+/* The terms of a bistatic run: physical optics and the sub-pixel edges.  A monostatic-only term asked for by name is
  * an error; the ones on by default are turned off, said once. */
 static int bistatic_terms(cli_cmd *cmd, gs_rcs_job *job)
 {
-    static const char *const mono[] = {"silhouette", "subpixel-edges", "edges", "bounces", "go-check",
-                                       "material", "materials", "exr"};
+    static const char *const mono[] = {"silhouette", "edges", "bounces", "go-check", "material", "materials", "exr"};
     size_t i;
     if (!job->bistatic)
         return 0;
@@ -539,20 +538,20 @@ static int bistatic_terms(cli_cmd *cmd, gs_rcs_job *job)
         const char *v = cli_get(cmd, mono[i]);
         if (!v)
             continue;
-        if ((strcmp(mono[i], "silhouette") == 0 || strcmp(mono[i], "subpixel-edges") == 0) && strcmp(v, "off") == 0)
+        if (strcmp(mono[i], "silhouette") == 0 && strcmp(v, "off") == 0)
             continue;
         if (strcmp(mono[i], "edges") == 0 && strcmp(v, "none") == 0)
             continue;
         if (strcmp(mono[i], "bounces") == 0 && strcmp(v, "1") == 0)
             continue;
-        return cli_usage_error("--%s: monostatic only; --bistatic sums physical optics alone (docs/conventions.md, "
-                               "Bistatic)",
+        return cli_usage_error("--%s: monostatic only; --bistatic sums physical optics and sub-pixel edges alone "
+                               "(docs/conventions.md, Bistatic)",
                                mono[i]);
     }
     if (cli_get(cmd, "compute") && strcmp(cli_get(cmd, "compute"), "c") != 0)
         return cli_usage_error("--compute: --bistatic sums in C only");
     if (!cli_get(cmd, "quiet"))
-        cli_warn("bistatic: physical optics only (the silhouette, sub-pixel edge and edge-current terms are "
+        cli_warn("bistatic: physical optics with sub-pixel edges only (the silhouette and edge-current terms are "
                  "monostatic-only and off)");
     gs_aspect_opts_bistatic(&job->terms);
     return 0;

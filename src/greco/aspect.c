@@ -359,7 +359,6 @@ gs_status gs_aspect_eval(gs_aspect *a, const gs_aspect_in *in, gs_rcs_row *rows,
 void gs_aspect_opts_bistatic(gs_aspect_opts *o)
 {
     o->silhouette.on = 0;
-    o->subpixel_edges.on = 0;
     o->materials.mats = NULL;
     o->go_check.on = 0;
     o->sbr.bounces = 1;
@@ -370,7 +369,7 @@ const char *gs_aspect_monostatic_only(const gs_aspect *a)
 {
     size_t i;
     for (i = 0; i < NTERM; i++)
-        if (a->on[i] && chain[i] != &gs_term_po)
+        if (a->on[i] && chain[i] != &gs_term_po && chain[i] != &gs_term_subpixel_edges)
             return chain[i]->name;
     return NULL;
 }

@@ -295,9 +295,14 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
 double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i)
 {
     double k2 = 4.0 * GS_PI * freq_hz / GS_C0;
+    return cexp(I * k2 * ef->h0[i]) * gs_edgefix_poly(ef, i, k2 * ef->gx[i], k2 * ef->gy[i]);
+}
+
+double complex gs_edgefix_poly(const gs_edgefix *ef, size_t i, double ax, double ay)
+{
     const double *xy = ef->xy + i * 2 * GS_EDGEFIX_MAXV;
-    double ax = k2 * ef->gx[i], ay = k2 * ef->gy[i], a2 = ax * ax + ay * ay, diam2 = 0;
-    double complex base = cexp(I * k2 * ef->h0[i]), sum = 0;
+    double a2 = ax * ax + ay * ay, diam2 = 0;
+    double complex sum = 0;
     int nv = ef->nv[i], v;
     for (v = 0; v < nv; v++) {
         double d2 = xy[2 * v] * xy[2 * v] + xy[2 * v + 1] * xy[2 * v + 1];
@@ -318,7 +323,7 @@ double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i)
         }
         sum /= I * a2;
     }
-    return ef->sign[i] * base * sum;
+    return ef->sign[i] * sum;
 }
 
 void gs_edgefix_integral(const gs_edgefix *ef, const double *freq_hz, size_t nfreq, double complex *I_acc)

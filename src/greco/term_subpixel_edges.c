@@ -8,10 +8,13 @@
  */
 #include "term.h"
 
+#include "grecosim/bistatic.h"
+
 #include <math.h>
 
 typedef struct subpix_state {
     gs_edgefix ef;
+    gs_edgefix ef_rx;          /* a bistatic aspect's: the receiver's frame's polygons */
 } subpix_state;
 
 static int subpix_active(const gs_aspect_opts *o, const gs_mesh *mesh)
@@ -26,6 +29,7 @@ static gs_status subpix_open(void *state, const gs_mesh *mesh, const gs_aspect_o
     (void)o;
     (void)err;
     gs_edgefix_init(&((subpix_state *)state)->ef);
+    gs_edgefix_init(&((subpix_state *)state)->ef_rx);
     return GS_OK;
 }
 
@@ -35,6 +39,9 @@ static gs_status subpix_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     size_t f;
     gs_status st;
     if ((st = gs_edgefix_extract(&s->ef, c->mesh, c->in->v, c->in->fb, err)))
+        return st;
+    /* bistatic: the receiver's frame's polygons too (include/grecosim/bistatic.h) */
+    if (c->bistatic && (st = gs_edgefix_extract(&s->ef_rx, c->mesh, c->in->v_rx, c->in->fb_rx, err)))
         return st;
     c->ef = &s->ef;
     for (f = 0; f < c->in->nfreq; f++) {
@@ -56,6 +63,14 @@ static gs_status subpix_add(void *state, gs_aspect_ctx *c, gs_err *err)
     (void)err;
     if (c->polarimetric)
         return GS_OK;
+    if (c->bistatic) {
+        const gs_aspect_in *in = c->in;
+        gs_bi_edges_add(&s->ef, 1, in->fb, in->v, in->fb_rx, in->v_rx, in->v, in->v_rx, in->freq_hz, c->subpix_on, nf,
+                        c->ibi);
+        gs_bi_edges_add(&s->ef_rx, 0, in->fb_rx, in->v_rx, in->fb, in->v, in->v, in->v_rx, in->freq_hz, c->subpix_on,
+                        nf, c->ibi);
+        return GS_OK;
+    }
     for (f = 0; f < nf; f++)
         all &= c->subpix_on[f];
     if (all) {
@@ -68,7 +83,11 @@ static gs_status subpix_add(void *state, gs_aspect_ctx *c, gs_err *err)
     return GS_OK;
 }
 
-static void subpix_release(void *state) { gs_edgefix_release(&((subpix_state *)state)->ef); }
+static void subpix_release(void *state)
+{
+    gs_edgefix_release(&((subpix_state *)state)->ef);
+    gs_edgefix_release(&((subpix_state *)state)->ef_rx);
+}
 
 const gs_term gs_term_subpixel_edges = {"subpixel_edges", GS_TERM_SURFACE, sizeof(subpix_state), subpix_active,
                                         subpix_open,      subpix_prepare,  subpix_add,           subpix_release};
