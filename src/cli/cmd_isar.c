@@ -273,10 +273,11 @@ static int crop_image(const gs_radar_image *im, double extent_m, int both_axes, 
 /* dB of |v| against peak; -inf for 0 */
 static double rel_db(double v, double peak) { return v > 0 ? 20 * log10(v / peak) : -INFINITY; }
 
+/* dB as %.4f; a zero (-inf dB) is an empty field, as in the rcs CSV (docs/conventions.md) */
 static void fmt_db(char *buf, size_t n, double db)
 {
     if (isinf(db))
-        snprintf(buf, n, "-inf");
+        buf[0] = 0;
     else
         snprintf(buf, n, "%.4f", db);
 }

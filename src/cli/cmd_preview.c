@@ -35,13 +35,14 @@
 
 static cli_opt preview_opts[] = {
     {"target", "SPEC", "built-in target, e.g. almond (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"freq", "F", "frequency, Hz (default 9.92e9): RCS, PO view, pixel size with --ppw, chordal error", NULL, NULL},
     {"ppw", "P", "pixels per wavelength at --freq (default 16; scrolling changes it)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent instead of --ppw (scrolling changes it)", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets, m (default wavelength/300)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default) or sim (the cycle-level model)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 90)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
@@ -54,7 +55,7 @@ static cli_opt preview_opts[] = {
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_preview = {"preview",
-                           "(--target SPEC | --model FILE) [--freq F] [--machine FILE] [--renderer fast|sim]\n"
+                           "(--target SPEC | --model FILE) [--freq F] [--machine NAME|FILE] [--renderer fast|sim]\n"
                            "                        [--theta T --phi P] [--ppw P | --res N] [--size WxH]\n"
                            "                        [--frames N [--screenshot FILE.ppm]]",
                            "a live window on the frame buffer through the colour table, with the RCS",

@@ -7,6 +7,7 @@
  * GS_SUBPIX_MIN_PPW pixels per wavelength (at a frequency) the term is dropped there.
  */
 #include "term.h"
+#include "edgefix_int.h"
 
 #include "grecosim/bistatic.h"
 
@@ -40,7 +41,9 @@ static gs_status subpix_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     gs_status st;
     if ((st = gs_edgefix_extract(&s->ef, c->mesh, c->in->v, c->in->fb, err)))
         return st;
-    /* bistatic: the receiver's frame's polygons too (include/grecosim/bistatic.h) */
+    if (c->facet_face)
+        gs_edgefix_drop_faces(&s->ef, c->facet_face); /* exact there already */
+    /* bistatic: the receiver's frame's polygons too (include/grecosim/bistatic.h; no facet term) */
     if (c->bistatic && (st = gs_edgefix_extract(&s->ef_rx, c->mesh, c->in->v_rx, c->in->fb_rx, err)))
         return st;
     c->ef = &s->ef;

@@ -23,7 +23,8 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_err *err)
+static gs_status sweep_parse(const char *text, const char *what, int (*num)(const char *, double *), gs_sweep *sw,
+                             gs_err *err)
 {
     char buf[256], *parts[3];
     int np = 0;
@@ -49,8 +50,9 @@ gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_er
     if (np == 2)
         return gs_err_set(err, GS_ERR_ARG, "%s '%s': expected START:STOP:STEP or one value", what, text);
     for (i = 0; i < np; i++)
-        if (gs_parse_double(parts[i], &v[i]))
-            return gs_err_set(err, GS_ERR_ARG, "%s '%s': '%s' is not a finite number", what, text, parts[i]);
+        if (num(parts[i], &v[i]))
+            return gs_err_set(err, GS_ERR_ARG, "%s '%s': '%s' is not a finite %s", what, text, parts[i],
+                              num == gs_parse_freq ? "frequency (Hz, or a number with kHz, MHz, GHz)" : "number");
     if (np == 1) {
         sw->start = sw->stop = v[0];
         sw->step = 0;
@@ -73,6 +75,16 @@ gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_er
         sw->n = (size_t)n;
     }
     return GS_OK;
+}
+
+gs_status gs_sweep_parse(const char *text, const char *what, gs_sweep *sw, gs_err *err)
+{
+    return sweep_parse(text, what, gs_parse_double, sw, err);
+}
+
+gs_status gs_sweep_parse_freq(const char *text, const char *what, gs_sweep *sw, gs_err *err)
+{
+    return sweep_parse(text, what, gs_parse_freq, sw, err);
 }
 
 double gs_sweep_value(const gs_sweep *sw, size_t i)
@@ -156,6 +168,8 @@ struct gs_eval {
     double *freqs;             /* the job's frequencies */
     gs_aspect_in in;
     int render_threads;        /* threads for the fast renderer's bands and the frame-wide sums */
+    int skip_normal;           /* gs_rcs_run: the GRECO frame may be left out where the chain does not
+                                  want it (gs_eval keeps it: gs_eval_frame shows it) */
 };
 
 static gs_status eval_open(gs_eval *e, const gs_rcs_job *job, const double *freqs, const gs_tracer *tracer,
@@ -209,7 +223,8 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const double *rx,
 {
     const gs_rcs_job *job = e->job;
     double t0, ppw;
-    int capped = 0;
+    int capped = 0, faces, normal;
+    unsigned wanted;
     gs_status st;
 
     if ((st = gs_view_fit(&e->v, job->mesh, th * GS_PI / 180.0, ph * GS_PI / 180.0, req, &capped, err)))
@@ -223,7 +238,12 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const double *rx,
     if (ppw < tm->min_ppw)
         tm->min_ppw = ppw;
     t0 = now_s();
-    if ((st = render_frame(e, &e->v, &e->fb, tm, err)))
+    wanted = gs_aspect_frames_wanted(e->chain);
+    faces = (wanted & GS_FRAME_FACES) && gs_idpass_face_renderer(e->render) &&
+            job->mesh->nfaces <= gs_render_face_capacity(job->machine);
+    /* (beyond the capacity the chain gets no face-ID frame: --facets auto sums by pixels) */
+    normal = !faces || (wanted & GS_FRAME_NORMAL) || !e->skip_normal;
+    if (normal && (st = render_frame(e, &e->v, &e->fb, tm, err)))
         return st;
     /* bistatic: the receiver's frame (visibility), with the same request */
     e->in.bistatic = rx != NULL;
@@ -239,6 +259,22 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const double *rx,
         e->in.fb_rx = &e->fb_rx;
     }
     e->in.id_class = NULL;
+    e->in.face_id = NULL;
+    e->in.fb = &e->fb;
+    if (faces) {
+        /* the face-ID frame: the same geometry in the machine's colour-index mode */
+        if ((st = gs_idpass_render_faces(&e->ip, job->machine, job->mesh, &e->v, gs_idpass_face_renderer(e->render),
+                                         e->render_threads, err)))
+            return st;
+        if (normal && (e->ip.ffb.width != e->fb.width || e->ip.ffb.height != e->fb.height))
+            return gs_err_set(err, GS_ERR_INTERNAL, "face-ID frame: %dx%d, GRECO frame %dx%d", e->ip.ffb.width,
+                              e->ip.ffb.height, e->fb.width, e->fb.height);
+        e->in.face_id = e->ip.face;
+        if (!normal)
+            e->in.fb = &e->ip.ffb; /* its depth codes are the GRECO frame's, bit for bit; no term reads colours */
+        tm->sim_cycles += e->ip.fstats.sim_cycles;
+        tm->sim_frame_s += e->ip.fstats.sim_frame_s;
+    }
     if (gs_aspect_frames_wanted(e->chain) & GS_FRAME_ID) {
         /* the material ID pass: a second frame on the machine */
         const uint16_t *fc;
@@ -266,7 +302,6 @@ static gs_status eval_frames(gs_eval *e, double th, double ph, const double *rx,
     e->in.theta_deg = th;
     e->in.phi_deg = ph;
     e->in.v = &e->v;
-    e->in.fb = &e->fb;
     if ((st = gs_aspect_eval(e->chain, &e->in, rows, out, err)))
         return st;
     tm->decode_s += out->times.prepare_s;
@@ -474,6 +509,7 @@ gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows_out, size_t *nrows
         if ((st = eval_open(&w[t].e, job, freqs, tracer, sum_threads, err)))
             goto done;
         w[t].opened = 1;
+        w[t].e.skip_normal = 1;
     }
     if (pthread_mutex_init(&sh.lock, NULL) != 0) {
         st = gs_err_set(err, GS_ERR_INTERNAL, "sweep: cannot create a mutex");
