@@ -46,7 +46,7 @@ while IFS= read -r c; do
     for a in $c; do
         case "$a" in
         */*) ;;
-        *.csv | *.svg | *.ppm | *.pgm | *.exr | *.trc | *.vcd | *.json | *.stl | *.obj | *.igs) a="$tmp/$a" ;;
+        *.csv | *.svg | *.png | *.ppm | *.pgm | *.exr | *.trc | *.vcd | *.json | *.stl | *.obj | *.igs) a="$tmp/$a" ;;
         esac
         run="$run $a"
     done
