@@ -7,6 +7,7 @@
 
 #include "grecosim/run.h"
 #include "cli.h"
+#include "grecosim/bistatic.h"
 #include "grecosim/curvature.h"
 #include "grecosim/exr.h"
 #include "grecosim/h5.h"
@@ -25,6 +26,14 @@ static cli_opt rcs_opts[] = {
     {"theta", "A", "theta sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"pol", "P", "VV, HH, HV, VH, a comma list of them, or all, any case (default VV)", NULL, NULL},
+    /* ---- bistatic ---- */
+    {"bistatic", NULL, "bistatic RCS: the transmitter at --tx-theta/--tx-phi (= --theta/--phi), the receiver swept by --rx-theta/--rx-phi; physical optics with sub-pixel edges (the other terms are monostatic-only); CSV columns rx_theta_deg,rx_phi_deg after phi_deg (docs/conventions.md, Bistatic)", NULL, NULL},
+    {"tx-theta", "A", "with --bistatic: the transmitter's theta sweep, degrees (the same as --theta)", NULL, NULL},
+    {"tx-phi", "A", "with --bistatic: the transmitter's phi sweep, degrees (the same as --phi)", NULL, NULL},
+    {"rx-theta", "A", "with --bistatic: the receiver's theta sweep, degrees, or its offset with --rx specular|forward (default 0)", NULL, NULL},
+    {"rx-phi", "A", "with --bistatic: the receiver's phi sweep, degrees, or its offset with --rx specular|forward (default 0)", NULL, NULL},
+    {"rx", "abs|specular|forward", "with --bistatic: --rx-theta/--rx-phi are the receiver's direction (abs, default), or offsets from the specular direction (theta, phi + 180) or the forward direction (180 - theta, phi + 180)", NULL, NULL},
+    /* ---- end bistatic ---- */
     {"ppw", "P", "pixels per wavelength at the highest frequency (default 16)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent instead of --ppw", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
@@ -40,9 +49,13 @@ static cli_opt rcs_opts[] = {
     {"tracer", "T", "ray tracer for --bounces >= 2: auto (Embree where the build has it, default), bvh (the own BVH) or embree", NULL, NULL},
     {"ray-density", "R", "with --bounces >= 2: rays per wavelength along each screen axis at the highest frequency (default 10; each pixel launches ceil(R D/lambda)^2 rays, at most 16 x 16)", NULL, NULL},
     /* ---- end multiple reflections ---- */
-    {"out", "FILE.csv|FILE.h5", "write the table here (default standard output): CSV, or HDF5 (.h5, .hdf5; docs/formats.md); the finished aspects are kept in FILE.part as the sweep runs", NULL, NULL},
+    {"out", "FILE.csv|FILE.h5", "write the table here (default standard output): CSV, or HDF5 (.h5, .hdf5; docs/formats.md); the finished aspects are kept in FILE.part as a monostatic sweep runs", NULL, NULL},
     {"resume", NULL, "with --out: continue from the aspects already in FILE.part (a killed run's), refused when the settings differ (the job hash in its first line)", NULL, NULL},
-    {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
+    {"plot", "FILE.svg", "plot dBsm against the longest sweep (angle or frequency), one line per value of the other swept variables; two angle sweeps at one frequency as an image; a single row as one point, said so", NULL, NULL},
+    {"polar", NULL, "with --plot: a polar plot (the angle around, dBsm out from the centre)", NULL, NULL},
+    {"title", "TEXT", "with --plot: the plot's title", NULL, NULL},
+    {"xlim", "MIN:MAX", "with --plot: the x axis' limits (degrees or GHz)", NULL, NULL},
+    {"ylim", "MIN:MAX", "with --plot: the dBsm axis' limits (polar: the centre and the rim; image: the colour bar's span)", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
     {"json", "FILE.json", "also write the run as JSON: the settings, the warnings, the timing and the CSV's rows (the same numbers)", NULL, NULL},
     {"quiet", NULL, "no progress, and with --out no summary: print nothing but errors and warnings", NULL, NULL},
@@ -55,8 +68,8 @@ static cli_opt rcs_opts[] = {
     {NULL, NULL, NULL, NULL, NULL}};
 
 cli_cmd cli_cmd_rcs = {"rcs",
-                       "(--target SPEC | --model FILE) --freq F [--theta A] [--phi A] [--pol P] [options]",
-                       "monostatic RCS sweeps over aspect, frequency and polarisation (CSV, SVG)",
+                       "(--target SPEC | --model FILE) --freq F [--theta A] [--phi A] [--pol P] [--bistatic [--rx abs|specular|forward] --rx-theta A --rx-phi A] [options]",
+                       "monostatic and bistatic RCS sweeps over aspect, frequency and polarisation (CSV, SVG)",
                        "Monostatic radar cross section by GRECO: one accelerator frame per aspect, physical\n"
                        "optics summed over its pixels for every frequency, plus edge diffraction by\n"
                        "equivalent edge currents on the model's edges (--edges).  CSV columns:\n"
@@ -71,7 +84,10 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "writes the table as HDF5 (S[aspect][freq][pol][re, im], docs/formats.md); with --out\n"
                        "the finished aspects are kept in FILE.part, which --resume continues from.  Under\n"
                        "mpirun (a WITH_MPI build) the aspects are split across the ranks, --threads within\n"
-                       "each, rank 0 writing (docs/scaling.md).",
+                       "each, rank 0 writing (docs/scaling.md).  --bistatic:\n"
+                       "the receiver apart from the transmitter (one frame rendered from each), PO with\n"
+                       "sub-pixel edges, the full S in the two antennas' own bases; CSV columns\n"
+                       "rx_theta_deg,rx_phi_deg after phi_deg.",
                        rcs_opts,
                        cmd_rcs};
 
@@ -149,7 +165,7 @@ static void csv_db(char *buf, size_t n, double sigma_m2)
 
 /* One CSV row's fields, as text: the one formatting of the CSV and of --json. */
 typedef struct row_text {
-    char th[32], ph[32], fq[48], sig[32], db[32], re[32], im[32], go_m2[32], go_db[32], w[128];
+    char th[32], ph[32], rt[32], rp[32], fq[48], sig[32], db[32], re[32], im[32], go_m2[32], go_db[32], w[128];
     const char *pol, *go_kind;
 } row_text;
 
@@ -159,6 +175,8 @@ static void row_fields(const gs_rcs_row *r, int p, row_text *t)
     double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
     snprintf(t->th, sizeof t->th, "%.10g", r->theta_deg);
     snprintf(t->ph, sizeof t->ph, "%.10g", r->phi_deg);
+    snprintf(t->rt, sizeof t->rt, "%.10g", r->rx_theta_deg); /* bistatic runs' columns */
+    snprintf(t->rp, sizeof t->rp, "%.10g", r->rx_phi_deg);
     csv_freq(t->fq, sizeof t->fq, r->freq_hz);
     t->pol = gs_pol_name((gs_pol)p);
     snprintf(t->sig, sizeof t->sig, "%.10e", sig);
@@ -174,103 +192,175 @@ static void row_fields(const gs_rcs_row *r, int p, row_text *t)
     gs_warn_join(r->warnings, ";", t->w, sizeof t->w);
 }
 
-static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
+static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go, int bi)
 {
     size_t r;
     int p;
-    fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s,warnings\n", go ? ",go_m2,go_dbsm,go_kind" : "");
+    fprintf(f, "theta_deg,phi_deg,%sfreq_hz,pol,rcs_m2,rcs_dbsm,re,im%s,warnings\n", bi ? "rx_theta_deg,rx_phi_deg," : "",
+            go ? ",go_m2,go_dbsm,go_kind" : "");
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
             row_text t;
             if (!sel[p])
                 continue;
             row_fields(&rows[r], p, &t);
-            fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s", t.th, t.ph, t.fq, t.pol, t.sig, t.db, t.re, t.im);
+            fprintf(f, "%s,%s,", t.th, t.ph);
+            if (bi)
+                fprintf(f, "%s,%s,", t.rt, t.rp);
+            fprintf(f, "%s,%s,%s,%s,%s,%s", t.fq, t.pol, t.sig, t.db, t.re, t.im);
             if (go)
                 fprintf(f, ",%s,%s,%s", t.go_m2, t.go_db, t.go_kind);
             fprintf(f, ",%s\n", t.w);
         }
 }
 
-/* The plot: x is the longest sweep (phi, then theta, then frequency); one line per value of the
- * other swept variables and polarisation. */
-static gs_status write_plot(const char *path, const gs_rcs_job *job, const gs_rcs_row *rows, size_t nrows,
-                            const int sel[GS_NPOL], gs_err *err)
-{
-    size_t nt = job->theta_deg.n, np = job->phi_deg.n, nf = job->freq_hz.n, nx, nlines, l, i;
-    int xvar; /* 0 phi, 1 theta, 2 freq */
-    int npol = 0, p;
-    double *xs = NULL, *ys = NULL;
-    char(*labels)[96] = NULL;
-    gs_plot_series *ser = NULL;
-    gs_status st;
-    const char *xlabel;
+/* ---- plots ----
+ * The rows' sweeps, slowest first: theta, phi, (bistatic) rx_theta, rx_phi, then frequency.  x is
+ * the longest (ties: rx_phi, rx_theta, phi, theta, frequency), one line per value of the other
+ * swept variables and polarisation; two angle sweeps and one frequency are an image (the first
+ * selected polarisation); a single row is one point, and the plot says so. */
+typedef struct plot_look {
+    int polar;
+    const char *title;
+    double xlim[2], ylim[2];   /* NAN: automatic */
+} plot_look;
 
+#define PLOT_DIMS 5
+#define PLOT_MAX_LINES 64
+static const char *const dim_name[PLOT_DIMS] = {"theta", "phi", "rx_theta", "rx_phi", "f"};
+static const char *const dim_label[PLOT_DIMS] = {"theta (deg)", "phi (deg)", "rx theta (deg)", "rx phi (deg)",
+                                                 "frequency (GHz)"};
+
+static double dim_value(const gs_rcs_row *r, int d)
+{
+    switch (d) {
+    case 0: return r->theta_deg;
+    case 1: return r->phi_deg;
+    case 2: return r->rx_theta_deg;
+    case 3: return r->rx_phi_deg;
+    default: return r->freq_hz / 1e9;
+    }
+}
+
+static double row_db(const gs_rcs_row *r, int p)
+{
+    double complex s = r->S.s[p];
+    return gs_dbsm(creal(s) * creal(s) + cimag(s) * cimag(s));
+}
+
+static gs_status write_plot(const char *path, const gs_rcs_job *job, const gs_rcs_row *rows, size_t nrows,
+                            const int sel[GS_NPOL], const plot_look *look, gs_err *err)
+{
+    size_t n[PLOT_DIMS], stride[PLOT_DIMS], nx, nlines, l, i, k;
+    static const int pref[PLOT_DIMS] = {3, 2, 1, 0, 4};
+    int xvar, d, p, npol = 0, swept = 0, first_pol = -1;
+    double *xs = NULL, *ys = NULL;
+    char(*labels)[128] = NULL;
+    gs_plot_series *ser = NULL;
+    gs_plot_opts o;
+    gs_status st;
+    char note[160], title[160];
+
+    n[0] = job->theta_deg.n;
+    n[1] = job->phi_deg.n;
+    n[2] = job->bistatic ? job->rx_theta_deg.n : 1;
+    n[3] = job->bistatic ? job->rx_phi_deg.n : 1;
+    n[4] = job->freq_hz.n;
+    stride[4] = 1;
+    for (d = PLOT_DIMS - 2; d >= 0; d--)
+        stride[d] = stride[d + 1] * n[d + 1];
+    for (d = 0; d < PLOT_DIMS; d++)
+        swept += n[d] > 1;
     for (p = 0; p < GS_NPOL; p++)
-        npol += sel[p];
-    if (np >= nt && np >= nf && np > 1)
-        xvar = 0;
-    else if (nt >= nf && nt > 1)
-        xvar = 1;
-    else
-        xvar = nf > 1 ? 2 : 0;
-    nx = xvar == 0 ? np : xvar == 1 ? nt : nf;
+        if (sel[p]) {
+            npol++;
+            if (first_pol < 0)
+                first_pol = p;
+        }
+    snprintf(title, sizeof title, "%s", look->title ? look->title
+                                        : job->bistatic ? "Bistatic RCS (grecosim)" : "Monostatic RCS (grecosim)");
+    /* two angle sweeps, one frequency: an image */
+    if (swept == 2 && n[4] == 1 && !look->polar) {
+        int dy = -1, dx = -1;
+        gs_plot_image im;
+        double *v = malloc(nrows * sizeof *v), vmax = -INFINITY;
+        for (d = 0; d < 4; d++)
+            if (n[d] > 1) {
+                if (dy < 0)
+                    dy = d;
+                else
+                    dx = d;
+            }
+        if (!v)
+            return gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
+        for (i = 0; i < n[dy]; i++)
+            for (k = 0; k < n[dx]; k++) {
+                double db = row_db(&rows[i * stride[dy] + k * stride[dx]], first_pol);
+                v[i * n[dx] + k] = db;
+                if (db > vmax)
+                    vmax = db;
+            }
+        im.nx = (int)n[dx];
+        im.ny = (int)n[dy];
+        im.x0 = dim_value(&rows[0], dx);
+        im.dx = dim_value(&rows[stride[dx]], dx) - im.x0;
+        im.y0 = dim_value(&rows[0], dy);
+        im.dy = dim_value(&rows[stride[dy]], dy) - im.y0;
+        im.v = v;
+        im.vmax = isfinite(look->ylim[1]) ? look->ylim[1] : isfinite(vmax) ? ceil(vmax) : 0;
+        im.vrange = isfinite(look->ylim[0]) && look->ylim[0] < im.vmax ? im.vmax - look->ylim[0] : 40;
+        im.vlabel = "dBsm";
+        {
+            size_t len = strlen(title);
+            snprintf(title + len, sizeof title - len, ", %s at %g GHz", gs_pol_name((gs_pol)first_pol),
+                     rows[0].freq_hz / 1e9);
+        }
+        st = gs_plot_svg_image(path, title, dim_label[dx], dim_label[dy], &im, err);
+        free(v);
+        return st;
+    }
+    xvar = pref[0];
+    for (d = 1; d < PLOT_DIMS; d++)
+        if (n[pref[d]] > n[xvar])
+            xvar = pref[d];
+    if (swept == 0)
+        xvar = 4;
+    if (look->polar && xvar == 4 && n[4] > 1)
+        return gs_err_set(err, GS_ERR_ARG, "--polar: the plot's x is the frequency; polar plots are of angle sweeps");
+    nx = n[xvar];
     nlines = (nrows / nx) * (size_t)npol;
-    xs = malloc(nrows * npol * sizeof *xs);
-    ys = malloc(nrows * npol * sizeof *ys);
+    if (nlines > PLOT_MAX_LINES)
+        return gs_err_set(err, GS_ERR_ARG, "--plot: %zu lines (at most %d): sweep fewer values beside %s or plot fewer "
+                                           "polarisations",
+                          nlines, PLOT_MAX_LINES, dim_name[xvar]);
+    xs = malloc(nrows * (size_t)npol * sizeof *xs);
+    ys = malloc(nrows * (size_t)npol * sizeof *ys);
     labels = malloc(nlines * sizeof *labels);
     ser = malloc(nlines * sizeof *ser);
     if (!xs || !ys || !labels || !ser) {
         st = gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
         goto done;
     }
-    /* rows are ordered theta, phi, freq (freq fastest). */
     l = 0;
-    for (i = 0; i < nrows / nx; i++) {
-        /* line i: the fixed indices of the two other variables */
-        size_t it, ip, iff, k;
-        if (xvar == 0) {
-            it = i / nf;
-            iff = i % nf;
-            ip = 0;
-        } else if (xvar == 1) {
-            ip = i / nf;
-            iff = i % nf;
-            it = 0;
-        } else {
-            it = i / np;
-            ip = i % np;
-            iff = 0;
-        }
+    for (i = 0; i < nrows; i++) {
+        const gs_rcs_row *r0 = &rows[i];
+        /* a line starts at every row whose x index is 0 */
+        if ((i / stride[xvar]) % nx != 0)
+            continue;
         for (p = 0; p < GS_NPOL; p++) {
             double *x = xs + l * nx, *y = ys + l * nx;
-            char fixed[80];
+            size_t len = 0;
             if (!sel[p])
                 continue;
             for (k = 0; k < nx; k++) {
-                size_t t2 = xvar == 1 ? k : it, p2 = xvar == 0 ? k : ip, f2 = xvar == 2 ? k : iff;
-                const gs_rcs_row *r = &rows[(t2 * np + p2) * nf + f2];
-                double complex s = r->S.s[p];
-                x[k] = xvar == 0 ? r->phi_deg : xvar == 1 ? r->theta_deg : r->freq_hz / 1e9;
-                y[k] = gs_dbsm(creal(s) * creal(s) + cimag(s) * cimag(s));
-                if (k == 0) {
-                    if (xvar == 2)
-                        snprintf(fixed, sizeof fixed, "th %g ph %g", r->theta_deg, r->phi_deg);
-                    else if (xvar == 0)
-                        snprintf(fixed, sizeof fixed, "%g GHz%s", r->freq_hz / 1e9, nt > 1 ? "" : "");
-                    else
-                        snprintf(fixed, sizeof fixed, "%g GHz", r->freq_hz / 1e9);
-                    if (xvar == 0 && nt > 1) {
-                        size_t len = strlen(fixed);
-                        snprintf(fixed + len, sizeof fixed - len, " th %g", r->theta_deg);
-                    }
-                    if (xvar == 1 && np > 1) {
-                        size_t len = strlen(fixed);
-                        snprintf(fixed + len, sizeof fixed - len, " ph %g", r->phi_deg);
-                    }
-                }
+                x[k] = dim_value(&r0[k * stride[xvar]], xvar);
+                y[k] = row_db(&r0[k * stride[xvar]], p);
             }
-            snprintf(labels[l], sizeof labels[l], "%s %s", gs_pol_name((gs_pol)p), fixed);
+            len += (size_t)snprintf(labels[l], sizeof labels[l], "%s", gs_pol_name((gs_pol)p));
+            for (d = 0; d < PLOT_DIMS && len < sizeof labels[l]; d++)
+                if (d != xvar && n[d] > 1)
+                    len += (size_t)snprintf(labels[l] + len, sizeof labels[l] - len, " %s %g", dim_name[d],
+                                            dim_value(r0, d));
             ser[l].label = labels[l];
             ser[l].n = nx;
             ser[l].x = x;
@@ -278,8 +368,33 @@ static gs_status write_plot(const char *path, const gs_rcs_job *job, const gs_rc
             l++;
         }
     }
-    xlabel = xvar == 0 ? "phi (deg)" : xvar == 1 ? "theta (deg)" : "frequency (GHz)";
-    st = gs_plot_svg(path, "Monostatic RCS (grecosim)", xlabel, "RCS (dBsm)", ser, l, err);
+    gs_plot_opts_init(&o);
+    o.title = title;
+    o.xlabel = dim_label[xvar];
+    o.ylabel = "RCS (dBsm)";
+    o.polar = look->polar;
+    o.xmin = look->xlim[0];
+    o.xmax = look->xlim[1];
+    o.ymin = look->ylim[0];
+    o.ymax = look->ylim[1];
+    if (nrows == 1) {
+        /* one row: the plot says so (a point, and its value in the note) */
+        char db[32];
+        fmt_db(db, sizeof db, row_db(&rows[0], first_pol));
+        snprintf(note, sizeof note, "a single point: theta %g, phi %g, %g GHz: %s %s dBsm (sweep an angle or the "
+                                    "frequency for a curve)",
+                 rows[0].theta_deg, rows[0].phi_deg, rows[0].freq_hz / 1e9, gs_pol_name((gs_pol)first_pol), db);
+        o.note = note;
+    } else {
+        /* the fixed values of the unswept variables */
+        size_t len = (size_t)snprintf(note, sizeof note, "at");
+        for (d = 0; d < PLOT_DIMS && len < sizeof note; d++)
+            if (n[d] == 1 && (d < 2 || d == 4 || job->bistatic))
+                len += (size_t)snprintf(note + len, sizeof note - len, " %s %g%s", dim_name[d], dim_value(&rows[0], d),
+                                        d == 4 ? " GHz" : "");
+        o.note = len > 3 ? note : NULL;
+    }
+    st = gs_plot_svg_opts(path, &o, ser, l, err);
 done:
     free(xs);
     free(ys);
@@ -287,6 +402,32 @@ done:
     free(ser);
     return st;
 }
+
+/* --polar, --title, --xlim A:B, --ylim A:B (dB) */
+static int plot_flags(const cli_cmd *cmd, plot_look *look)
+{
+    static const char *const lim[2] = {"xlim", "ylim"};
+    int k;
+    look->polar = cli_get(cmd, "polar") != NULL;
+    look->title = cli_get(cmd, "title");
+    look->xlim[0] = look->xlim[1] = look->ylim[0] = look->ylim[1] = NAN;
+    for (k = 0; k < 2; k++) {
+        const char *v = cli_get(cmd, lim[k]);
+        char buf[128], *c;
+        double *out = k ? look->ylim : look->xlim;
+        if (!v)
+            continue;
+        if (strlen(v) >= sizeof buf || !(c = strchr(strcpy(buf, v), ':')))
+            return cli_usage_error("--%s: '%s' must be MIN:MAX", lim[k], v);
+        *c = 0;
+        if (gs_parse_double(buf, &out[0]) || gs_parse_double(c + 1, &out[1]) || !(out[1] > out[0]))
+            return cli_usage_error("--%s: '%s' must be MIN:MAX with MIN < MAX", lim[k], v);
+    }
+    if ((look->polar || look->title || cli_get(cmd, "xlim") || cli_get(cmd, "ylim")) && !cli_get(cmd, "plot"))
+        return cli_usage_error("--polar, --title, --xlim and --ylim shape the --plot: give --plot FILE.svg");
+    return 0;
+}
+/* ---- end plots ---- */
 
 /* The EXR of the job's single aspect: the frame and chain of gs_rcs_run again, through the
  * one-aspect evaluator (the same view, frames and re-render), with each covered pixel's PO term at
@@ -335,19 +476,24 @@ static gs_status write_h5(const char *path, const gs_rcs_job *job, const gs_rcs_
 {
     size_t nf = job->freq_hz.n, na = nrows / nf, a, k;
     double *th = malloc(na * sizeof *th), *ph = malloc(na * sizeof *ph), *fr = malloc(nf * sizeof *fr);
+    double *rt = job->bistatic ? malloc(na * sizeof *rt) : NULL, *rp = job->bistatic ? malloc(na * sizeof *rp) : NULL;
     char *cmdline = cli_command_line(), bits[256] = "", kinds[128] = "", hash[32];
     gs_h5_attr at[8];
     gs_h5_rcs d;
     gs_status st;
     int p, i;
     memset(&d, 0, sizeof d);
-    if (!th || !ph || !fr || !cmdline) {
+    if (!th || !ph || !fr || !cmdline || (job->bistatic && (!rt || !rp))) {
         st = gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
         goto done;
     }
     for (a = 0; a < na; a++) {
         th[a] = rows[a * nf].theta_deg;
         ph[a] = rows[a * nf].phi_deg;
+        if (job->bistatic) { /* the receiver's directions: /rx_theta_deg, /rx_phi_deg */
+            rt[a] = rows[a * nf].rx_theta_deg;
+            rp[a] = rows[a * nf].rx_phi_deg;
+        }
     }
     for (k = 0; k < nf; k++)
         fr[k] = rows[k].freq_hz;
@@ -386,6 +532,8 @@ static gs_status write_h5(const char *path, const gs_rcs_job *job, const gs_rcs_
     d.nfreq = nf;
     d.theta_deg = th;
     d.phi_deg = ph;
+    d.rx_theta_deg = rt;
+    d.rx_phi_deg = rp;
     d.ntheta = job->theta_deg.n;
     d.nphi = job->phi_deg.n;
     d.freq_hz = fr;
@@ -397,6 +545,8 @@ static gs_status write_h5(const char *path, const gs_rcs_job *job, const gs_rcs_
     d.nattrs = 8;
     st = gs_h5_write_rcs(path, &d, err);
 done:
+    free(rt);
+    free(rp);
     free(th);
     free(ph);
     free(fr);
@@ -423,11 +573,14 @@ static const char *target_attr(const cli_cmd *cmd, char *buf, size_t n)
 }
 /* ---- end signature database ---- */
 
-static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
+static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go, int bi)
 {
     size_t step = nrows > 12 ? (nrows + 11) / 12 : 1, r;
     int p;
-    printf("%9s %9s %12s", "theta", "phi", "freq_GHz");
+    printf("%9s %9s ", "theta", "phi");
+    if (bi)
+        printf("%9s %9s ", "rx_theta", "rx_phi");
+    printf("%12s", "freq_GHz");
     for (p = 0; p < GS_NPOL; p++)
         if (sel[p])
             printf(" %9s", gs_pol_name((gs_pol)p));
@@ -435,7 +588,10 @@ static void print_summary(const gs_rcs_row *rows, size_t nrows, const int sel[GS
         printf(" %9s %6s", "GO", "kind");
     printf("   (dBsm)\n");
     for (r = 0; r < nrows; r += step) {
-        printf("%9.3f %9.3f %12.6g", rows[r].theta_deg, rows[r].phi_deg, rows[r].freq_hz / 1e9);
+        printf("%9.3f %9.3f ", rows[r].theta_deg, rows[r].phi_deg);
+        if (bi)
+            printf("%9.3f %9.3f ", rows[r].rx_theta_deg, rows[r].rx_phi_deg);
+        printf("%12.6g", rows[r].freq_hz / 1e9);
         for (p = 0; p < GS_NPOL; p++)
             if (sel[p]) {
                 double complex s = rows[r].S.s[p];
@@ -495,6 +651,83 @@ fail:
 }
 /* ---- end materials ---- */
 
+/* ---- bistatic ----
+ * --tx-theta/--tx-phi are --theta/--phi (one or the other); the rx sweeps and --rx need
+ * --bistatic. */
+static int bistatic_flags(cli_cmd *cmd, gs_rcs_job *job)
+{
+    static const char *const alias[2][2] = {{"tx-theta", "theta"}, {"tx-phi", "phi"}};
+    static const char *const rx_only[] = {"rx-theta", "rx-phi", "rx", "tx-theta", "tx-phi"};
+    gs_err err = {{0}};
+    gs_status st;
+    const char *ref = cli_get(cmd, "rx");
+    size_t i;
+    int k;
+    job->bistatic = cli_get(cmd, "bistatic") != NULL;
+    for (i = 0; i < sizeof rx_only / sizeof *rx_only; i++)
+        if (!job->bistatic && cli_get(cmd, rx_only[i]))
+            return cli_usage_error("--%s: needs --bistatic", rx_only[i]);
+    if (!job->bistatic)
+        return 0;
+    for (k = 0; k < 2; k++) {
+        cli_opt *o;
+        if (!cli_get(cmd, alias[k][0]))
+            continue;
+        if (cli_get(cmd, alias[k][1]))
+            return cli_usage_error("--%s and --%s are the same sweep: give one", alias[k][0], alias[k][1]);
+        for (o = cmd->opts; o->name; o++)
+            if (strcmp(o->name, alias[k][1]) == 0)
+                o->value = cli_get(cmd, alias[k][0]);
+    }
+    if (!ref || strcmp(ref, "abs") == 0)
+        job->rx_ref = GS_RX_ABSOLUTE;
+    else if (strcmp(ref, "specular") == 0)
+        job->rx_ref = GS_RX_SPECULAR;
+    else if (strcmp(ref, "forward") == 0)
+        job->rx_ref = GS_RX_FORWARD;
+    else
+        return cli_usage_error("--rx: '%s' must be abs, specular or forward", ref);
+    if ((st = gs_sweep_parse(cli_get(cmd, "rx-theta") ? cli_get(cmd, "rx-theta") : "0", "--rx-theta",
+                             &job->rx_theta_deg, &err)) ||
+        (st = gs_sweep_parse(cli_get(cmd, "rx-phi") ? cli_get(cmd, "rx-phi") : "0", "--rx-phi", &job->rx_phi_deg, &err)))
+        return cli_fail(st, &err);
+    return 0;
+}
+
+/* The terms of a bistatic run: physical optics and the sub-pixel edges.  A monostatic-only term asked for by name is
+ * an error; the ones on by default are turned off, said once. */
+static int bistatic_terms(cli_cmd *cmd, gs_rcs_job *job)
+{
+    static const char *const mono[] = {"facets", "silhouette", "edges", "bounces", "go-check", "material", "materials",
+                                       "exr"};
+    size_t i;
+    if (!job->bistatic)
+        return 0;
+    for (i = 0; i < sizeof mono / sizeof *mono; i++) {
+        const char *v = cli_get(cmd, mono[i]);
+        if (!v)
+            continue;
+        if (strcmp(mono[i], "silhouette") == 0 && strcmp(v, "off") == 0)
+            continue;
+        if (strcmp(mono[i], "facets") == 0 && strcmp(v, "pixels") == 0)
+            continue;
+        if (strcmp(mono[i], "edges") == 0 && strcmp(v, "none") == 0)
+            continue;
+        if (strcmp(mono[i], "bounces") == 0 && strcmp(v, "1") == 0)
+            continue;
+        return cli_usage_error("--%s: monostatic only; --bistatic sums physical optics and sub-pixel edges alone "
+                               "(docs/conventions.md, Bistatic)",
+                               mono[i]);
+    }
+    if (cli_get(cmd, "compute") && strcmp(cli_get(cmd, "compute"), "c") != 0)
+        return cli_usage_error("--compute: --bistatic sums in C only");
+    if (!cli_get(cmd, "quiet"))
+        cli_warn("bistatic: physical optics with sub-pixel edges only (the facet, silhouette and edge-current terms "
+                 "are monostatic-only and off)");
+    gs_aspect_opts_bistatic(&job->terms);
+    return 0;
+}
+/* ---- end bistatic ---- */
 /* The run's warnings, for stderr and for --json. */
 typedef struct warn_list {
     char text[16][256];
@@ -586,6 +819,8 @@ static void write_json(FILE *f, const cli_cmd *cmd, const gs_rcs_job *job, const
                        "\"rcs_dbsm\": %s, \"re\": %s, \"im\": %s",
                     first ? "" : ",\n", t.th, t.ph, t.fq, t.pol, t.sig, t.db[0] ? t.db : "null", t.re, t.im);
             first = 0;
+            if (job->bistatic)
+                fprintf(f, ", \"rx_theta_deg\": %s, \"rx_phi_deg\": %s", t.rt, t.rp);
             if (go)
                 fprintf(f, ", \"go_m2\": %s, \"go_dbsm\": %s, \"go_kind\": \"%s\"", t.go_m2[0] ? t.go_m2 : "null",
                         t.go_db[0] ? t.go_db : "null", t.go_kind);
@@ -620,12 +855,15 @@ int cmd_rcs(cli_cmd *cmd)
     gs_material *mats = NULL;
     gs_journal jn = {-1, "", 0, 0, 0, 0, 0}; /* --out: the finished aspects (rank 0) */
     char *settings = NULL, target_buf[4200];
+    plot_look look;
 
     wl.n = 0;
     gs_mesh_init(&mesh);
     gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
     if (!cli_get(cmd, "freq"))
         return cli_usage_error("rcs: --freq is required (Hz)");
+    if ((rc = bistatic_flags(cmd, &job)))
+        return rc;
     if ((st = gs_sweep_parse_freq(cli_get(cmd, "freq"), "--freq", &job.freq_hz, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "theta") ? cli_get(cmd, "theta") : "0", "--theta", &job.theta_deg, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "phi") ? cli_get(cmd, "phi") : "0", "--phi", &job.phi_deg, &err)))
@@ -642,7 +880,7 @@ int cmd_rcs(cli_cmd *cmd)
         return rc;
     if (cli_get(cmd, "ppw") && cli_get(cmd, "res"))
         return cli_usage_error("rcs: give --ppw or --res, not both");
-    if ((rc = cli_terms(cmd, &job.terms)))
+    if ((rc = cli_terms(cmd, &job.terms)) || (rc = bistatic_terms(cmd, &job)) || (rc = plot_flags(cmd, &look)))
         return rc;
     if (out && !gs_path_has_ext(out, ".csv") && !gs_path_has_ext(out, ".h5") && !gs_path_has_ext(out, ".hdf5"))
         return cli_usage_error("--out: '%s' must end in .csv, .h5 or .hdf5", out);
@@ -650,6 +888,8 @@ int cmd_rcs(cli_cmd *cmd)
         return cli_usage_error("--out: '%s': this build has no HDF5 (install libhdf5-dev and rebuild)", out);
     if (cli_get(cmd, "resume") && !out)
         return cli_usage_error("--resume: needs --out FILE (the rows so far are in FILE.part)");
+    if (cli_get(cmd, "resume") && job.bistatic)
+        return cli_usage_error("--resume: not with --bistatic (the journal's records hold monostatic aspects)");
     if (plot && !gs_path_has_ext(plot, ".svg"))
         return cli_usage_error("--plot: '%s' must end in .svg", plot);
     if (json && !gs_path_has_ext(json, ".json"))
@@ -749,7 +989,7 @@ int cmd_rcs(cli_cmd *cmd)
         gs_mesh_release(&mesh);
         return cli_fail(st, &err);
     }
-    if (out && gs_rank() == 0) {
+    if (out && gs_rank() == 0 && !job.bistatic) { /* bistatic runs keep no journal (monostatic records) */
         st = gs_journal_open(&jn, out, settings, job.theta_deg.n * job.phi_deg.n, job.freq_hz.n,
                              cli_get(cmd, "resume") != NULL, &err);
         if (st) {
@@ -824,7 +1064,7 @@ int cmd_rcs(cli_cmd *cmd)
         }
         wrote_exr = 1;
     }
-    if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &err))) {
+    if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &look, &err))) {
         rc = cli_fail(st, &err);
         goto done;
     }
@@ -856,7 +1096,7 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        write_csv(of.f, rows, nrows, sel, job.terms.go_check.on);
+        write_csv(of.f, rows, nrows, sel, job.terms.go_check.on, job.bistatic);
         if ((st = gs_outfile_commit(&of, &err))) {
             if (plot)
                 remove(plot);
@@ -866,9 +1106,9 @@ int cmd_rcs(cli_cmd *cmd)
         }
         gs_journal_remove(&jn); /* the output is complete: the journal has done its work */
         if (!cli_get(cmd, "quiet")) {
-            print_summary(rows, nrows, sel, job.terms.go_check.on);
+            print_summary(rows, nrows, sel, job.terms.go_check.on, job.bistatic);
             printf("%zu aspects x %zu frequencies; image up to %d x %d px; %zu triangles\n",
-                   job.theta_deg.n * job.phi_deg.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
+                   nrows / job.freq_hz.n, job.freq_hz.n, tm.max_width, tm.max_height, mesh.nfaces);
             if (job.terms.sbr.bounces >= 2) /* ---- multiple reflections ---- */
                 printf("multiple reflections: up to %d bounces, tracer %s, %.3g s of ray tracing\n", job.terms.sbr.bounces,
                        gs_tracer_kind_name(job.terms.sbr.tracer != GS_TRACER_AUTO ? (gs_tracer_kind)job.terms.sbr.tracer
@@ -884,7 +1124,7 @@ int cmd_rcs(cli_cmd *cmd)
                 printf("wrote %s\n", exr);
         }
     } else {
-        write_csv(stdout, rows, nrows, sel, job.terms.go_check.on);
+        write_csv(stdout, rows, nrows, sel, job.terms.go_check.on, job.bistatic);
         if (fflush(stdout) != 0)
             rc = cli_usage_error("standard output: write failed");
     }

@@ -10,6 +10,7 @@
  */
 #include "term.h"
 
+#include "grecosim/bistatic.h"
 #include "grecosim/po_cl.h"
 
 #include <math.h>
@@ -21,6 +22,8 @@ typedef struct po_state {
     double complex *plain;     /* nfreq: the sum without the window (a faded silhouette) */
     double complex *sum;       /* nfreq: the pixel sum, added to I (the facet term added before) */
     size_t cap;
+    gs_bi_frame bi;            /* a bistatic aspect's lit-and-seen pixels */
+    gs_po_frame pf_rx;         /* a bistatic aspect's receiver frame, decoded */
 } po_state;
 
 /* Platform and device discovery is not safe to run in two threads at once. */
@@ -39,9 +42,17 @@ static gs_status po_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     int window = c->o->silhouette.on && c->model;
     size_t f;
     gs_status st;
-    (void)state;
+    po_state *s = state;
     if ((st = gs_aspect_decode(c, &c->pf, window, err)))
         return st;
+    /* bistatic: the transmitter's lit pixels that the receiver's frame sees */
+    if (c->bistatic) {
+        if (c->o->po.compute != GS_COMPUTE_C)
+            return gs_err_set(err, GS_ERR_ARG, "bistatic: the PO sum runs in C only (--compute c)");
+        if ((st = gs_po_frame_decode_mt(&s->pf_rx, in->fb_rx, in->v_rx, 0, in->threads, err)) ||
+            (st = gs_bi_frame_build(&s->bi, &c->pf, in->fb, in->v, &s->pf_rx, in->fb_rx, in->v_rx, err)))
+            return st;
+    }
     /* a handful of pixels cannot sum the target's area and phase: ask for a finer frame */
     {
         int across = in->v->width > in->v->height ? in->v->width : in->v->height;
@@ -98,6 +109,10 @@ static gs_status po_add(void *state, gs_aspect_ctx *c, gs_err *err)
     double complex *out;
     if (c->polarimetric)
         return GS_OK;
+    if (c->bistatic) {
+        gs_bi_integral(&s->bi, c->o->po.quad, c->in->freq_hz, nf, c->ibi, c->in->threads);
+        return GS_OK;
+    }
     if (nf > s->cap) {
         double complex *p = realloc(s->plain, nf * sizeof *p), *q;
         if (p)
@@ -144,6 +159,8 @@ static void po_release(void *state)
         gs_cl_close(s->cl);
     free(s->plain);
     free(s->sum);
+    gs_bi_frame_release(&s->bi);
+    gs_po_frame_release(&s->pf_rx);
 }
 
 const gs_term gs_term_po = {"po", GS_TERM_SURFACE, sizeof(po_state), po_active, NULL, po_prepare, po_add, po_release};
