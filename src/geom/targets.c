@@ -62,6 +62,7 @@ static const gs_target_param p_ellipsoid[] = {{"a", "1", "semi-axis along x, m"}
 static const gs_target_param p_dihedral[] = {
     {"a", "1.5", "length of the shared edge (on the z axis), m"},
     {"b", "1.5", "width of each face away from the edge, m"},
+    {"angle", "90", "opening angle between the faces, degrees (0 < angle < 180)"},
     {NULL, NULL, NULL}};
 static const gs_target_param p_trihedral[] = {
     {"a", "1", "edge length on each axis, m"},
@@ -81,8 +82,8 @@ static const gs_target_info target_table[] = {
      p_cylinder},
     {"ellipsoid", "ellipsoid with semi-axes a, b, c along x, y, z, centred", p_ellipsoid},
     {"dihedral",
-     "90 deg dihedral: a x b faces in y=0 (0<=x<=b) and x=0 (0<=y<=b) sharing the edge on the z axis "
-     "(|z|<=a/2), normals into x,y>=0",
+     "dihedral: a x b faces in y=0 (0<=x<=b) and x=0 (0<=y<=b) sharing the edge on the z axis "
+     "(|z|<=a/2), normals into x,y>=0; angle turns the second face to (cos, sin of angle) about z",
      p_dihedral},
     {"trihedral",
      "corner reflector: faces in the planes x=0, y=0, z=0 with x,y,z>=0, normals into the octant",
@@ -1057,15 +1058,30 @@ static gs_status t_cylinder(const double *v, const char *const *txt, double chor
     return GS_OK;
 }
 
+void gs_dihedral_dir(double angle_deg, double *c, double *s)
+{
+    if (angle_deg == 90) { /* exactly, as before the key existed */
+        *c = 0;
+        *s = 1;
+        return;
+    }
+    *c = cos(angle_deg * GS_PI / 180.0);
+    *s = sin(angle_deg * GS_PI / 180.0);
+}
+
 static gs_status t_dihedral(const double *v, const char *const *txt, double chord, const char *spec, gs_mesh *m,
                             gs_err *err)
 {
-    double a = v[0], b = v[1], h = 0.5 * a;
+    double a = v[0], b = v[1], h = 0.5 * a, c, s;
     gs_status st;
-    (void)txt, (void)chord, (void)spec, (void)err;
+    (void)txt, (void)chord;
+    if (!(v[2] < 180))
+        return gs_err_set(err, GS_ERR_ARG, "target '%s': angle must be below 180 degrees, got %g", spec, v[2]);
+    gs_dihedral_dir(v[2], &c, &s);
     if ((st = flat_quad(m, gs_v3(0, 0, -h), gs_v3(b, 0, -h), gs_v3(b, 0, h), gs_v3(0, 0, h), gs_v3(0, 1, 0))))
         return st;
-    return flat_quad(m, gs_v3(0, 0, -h), gs_v3(0, b, -h), gs_v3(0, b, h), gs_v3(0, 0, h), gs_v3(1, 0, 0));
+    return flat_quad(m, gs_v3(0, 0, -h), gs_v3(b * c, b * s, -h), gs_v3(b * c, b * s, h), gs_v3(0, 0, h),
+                     gs_v3(s, -c, 0));
 }
 
 static gs_status t_trihedral(const double *v, const char *const *txt, double chord, const char *spec, gs_mesh *m,

@@ -161,16 +161,20 @@ static gs_status n_cylinder(const gs_target_spec *p, gs_nurbs_model *md, gs_err 
     return add_disc(md, r, -h, -1, err);
 }
 
-/* Faces in y = 0 (0 <= x <= b, normal +y) and x = 0 (0 <= y <= b, normal +x), |z| <= a/2. */
+/* Faces in y = 0 (0 <= x <= b, normal +y) and x = 0 (0 <= y <= b, normal +x), |z| <= a/2; the second
+ * turned to the opening angle about z. */
 static gs_status n_dihedral(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
 {
-    double b = p->val[1], h = 0.5 * p->val[0];
+    double b = p->val[1], h = 0.5 * p->val[0], c, sn;
     gs_status st;
+    if (!(p->val[2] < 180))
+        return gs_err_set(err, GS_ERR_ARG, "target '%s': angle must be below 180 degrees, got %g", p->spec, p->val[2]);
+    gs_dihedral_dir(p->val[2], &c, &sn);
     /* u along z, v along x: z x x = +y */
     if ((st = add_bilinear(md, gs_v3(0, 0, -h), gs_v3(0, 0, h), gs_v3(b, 0, -h), gs_v3(b, 0, h), err)))
         return st;
-    /* u along y, v along z: y x z = +x */
-    return add_bilinear(md, gs_v3(0, 0, -h), gs_v3(0, b, -h), gs_v3(0, 0, h), gs_v3(0, b, h), err);
+    /* u along d = (cos angle, sin angle, 0), v along z: d x z = (sin, -cos, 0) (+x at 90 degrees) */
+    return add_bilinear(md, gs_v3(0, 0, -h), gs_v3(b * c, b * sn, -h), gs_v3(0, 0, h), gs_v3(b * c, b * sn, h), err);
 }
 
 /* Faces in z = 0 (normal +z), x = 0 (+x), y = 0 (+y) in the octant x, y, z >= 0. */

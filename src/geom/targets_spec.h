@@ -26,6 +26,9 @@ typedef struct gs_target_spec {
  * a one-line message naming the spec. */
 gs_status gs_target_spec_parse(const char *spec, gs_target_spec *p, gs_err *err);
 
+/* The dihedral's second face direction (cos, sin of the opening angle; exactly (0, 1) at 90). */
+void gs_dihedral_dir(double angle_deg, double *c, double *s);
+
 /* 1 if the named target has an exact NURBS form (gs_target_build_nurbs). */
 int gs_target_has_nurbs(const char *name);
 /* The names of the targets with a NURBS form, ", "-separated. */
