@@ -709,7 +709,7 @@ static void test_list(void)
             ok = p->def && p->help && *p->help;
             /* numeric parameters say their unit */
             if (ok && gs_parse_double(p->def, &x) == 0)
-                ok = strstr(p->help, ", m") != NULL;
+                ok = strstr(p->help, ", m") != NULL || strstr(p->help, ", degrees") != NULL;
         }
         gt_check(ok, "target %s: help \"%s\", parameters with defaults and units", t->name, t->help ? t->help : "");
         if (build(t->name, 1e-3, &m)) {

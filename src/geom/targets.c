@@ -62,7 +62,7 @@ static const gs_target_param p_ellipsoid[] = {{"a", "1", "semi-axis along x, m"}
 static const gs_target_param p_dihedral[] = {
     {"a", "1.5", "length of the shared edge (on the z axis), m"},
     {"b", "1.5", "width of each face away from the edge, m"},
-    {"angle", "90", "opening angle between the faces, degrees (0 < angle < 180)"},
+    {"angle", "90", "opening angle between the faces (0 < angle < 180), degrees"},
     {NULL, NULL, NULL}};
 static const gs_target_param p_trihedral[] = {
     {"a", "1", "edge length on each axis, m"},
