@@ -58,6 +58,8 @@ void gs_nurbs_model_release(gs_nurbs_model *md);
 /* Append a face: the model takes over f's arrays (f is re-init'ed) on success; on failure f is
  * unchanged.  The face's material must be < nmats. */
 gs_status gs_nurbs_model_add_face(gs_nurbs_model *md, gs_nurbs_face *f, gs_err *err);
+/* Deep copy of src into dst (init'ed or holding a model, released and replaced on success). */
+gs_status gs_nurbs_model_copy(gs_nurbs_model *dst, const gs_nurbs_model *src, gs_err *err);
 /* Register a material name; its id in *id (existing id if already present). */
 gs_status gs_nurbs_model_material(gs_nurbs_model *md, const char *name, int *id, gs_err *err);
 /* Check every face: its surface (gs_nurbs_surface_check), its loops closed (to GS_TRIM_GAP_TOL)

@@ -126,6 +126,56 @@ gs_status gs_nurbs_model_add_face(gs_nurbs_model *md, gs_nurbs_face *f, gs_err *
     return GS_OK;
 }
 
+gs_status gs_nurbs_model_copy(gs_nurbs_model *dst, const gs_nurbs_model *src, gs_err *err)
+{
+    gs_nurbs_model out;
+    gs_status st = GS_OK;
+    int f, l, c;
+    gs_nurbs_model_init(&out);
+    for (f = 1; !st && f < src->nmats; f++)
+        st = gs_nurbs_model_material(&out, src->mat_names[f], NULL, err);
+    for (f = 0; !st && f < src->nfaces; f++) {
+        const gs_nurbs_face *sf = &src->faces[f];
+        gs_nurbs_face nf;
+        gs_nurbs_face_init(&nf);
+        st = gs_nurbs_surface_copy(&nf.surf, &sf->surf, err);
+        if (!st && sf->nloops > 0) {
+            nf.loops = calloc((size_t)sf->nloops, sizeof *nf.loops);
+            if (!nf.loops)
+                st = gs_err_set(err, GS_ERR_NOMEM, "nurbs model: out of memory copying face %d", f);
+            else
+                nf.nloops = sf->nloops;
+            for (l = 0; !st && l < sf->nloops; l++) {
+                gs_trim_loop_init(&nf.loops[l]);
+                nf.loops[l].curves = calloc((size_t)sf->loops[l].ncurves, sizeof *nf.loops[l].curves);
+                if (!nf.loops[l].curves) {
+                    st = gs_err_set(err, GS_ERR_NOMEM, "nurbs model: out of memory copying face %d", f);
+                    break;
+                }
+                nf.loops[l].ncurves = sf->loops[l].ncurves;
+                for (c = 0; c < sf->loops[l].ncurves; c++)
+                    gs_nurbs_curve_init(&nf.loops[l].curves[c]);
+                for (c = 0; !st && c < sf->loops[l].ncurves; c++)
+                    st = gs_nurbs_curve_copy(&nf.loops[l].curves[c], &sf->loops[l].curves[c], err);
+            }
+        }
+        nf.reversed = sf->reversed;
+        nf.material = sf->material;
+        nf.de = sf->de;
+        nf.surf_de = sf->surf_de;
+        if (!st)
+            st = gs_nurbs_model_add_face(&out, &nf, err);
+        gs_nurbs_face_release(&nf);
+    }
+    if (st) {
+        gs_nurbs_model_release(&out);
+        return st;
+    }
+    gs_nurbs_model_release(dst);
+    *dst = out;
+    return GS_OK;
+}
+
 /* ---- validation ------------------------------------------------------------------------ */
 
 /*
