@@ -28,7 +28,7 @@
 #define GS_OPT_MAX_VARS 64
 #define GS_OPT_MAX_CONS 32
 #define GS_OPT_NAME_MAX 32
-#define GS_OPT_MU0 1e2
+#define GS_OPT_MU0 1.0
 #define GS_OPT_MU_STEP 1e2
 #define GS_OPT_MU_MAX 1e10
 #define GS_OPT_FD_STEP 1e-2     /* finite-difference step, fraction of the variable's range */

@@ -20,7 +20,6 @@
 #endif
 
 #define LS_GRID 4     /* first stage of a line search: points on the bracket */
-#define LS_PARABOLA 3 /* then parabolic steps */
 #define MAX_ITER 60   /* iterations of a method per penalty weight */
 #define BATCH_MAX (2 * GS_OPT_MAX_VARS + 8)
 
@@ -264,14 +263,36 @@ static double alpha_max(const opt_state *S, const double *t, const double *d)
 }
 
 /* Minimise the merit along t + alpha d, alpha in [-amax(-d), amax(d)] (two-sided) or
- * [0, amax(d)]: LS_GRID points on that bracket in one batch, then up to LS_PARABOLA parabolic
- * steps through the best point and its neighbours.  On return t and *f hold the best point.
- * Returns the step |alpha| * |d| taken. */
+ * [0, amax(d)]:
+ *  1. LS_GRID points on each side of the bracket, in one batch;
+ *  2. while the best point is alpha = 0 with no sampled point between it and its neighbour on
+ *     some side, or the best's neighbours are more than a bracket apart, zoom: LS_GRID points
+ *     between the best and each neighbour (one batch);
+ *  3. then parabolic steps through the best and its neighbours, a bisection of the wider side
+ *     when the parabola's vertex is unusable;
+ * until the best's neighbours are within GS_OPT_XTOL (in t) or LS_STAGES stages are spent.
+ * On return t and *f hold the best point.  Returns the step |alpha| |d| taken. */
+#define LS_NMAX 96
+#define LS_STAGES 10
+static void ls_sort(double *al, double *fv, int na)
+{
+    int a2, b2;
+    for (a2 = 1; a2 < na; a2++)
+        for (b2 = a2; b2 > 0 && al[b2 - 1] > al[b2]; b2--) {
+            double ta = al[b2], tf = fv[b2];
+            al[b2] = al[b2 - 1];
+            fv[b2] = fv[b2 - 1];
+            al[b2 - 1] = ta;
+            fv[b2 - 1] = tf;
+        }
+}
+
 static double line_search(opt_state *S, double *t, double *f, const double *d, int two_sided)
 {
-    double al[LS_GRID * 2 + LS_PARABOLA + 2], fv[LS_GRID * 2 + LS_PARABOLA + 2];
-    double pts[LS_GRID * 2][GS_OPT_MAX_VARS], m[LS_GRID * 2], dn = 0, hi, lo, best_a = 0;
-    int na = 0, k, i, np = 0, it;
+    double al[LS_NMAX], fv[LS_NMAX], pts[2 * LS_GRID][GS_OPT_MAX_VARS], m[2 * LS_GRID], dn = 0, hi, lo, best_a = 0,
+                                                                                         fb;
+    double want[2 * LS_GRID];
+    int na = 0, k, i, stage, zoom = 1;
     char save[16];
     for (i = 0; i < S->n; i++)
         dn += d[i] * d[i];
@@ -295,75 +316,85 @@ static double line_search(opt_state *S, double *t, double *f, const double *d, i
     snprintf(S->step, sizeof S->step, "line");
     al[na] = 0;
     fv[na++] = *f;
-    for (k = 1; k <= LS_GRID; k++) {
-        double a = hi * k / LS_GRID;
-        for (i = 0; i < S->n; i++)
-            pts[np][i] = t[i] + a * d[i];
-        al[na++] = a;
-        np++;
-        if (two_sided && lo < 0) {
-            a = lo * k / LS_GRID;
-            for (i = 0; i < S->n; i++)
-                pts[np][i] = t[i] + a * d[i];
-            al[na++] = a;
-            np++;
-        }
-    }
-    if (batch(S, np, pts, m, NULL)) {
-        snprintf(S->step, sizeof S->step, "%s", save);
-        return 0;
-    }
-    for (k = 0; k < np; k++)
-        fv[1 + k] = m[k];
-    for (it = 0; it <= LS_PARABOLA; it++) {
-        /* sort by alpha */
-        int a2, b2, ib = 0;
-        for (a2 = 1; a2 < na; a2++)
-            for (b2 = a2; b2 > 0 && al[b2 - 1] > al[b2]; b2--) {
-                double ta = al[b2], tf = fv[b2];
-                al[b2] = al[b2 - 1];
-                fv[b2] = fv[b2 - 1];
-                al[b2 - 1] = ta;
-                fv[b2 - 1] = tf;
+    for (stage = 0; stage < LS_STAGES && !stop(S); stage++) {
+        int nw = 0, ib = 0;
+        if (stage == 0) {
+            for (k = 1; k <= LS_GRID; k++) {
+                if (hi > 0)
+                    want[nw++] = hi * k / LS_GRID;
+                if (lo < 0)
+                    want[nw++] = lo * k / LS_GRID;
             }
-        for (k = 1; k < na; k++)
-            if (fv[k] < fv[ib])
-                ib = k;
-        best_a = al[ib];
-        if (it == LS_PARABOLA || stop(S) || ib == 0 || ib == na - 1)
+        } else {
+            double left, right;
+            ls_sort(al, fv, na);
+            for (k = 1; k < na; k++)
+                if (fv[k] < fv[ib])
+                    ib = k;
+            left = ib > 0 ? al[ib - 1] : al[ib];
+            right = ib < na - 1 ? al[ib + 1] : al[ib];
+            if ((right - al[ib]) * dn < GS_OPT_XTOL && (al[ib] - left) * dn < GS_OPT_XTOL)
+                break;
+            if (zoom && al[ib] != 0)
+                zoom = 0; /* zoom while the best is still alpha = 0 */
+            if (ib == 0 || ib == na - 1) {
+                /* the best at a bound of the bracket: halve toward its neighbour */
+                double nb = ib == 0 ? right : left;
+                if (fabs(nb - al[ib]) * dn < GS_OPT_XTOL)
+                    break;
+                want[nw++] = 0.5 * (al[ib] + nb);
+            } else if (zoom) {
+                for (k = 1; k <= LS_GRID / 2; k++) {
+                    if (right > al[ib] && (right - al[ib]) * dn >= GS_OPT_XTOL)
+                        want[nw++] = al[ib] + (right - al[ib]) * k / (LS_GRID / 2 + 1);
+                    if (left < al[ib] && (al[ib] - left) * dn >= GS_OPT_XTOL)
+                        want[nw++] = al[ib] - (al[ib] - left) * k / (LS_GRID / 2 + 1);
+                }
+            } else {
+                double x1 = left, x2 = al[ib], x3 = right, f1 = fv[ib - 1], f2 = fv[ib], f3 = fv[ib + 1], xn;
+                double num = (x2 - x1) * (x2 - x1) * (f2 - f3) - (x2 - x3) * (x2 - x3) * (f2 - f1);
+                double den = (x2 - x1) * (f2 - f3) - (x2 - x3) * (f2 - f1);
+                xn = isfinite(f1) && isfinite(f3) && den != 0 ? x2 - 0.5 * num / den : NAN;
+                if (!(xn > x1 && xn < x3) || fabs(xn - x2) * dn < 0.5 * GS_OPT_XTOL)
+                    xn = x3 - x2 > x2 - x1 ? 0.5 * (x2 + x3) : 0.5 * (x1 + x2); /* bisect the wider side */
+                want[nw++] = xn;
+            }
+        }
+        if (nw == 0 || na + nw > LS_NMAX)
             break;
-        {
-            double x1 = al[ib - 1], x2 = al[ib], x3 = al[ib + 1], f1 = fv[ib - 1], f2 = fv[ib], f3 = fv[ib + 1];
-            double num = (x2 - x1) * (x2 - x1) * (f2 - f3) - (x2 - x3) * (x2 - x3) * (f2 - f1);
-            double den = (x2 - x1) * (f2 - f3) - (x2 - x3) * (f2 - f1), xn, fn, tn[GS_OPT_MAX_VARS];
-            if (!isfinite(f1) || !isfinite(f3) || den == 0)
-                break;
-            xn = x2 - 0.5 * num / den;
-            if (!(xn > x1 && xn < x3) || fabs(xn - x2) * dn < 0.5 * GS_OPT_XTOL)
-                break;
+        for (k = 0; k < nw; k++)
             for (i = 0; i < S->n; i++)
-                tn[i] = t[i] + xn * d[i];
-            fn = eval1(S, tn);
-            al[na] = xn;
-            fv[na++] = fn;
-            if (fabs(fn - f2) < GS_OPT_FTOL && fn >= f2)
+                pts[k][i] = t[i] + want[k] * d[i];
+        if (batch(S, nw, pts, m, NULL))
+            break;
+        for (k = 0; k < nw; k++) {
+            al[na] = want[k];
+            fv[na++] = m[k];
+        }
+        if (!zoom && nw == 1) {
+            /* a parabolic step that barely moved the merit ends the search */
+            double fbest = INFINITY;
+            for (k = 0; k < na - 1; k++)
+                fbest = fv[k] < fbest ? fv[k] : fbest;
+            if (fabs(m[0] - fbest) < GS_OPT_FTOL)
                 break;
         }
     }
     snprintf(S->step, sizeof S->step, "%s", save);
-    {
-        double fb = INFINITY;
-        for (k = 0; k < na; k++)
-            if (al[k] == best_a)
-                fb = fv[k];
-        if (!(fb < *f))
-            return 0;
-        for (i = 0; i < S->n; i++) {
-            t[i] += best_a * d[i];
-            t[i] = t[i] < 0 ? 0 : t[i] > 1 ? 1 : t[i];
+    fb = fv[0];
+    best_a = al[0];
+    for (k = 1; k < na; k++)
+        if (fv[k] < fb) {
+            fb = fv[k];
+            best_a = al[k];
         }
-        *f = fb;
+    if (!(fb < *f))
+        return 0;
+    for (i = 0; i < S->n; i++) {
+        t[i] += best_a * d[i];
+        t[i] = t[i] < 0 ? 0 : t[i] > 1 ? 1 : t[i];
     }
+    *f = fb;
     return fabs(best_a) * dn;
 }
 
@@ -459,6 +490,7 @@ static void powell(opt_state *S, double *t, double *f)
             dnew[i] = t[i] - t0[i];
             te[i] = 2 * t[i] - t0[i];
         }
+        snprintf(S->step, sizeof S->step, "powell");
         fe = eval1(S, te);
         if (fe < f0) {
             double tt = 2 * (f0 - 2 * *f + fe) * (f0 - *f - big) * (f0 - *f - big) - big * (f0 - fe) * (f0 - fe);
@@ -703,9 +735,9 @@ gs_status gs_opt_run(const gs_opt_problem *p, gs_opt_result *res, gs_err *err)
         b = best_merit_row(&S);
         if (p->ncons == 0 || S.rows[b].feasible || S.mu * GS_OPT_MU_STEP > GS_OPT_MU_MAX || S.nrows == before)
             break;
-        S.mu *= GS_OPT_MU_STEP;
-        b = best_merit_row(&S);
+        /* continue from the previous stage's best (at its own weight) */
         x_to_t(&S, S.rows[b].p.x, t);
+        S.mu *= GS_OPT_MU_STEP;
         f = merit_at(&S, &S.rows[b].p, S.mu);
     }
     res->rows = S.rows;
