@@ -37,6 +37,7 @@
 #ifndef GRECOSIM_OPTIMISE_H
 #define GRECOSIM_OPTIMISE_H
 
+#include "grecosim/machine.h"
 #include "grecosim/measure.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/optim.h"
@@ -84,6 +85,7 @@ typedef struct gs_optp {
     gs_optp_agg agg;
     double pct;                   /* pNN: NN */
     gs_rcs_job job;               /* the chain, renderer, machine, view request: as rcs (mesh unused) */
+    gs_machine machine;           /* job.machine points here by default (the built-in machine) */
     double chord_m;               /* tessellation; 0: lambda/300 at the highest frequency */
     int threads;
     gs_optp_part_cache *cache;    /* internal */

@@ -549,7 +549,6 @@ int cmd_optimise(cli_cmd *cmd)
     const char *v, *origin, *out, *plot, *rplot, *mout, *json, *resume_path;
     run_ctx ctx;
     char part_path[4200];
-    gs_machine mach;
     gs_outfile of;
 
     memset(&fs, 0, sizeof fs);
@@ -608,8 +607,6 @@ int cmd_optimise(cli_cmd *cmd)
         if ((rc = cli_terms(cmd, &P.job.terms)))
             goto done;
     }
-    gs_machine_default(&mach);
-    P.job.machine = &mach;
     P.prob.max_evals = (int)maxev;
     P.threads = (int)thr;
     P.chord_m = chord;

@@ -122,7 +122,8 @@ void gs_optp_init(gs_optp *P)
 {
     memset(P, 0, sizeof *P);
     gs_opt_problem_init(&P->prob);
-    gs_rcs_job_init(&P->job, NULL, NULL);
+    gs_machine_default(&P->machine);
+    gs_rcs_job_init(&P->job, NULL, &P->machine);
     gs_nurbs_model_init(&P->model);
     P->agg = GS_OPTP_MEAN;
     P->threads = gs_default_threads();
