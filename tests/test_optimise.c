@@ -150,25 +150,140 @@ static double eval_at(gs_optp *P, const double *x)
 
 static void dihedral_case(void)
 {
-    static const char *parts[] = {"dihedral:a=0.3,b=0.3,angle=$al", NULL};
-    static const char *sectors[] = {"theta=90,phi=30:60:2,freq=3e9", NULL};
-    static const char *vars1[] = {"al=60:120:75", NULL};
+    static const char *parts1[] = {"dihedral:a=0.3,b=0.3,angle=$al", NULL};
+    static const char *parts[] = {"dihedral:a=$a,b=0.3,angle=$al", NULL};
+    static const char *sectors[] = {"theta=90,phi=30:60:5,freq=3e9", NULL};
+    static const char *vars1[] = {"al=60:120:76", NULL};
+    static const char *vars2[] = {"al=60:120:76", "a=0.2:0.4:0.3", NULL};
     gs_optp P;
-    double best = INFINITY, best_al = 0, x[2];
-    int i;
-    if (!setup(&P, vars1, parts, sectors, NULL, 1e-3, 8, 2, 2))
+    gs_opt_result res;
+    gs_err err = {{0}};
+    double best = INFINITY, best_al = 0, best_b = 0, x[2];
+    int i, j;
+    /* 1-D */
+    if (!setup(&P, vars1, parts1, sectors, NULL, 1e-3, 8, 2, 2))
         return;
-    for (i = 0; i <= 120; i++) {
+    for (i = 0; i <= 60; i++) {
         double f;
-        x[0] = 60 + 0.5 * i;
+        x[0] = 60 + i;
+        x[1] = 0.3;
         f = eval_at(&P, x);
-        printf("  scan angle %.1f: %.4f dB\n", x[0], f);
         if (f < best) {
             best = f;
             best_al = x[0];
         }
     }
-    printf("dihedral: scan best angle %.1f deg, %.4f dB\n", best_al, best);
+    printf("dihedral 1-D: scan (step 1 deg) best angle %.1f deg, %.4f dB\n", best_al, best);
+    P.prob.method = GS_OPT_POWELL;
+    if (gt_check(gs_opt_run(&P.prob, &res, &err) == GS_OK, "dihedral 1-D: ran (%s)", err.msg))
+        gt_check(fabs(res.best.p.x[0] - best_al) <= 1.0 && res.best.p.obj <= best + 0.05,
+                 "dihedral 1-D powell: %d evaluations, angle %.3f deg (%.4f dB) vs the scan's %.1f deg (%.4f dB): within "
+                 "the 1 deg step",
+                 res.evaluations, res.best.p.x[0], res.best.p.obj, best_al, best);
+    free(res.rows);
+    gs_optp_release(&P);
+
+    /* 2-D: angle and the faces' extent a along the edge */
+    if (!setup(&P, vars2, parts, sectors, NULL, 1e-3, 8, 2, 2))
+        return;
+    best = INFINITY;
+    for (i = 0; i <= 30; i++)
+        for (j = 0; j <= 2; j++) {
+            double f;
+            x[0] = 60 + 2 * i;
+            x[1] = 0.2 + 0.1 * j;
+            f = eval_at(&P, x);
+            if (f < best) {
+                best = f;
+                best_al = x[0];
+                best_b = x[1];
+            }
+        }
+    printf("dihedral 2-D: scan (2 deg x 0.1 m) best angle %.1f deg, a %.2f m, %.4f dB\n", best_al, best_b, best);
+    /* a local method: started two scan steps from the scan's best, inside the range */
+    P.prob.vars[0].start = best_al + (best_al + 4 <= 120 ? 4 : -4);
+    P.prob.vars[1].start = best_b + (best_b + 0.2 <= 0.4 ? 0.2 : -0.2);
+    P.prob.method = GS_OPT_POWELL;
+    P.prob.max_evals = 200;
+    if (gt_check(gs_opt_run(&P.prob, &res, &err) == GS_OK, "dihedral 2-D: ran (%s)", err.msg))
+        gt_check(fabs(res.best.p.x[0] - best_al) <= 2.0 && fabs(res.best.p.x[1] - best_b) <= 0.1 &&
+                     res.best.p.obj <= best + 0.05,
+                 "dihedral 2-D powell: %d evaluations, angle %.3f deg, a %.4f m (%.4f dB) vs the scan's %.1f deg, %.2f m "
+                 "(%.4f dB): within the scan step",
+                 res.evaluations, res.best.p.x[0], res.best.p.x[1], res.best.p.obj, best_al, best_b, best);
+    free(res.rows);
+    gs_optp_release(&P);
+}
+
+/* ---- 3. the same history on 1 and 2 threads ---- */
+
+static void threads_case(void)
+{
+    static const char *vars[] = {"a=0.15:0.3:0.2", "r=0.05:0.15:0.1", NULL};
+    static const char *parts[] = {"ellipsoid:a=$a,b=$r,c=$r", NULL};
+    static const char *sectors[] = {"cone=10,step=10,freq=10e9", NULL};
+    static const char *cons[] = {"volume=0.0083775804~2.5e-5", NULL};
+    gs_opt_result r1, r2;
+    gs_optp P;
+    gs_err err = {{0}};
+    int t, ok;
+    for (t = 1; t <= 2; t++) {
+        if (!setup(&P, vars, parts, sectors, cons, 2e-4, 8, 1, t))
+            return;
+        P.prob.method = GS_OPT_FLETCHER_REEVES;
+        P.prob.max_evals = 40;
+        gs_opt_run(&P.prob, t == 1 ? &r1 : &r2, &err);
+        gs_optp_release(&P);
+    }
+    ok = r1.evaluations == r2.evaluations && r1.evaluations > 0;
+    if (ok) {
+        int k;
+        for (k = 0; k < r1.evaluations && ok; k++)
+            ok = memcmp(&r1.rows[k].p, &r2.rows[k].p, sizeof r1.rows[k].p) == 0 &&
+                 memcmp(&r1.rows[k].merit, &r2.rows[k].merit, sizeof(double)) == 0 &&
+                 strcmp(r1.rows[k].step, r2.rows[k].step) == 0;
+    }
+    gt_check(ok, "history on 1 and 2 threads: %d and %d rows, identical bit for bit", r1.evaluations, r2.evaluations);
+    free(r1.rows);
+    free(r2.rows);
+}
+
+/* ---- 4. errors ---- */
+
+static void errors_case(void)
+{
+    gs_optp P;
+    gs_err err = {{0}};
+    gs_opt_method m;
+    gs_opt_result res;
+    static const char *vars[] = {"a=0.15:0.3:0.2", "r=0.05:0.15:0.1", NULL};
+    static const char *parts[] = {"ellipsoid:a=$a,b=$r,c=$r", NULL};
+    static const char *sectors[] = {"cone=10,step=10,freq=10e9", NULL};
+    static const char *cons[] = {"volume>=0.01", NULL};
+    char out[64];
+    gs_optp_init(&P);
+    gt_check(gs_optp_add_var(&P, "a=0.3:0.1:0.2", &err) == GS_ERR_ARG && strstr(err.msg, "below"), "LOW > HIGH: %s",
+             err.msg);
+    gt_check(gs_optp_add_var(&P, "a=0.1:0.3:0.5", &err) == GS_ERR_ARG && strstr(err.msg, "outside"),
+             "START outside: %s", err.msg);
+    gt_check(gs_optp_add_var(&P, "a=0.1:0.3:0.2", &err) == GS_OK, "a good variable");
+    gt_check(gs_opt_subst("sphere:r=$b", P.prob.vars, P.prob.nvars, (double[]){0.2}, out, sizeof out, NULL, &err) ==
+                     GS_ERR_ARG &&
+                 strstr(err.msg, "unknown variable $b"),
+             "unknown variable: %s", err.msg);
+    gt_check(gs_opt_subst("sphere:r=$a", P.prob.vars, P.prob.nvars, (double[]){0.1}, out, sizeof out, NULL, &err) ==
+                     GS_OK &&
+                 strcmp(out, "sphere:r=0.10000000000000001") == 0,
+             "substitution with %%.17g: '%s'", out);
+    gt_check(gs_opt_method_parse("newton", &m, &err) == GS_ERR_ARG && strstr(err.msg, "unknown method"),
+             "unknown method: %s", err.msg);
+    gs_optp_release(&P);
+    if (!setup(&P, vars, parts, sectors, cons, 2e-4, 8, 1, 2))
+        return;
+    gt_check(gs_opt_run(&P.prob, &res, &err) == GS_ERR_ARG && strstr(err.msg, "infeasible start") &&
+                 res.evaluations == 1,
+             "infeasible start: %s", err.msg);
+    free(res.rows);
     gs_optp_release(&P);
 }
 
@@ -179,5 +294,9 @@ int main(int argc, char **argv)
         ellipsoid_case();
     if (!only || only == 2)
         dihedral_case();
+    if (!only || only == 3)
+        threads_case();
+    if (!only || only == 4)
+        errors_case();
     return gt_finish("test_optimise");
 }
