@@ -582,11 +582,11 @@ int cmd_optimise(cli_cmd *cmd)
         goto done;
     }
     if ((v = fs_get(&fs, "objective", &origin)) && (st = gs_optp_set_objective(&P, v, &err))) {
-        rc = cli_usage_error("%s: %s", origin, err.msg);
+        rc = origin[0] == '-' ? cli_fail(st, &err) : cli_usage_error("%s: %s", origin, err.msg);
         goto done;
     }
     if ((v = fs_get(&fs, "method", &origin)) && (st = gs_opt_method_parse(v, &P.prob.method, &err))) {
-        rc = cli_usage_error("%s: %s", origin, err.msg);
+        rc = origin[0] == '-' ? cli_fail(st, &err) : cli_usage_error("%s: %s", origin, err.msg);
         goto done;
     }
     if ((rc = get_long(&fs, "max-evals", 200, 1, 1000000, &maxev)) ||
