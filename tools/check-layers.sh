@@ -18,8 +18,11 @@ RULES='
 # from         uses            except
 hw/            src/            src/util/
 src/util/      *               src/util/
+src/optim/     *               src/util/,src/optim/
 src/greco/     src/render/fast.o,src/render/sim_render.o,src/render/osmesa.o,src/render/idpass.o,src/render/driver.o,src/render/workload.o,src/run/,src/cli/   -
 '
+# (src/optim: the methods see a problem only through its evaluation callback; the RCS problem that
+# gives it is src/run/optimise.c.)
 # (src/greco: the GRECO aspect pipeline is given its frames; it calls no renderer (the fast, the
 # cycle-level and the OSMesa ones, the ID pass, the host driver) and nothing of the run layer or
 # the CLI above it.  It does use src/render/view.o, the radar's view: depth code -> height and
