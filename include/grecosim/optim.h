@@ -75,7 +75,8 @@ typedef struct gs_opt_point {
     double obj;                   /* the objective (dB for the RCS problem) */
     double cons[GS_OPT_MAX_CONS]; /* the constraints' measured values */
     double bound[GS_OPT_MAX_CONS];/* their stated error bounds */
-    int failed;                   /* 1: the evaluation failed (its message went to the caller) */
+    int failed;                   /* 1: the evaluation failed (the model could not be built): treated as
+                                     infinitely bad; the callback keeps the reason (fail_msg) */
 } gs_opt_point;
 
 /* Evaluate n points (x filled; fill obj, cons, bound).  Points are independent: the callback may
@@ -122,6 +123,8 @@ typedef struct gs_opt_problem {
     /* Rows of an earlier run (resume): their points are served from the cache. */
     const gs_opt_row *resume;
     int nresume;
+    /* Why the last failed evaluation failed (may be NULL), for the start point's message. */
+    const char *fail_msg;
 } gs_opt_problem;
 
 void gs_opt_problem_init(gs_opt_problem *p);

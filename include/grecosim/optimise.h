@@ -89,6 +89,7 @@ typedef struct gs_optp {
     double chord_m;               /* tessellation; 0: lambda/300 at the highest frequency */
     int threads;
     gs_optp_part_cache *cache;    /* internal */
+    char last_failure[GS_ERR_MSG_MAX]; /* why the last failed point failed (its model did not build) */
 } gs_optp;
 
 /* Defaults: no parts, mean objective, job from gs_rcs_job_init, threads the cores. */

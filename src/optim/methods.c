@@ -550,16 +550,29 @@ static const gs_opt_row *nl_row(opt_state *S, const double *t, double *gobj, int
     return &S->rows[idx];
 }
 
+static int finite_t(const opt_state *S, const double *t)
+{
+    int i;
+    for (i = 0; i < S->n; i++)
+        if (!isfinite(t[i]))
+            return 0;
+    return 1;
+}
+
 static double nl_obj(unsigned n, const double *t, double *grad, void *ud)
 {
     nl_ctx *c = ud;
     const gs_opt_row *r;
     (void)n;
+    if (!finite_t(c->S, t))
+        return HUGE_VAL;
     r = nl_row(c->S, t, grad, 0, 0, NULL);
-    if (!r || stop(c->S) || r->p.failed) {
+    if (!r || stop(c->S)) {
         nlopt_force_stop(c->o);
         return HUGE_VAL;
     }
+    if (r->p.failed)
+        return HUGE_VAL;
     return c->S->mu > 0 ? merit_at(c->S, &r->p, c->S->mu) : r->p.obj;
 }
 
@@ -570,11 +583,15 @@ static double nl_con(unsigned n, const double *t, double *grad, void *ud)
     const gs_opt_row *r;
     double v, s = scale_of(con);
     (void)n;
+    if (!finite_t(c->S, t))
+        return HUGE_VAL;
     r = nl_row(c->S, t, NULL, c->ci, c->sign, grad);
-    if (!r || stop(c->S) || r->p.failed) {
+    if (!r || stop(c->S)) {
         nlopt_force_stop(c->o);
         return HUGE_VAL;
     }
+    if (r->p.failed)
+        return HUGE_VAL;
     v = r->p.cons[c->ci];
     if (con->rel == GS_OPT_GE)
         return (con->target - v) / s;
@@ -702,7 +719,8 @@ gs_status gs_opt_run(const gs_opt_problem *p, gs_opt_result *res, gs_err *err)
     if (!S.st && S.nrows > 0 && !S.rows[0].feasible) {
         const gs_opt_row *r0 = &S.rows[0];
         if (r0->p.failed || !isfinite(r0->p.obj)) {
-            S.st = gs_err_set(err, GS_ERR_ARG, "optimise: the start point could not be evaluated");
+            S.st = gs_err_set(err, GS_ERR_ARG, "optimise: the start point could not be evaluated%s%s",
+                              p->fail_msg && *p->fail_msg ? ": " : "", p->fail_msg ? p->fail_msg : "");
         } else {
             for (i = 0; i < p->ncons; i++)
                 if (gs_opt_con_violation(&p->cons[i], r0->p.cons[i]) > 0)

@@ -1045,9 +1045,17 @@ gs_status gs_optp_eval(void *ud, int n, gs_opt_point *pts, gs_err *err)
         pl.phase = 1;
         run_pool(&pl, nitems);
         for (k = 0; k < n && !st; k++) {
-            if (w[k].st) {
+            if (w[k].st == GS_ERR_NOMEM) {
                 st = gs_err_set(err, w[k].st, "%s", w[k].err.msg);
                 break;
+            }
+            if (w[k].st) {
+                /* a model that cannot be built or evaluated at these values: a failed point, which
+                 * the methods treat as infinitely bad; its message is kept for the caller */
+                pts[k].failed = 1;
+                pts[k].obj = INFINITY;
+                snprintf(P->last_failure, sizeof P->last_failure, "%s", w[k].err.msg);
+                continue;
             }
             pts[k].obj = 0;
             for (s = 0; s < P->nsectors; s++) {
@@ -1162,5 +1170,6 @@ gs_status gs_optp_finish(gs_optp *P, gs_err *err)
     gs_mesh_release(&mesh);
     P->prob.eval = gs_optp_eval;
     P->prob.eval_ud = P;
+    P->prob.fail_msg = P->last_failure;
     return GS_OK;
 }
