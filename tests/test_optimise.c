@@ -215,6 +215,69 @@ static void dihedral_case(void)
     gs_optp_release(&P);
 }
 
+/* ---- 5. two ellipsoids: against 200 random feasible samples ---- */
+
+static void two_ellipsoids_case(void)
+{
+    static const char *vars[] = {"a1=0.1:0.3:0.2", "a2=0.1:0.3:0.2", "y1=-0.4:-0.05:-0.2", "y2=0.05:0.4:0.2", NULL};
+    static const char *parts[] = {"ellipsoid:a=$a1,b=0.08,c=0.08@ty=$y1", "ellipsoid:a=$a2,b=0.08,c=0.08@ty=$y2", NULL};
+    static const char *sectors[] = {"cone=10,step=10,freq=3e9", NULL};
+    static const char *cons[] = {"gap:1:2>=0.02", "volume>=0.0105", NULL};
+    gs_optp P;
+    gs_opt_result res;
+    gs_err err = {{0}};
+    uint64_t seed = 0x5eed0f0e11150dULL;
+    double best = INFINITY, bx[4] = {0, 0, 0, 0};
+    int nfeas = 0, tries = 0, k;
+    if (!setup(&P, vars, parts, sectors, cons, 1e-3, 8, 1, 2))
+        return;
+    /* the samples: uniform in the box, kept where the constraints hold by the closed forms
+     * (aligned ellipsoids with their centres on y: gap = y2 - y1 - 2 b; volume (4/3) pi b^2 (a1 + a2)) */
+    while (nfeas < 200 && tries < 100000) {
+        gs_opt_point pts[8];
+        int n = 0;
+        while (n < 8 && nfeas + n < 200 && tries < 100000) {
+            double x[4];
+            int i;
+            for (i = 0; i < 4; i++)
+                x[i] = gt_urange(&seed, P.prob.vars[i].lo, P.prob.vars[i].hi);
+            tries++;
+            if (x[3] - x[2] - 0.16 < 0.02 || 4.0 / 3 * PI * 0.0064 * (x[0] + x[1]) < 0.0105)
+                continue;
+            memset(&pts[n], 0, sizeof pts[n]);
+            memcpy(pts[n].x, x, sizeof x);
+            n++;
+        }
+        if (gs_optp_eval(&P, n, pts, &err))
+            break;
+        for (k = 0; k < n; k++)
+            if (pts[k].obj < best) {
+                best = pts[k].obj;
+                memcpy(bx, pts[k].x, sizeof bx);
+            }
+        nfeas += n;
+    }
+    printf("two ellipsoids: best of %d random feasible samples (of %d drawn): %.4f dB at a1 %.4f a2 %.4f y1 %.4f y2 "
+           "%.4f\n",
+           nfeas, tries, best, bx[0], bx[1], bx[2], bx[3]);
+    P.prob.method = gs_opt_have_nlopt() ? GS_OPT_NLOPT_COBYLA : GS_OPT_POWELL;
+    P.prob.max_evals = 300;
+    if (gt_check(gs_opt_run(&P.prob, &res, &err) == GS_OK && res.feasible, "two ellipsoids %s: ran, feasible (%s)",
+                 gs_opt_method_name(P.prob.method), err.msg)) {
+        const double *x = res.best.p.x;
+        double gap = x[3] - x[2] - 0.16, vol = 4.0 / 3 * PI * 0.0064 * (x[0] + x[1]);
+        gt_check(res.best.p.obj <= best,
+                 "two ellipsoids: %d evaluations, %.4f dB (start %.4f, %.2f dB down) <= best random %.4f dB", res.evaluations,
+                 res.best.p.obj, res.rows[0].p.obj, res.rows[0].p.obj - res.best.p.obj, best);
+        gt_check(gap >= 0.02 - 1e-9 && vol >= 0.0105 * (1 - 1e-9),
+                 "two ellipsoids: at a1 %.4f a2 %.4f y1 %.4f y2 %.4f the closed forms give gap %.5f m (>= 0.02; measured "
+                 "%.5f, bound %.2g) and volume %.6f m^3 (>= 0.0105; measured %.6f)",
+                 x[0], x[1], x[2], x[3], gap, res.best.p.cons[0], res.best.p.bound[0], vol, res.best.p.cons[1]);
+    }
+    free(res.rows);
+    gs_optp_release(&P);
+}
+
 /* ---- 3. the same history on 1 and 2 threads ---- */
 
 static void threads_case(void)
@@ -298,5 +361,7 @@ int main(int argc, char **argv)
         threads_case();
     if (!only || only == 4)
         errors_case();
+    if (!only || only == 5)
+        two_ellipsoids_case();
     return gt_finish("test_optimise");
 }

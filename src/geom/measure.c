@@ -6,6 +6,7 @@
 #include "grecosim/measure.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* ---- meshes ---------------------------------------------------------------------------- */
@@ -200,17 +201,57 @@ static double longest_edge(const gs_mesh *m)
     return l;
 }
 
+/* Triangle bounding spheres, for pruning the distance search (malloc'd, caller frees). */
+static double *tri_spheres(const gs_mesh *m)
+{
+    double *sp = malloc(m->nfaces * 4 * sizeof *sp);
+    size_t f;
+    if (!sp)
+        return NULL;
+    for (f = 0; f < m->nfaces; f++) {
+        gs_vec3 a, b, c, o;
+        double r;
+        tri_pts(m, f, &a, &b, &c);
+        o = gs_v3_scale(gs_v3_add(a, gs_v3_add(b, c)), 1.0 / 3);
+        r = gs_v3_norm(gs_v3_sub(a, o));
+        r = fmax(r, gs_v3_norm(gs_v3_sub(b, o)));
+        r = fmax(r, gs_v3_norm(gs_v3_sub(c, o)));
+        sp[4 * f] = o.x;
+        sp[4 * f + 1] = o.y;
+        sp[4 * f + 2] = o.z;
+        sp[4 * f + 3] = r;
+    }
+    return sp;
+}
+
+/* mesh_dist, skipping triangles whose bounding sphere is farther than the best so far. */
+static double mesh_dist_pruned(const gs_mesh *m, const double *sp, gs_vec3 p)
+{
+    double best = INFINITY;
+    size_t f;
+    for (f = 0; f < m->nfaces; f++) {
+        gs_vec3 a, b, c, o = gs_v3(sp[4 * f], sp[4 * f + 1], sp[4 * f + 2]);
+        double d;
+        if (gs_v3_norm(gs_v3_sub(p, o)) - sp[4 * f + 3] >= best)
+            continue;
+        tri_pts(m, f, &a, &b, &c);
+        d = point_tri_dist(p, a, b, c);
+        best = d < best ? d : best;
+    }
+    return best;
+}
+
 /* One way: the smallest distance of a's vertices to b, or minus the deepest of a's vertices inside
  * b (by b's bounding box first, then the ray test). */
 static double gap_one_way(const gs_mesh *a, const gs_mesh *b)
 {
     gs_vec3 lo, hi;
-    double best = INFINITY, deepest = 0;
+    double best = INFINITY, deepest = 0, *sp = tri_spheres(b);
     size_t i;
     gs_mesh_bounds(b, &lo, &hi);
     for (i = 0; i < a->nverts; i++) {
         gs_vec3 p = a->pos[i];
-        double d = mesh_dist(b, p);
+        double d = sp ? mesh_dist_pruned(b, sp, p) : mesh_dist(b, p);
         int in = p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z &&
                  mesh_inside(b, p);
         if (in)
@@ -218,6 +259,7 @@ static double gap_one_way(const gs_mesh *a, const gs_mesh *b)
         else
             best = d < best ? d : best;
     }
+    free(sp);
     return deepest > 0 ? -deepest : best;
 }
 
