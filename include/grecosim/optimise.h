@@ -12,10 +12,11 @@
  * (a cache of GS_OPTP_PART_CACHE specs per part).  The model is the union of the parts.
  *
  * Or an IGES model (--model FILE.igs) with control-point bindings "NAME=FILE#DE:I,J:COMP": the
- * variable NAME is added to coordinate COMP (x, y, z; w adds to the weight; ryz, rxz, rxy moves
- * the point away from the axis normal to that plane by the value, m) of control point (I, J)
- * (either may be '*': every index) of the surface of IGES entity DE (the face's or its
- * surface's DE number).  Points on the axis are not moved by the radial forms.
+ * variable NAME is added to coordinate COMP (x, y, z, m; w adds to the weight; ryz, rxz, rxy
+ * multiply the point's two coordinates in that plane by 1 + the value: its distance from the
+ * axis normal to the plane grows by that fraction, and a ring of a surface of revolution about
+ * that axis stays a circle) of control point (I, J) (either may be '*': every index) of the
+ * surface of IGES entity DE (the face's or its surface's DE number).
  *
  * Sectors: "KEY=V,..." with theta=A:B:S and phi=A:B:S (a grid, degrees), or cone=HALF
  * (degrees) with axis=x|y|z|-x|-y|-z (default x) and step=S (default HALF/2): the axis and rings

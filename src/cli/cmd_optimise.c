@@ -19,9 +19,10 @@ static cli_opt opt_opts[] = {
                           "(degrees, m) placing it; repeatable (the model is their union)", NULL, NULL},
     {"model", "FILE.igs", "an IGES model whose control points are variables (--var-cp)", NULL, NULL},
     {"var", "NAME=LOW:HIGH:START...", "a variable, repeatable", NULL, NULL},
-    {"var-cp", "NAME=FILE.igs#DE:I,J:COMP...", "add variable NAME to coordinate COMP (x, y, z, w, or ryz, rxz, rxy: "
-                                               "radially in that plane) of control point I,J (* for all) of the surface "
-                                               "of IGES entity DE; repeatable", NULL, NULL},
+    {"var-cp", "NAME=FILE.igs#DE:I,J:COMP...", "add variable NAME to coordinate COMP (x, y, z in m, w; or ryz, "
+                                               "rxz, rxy: scale the point's distance from that axis by 1 + NAME) of "
+                                               "control point I,J (* for all) of the surface of IGES entity DE; "
+                                               "repeatable", NULL, NULL},
     {"sector", "KEY=V,...", "aspects x frequencies x polarisations: theta=A:B:S,phi=A:B:S or cone=HALF[,axis=x][,step=S]; "
                             "freq=F (required), pol=VV[+HH..]|all, weight=W, below=X (dBsm specification); repeatable",
      NULL, NULL},

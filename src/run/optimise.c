@@ -649,13 +649,11 @@ static gs_status edit_model(const gs_optp *P, const double *x, gs_nurbs_model *m
                 case 'w':
                     w += v;
                     break;
-                default: { /* radial in the plane named by comp[1], comp[2] */
+                default: { /* radial in the plane named by comp[1], comp[2]: scaled by 1 + v, so that
+                            * a ring of a surface of revolution stays a circle */
                     double *a = comp_ptr(&pt, bd->comp[1]), *c = comp_ptr(&pt, bd->comp[2]);
-                    double r = sqrt(*a * *a + *c * *c);
-                    if (r > 1e-12) {
-                        *a *= (r + v) / r;
-                        *c *= (r + v) / r;
-                    }
+                    *a *= 1 + v;
+                    *c *= 1 + v;
                     break;
                 }
                 }
