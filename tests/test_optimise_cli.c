@@ -4,12 +4,20 @@
  * FILE:LINE), --resume (a run resumed from the first rows of a history gives the same history as
  * one uninterrupted run, byte for byte) and bad input (one line, exit 2, no output file left):
  * unknown variable, LOW > HIGH, START outside, unknown method, infeasible start.
+ * A NURBS body from IGES (a prolate spheroid 0.1 x 0.1 x 0.3 m written by convert), three rings of
+ * control points as variables, volume within 1 % and length along z fixed: the nose-on sector's
+ * objective falls by at least 5 dB (COBYLA, 15 evaluations; with NLopt only), and the written
+ * best.igs, read back and tessellated here, has its volume (divergence theorem, summed here) within
+ * 1 % (+ the tessellation's area x chord) and its length along z 0.6 m.
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "grecosim/nurbs_model.h"
 #include "testutil.h"
+
+#include <math.h>
 
 static char out[1 << 16];
 
@@ -49,6 +57,69 @@ static char *slurp(const char *path)
     }
     fclose(f);
     return buf;
+}
+
+static double json_num(const char *js, const char *key)
+{
+    const char *p = strstr(js, key);
+    return p ? strtod(p + strlen(key), NULL) : NAN;
+}
+
+static void nurbs_case(const char *d, const char *g)
+{
+#ifndef GS_HAVE_NLOPT
+    (void)d, (void)g;
+    printf("skip the NURBS body: no NLopt in this build\n");
+#else
+    char cmd[8192], body[1024], best[1024], js[1024], *j;
+    gs_nurbs_model md;
+    gs_mesh m;
+    gs_err err = {{0}};
+    int rc;
+    snprintf(body, sizeof body, "%s/body.igs", d);
+    snprintf(best, sizeof best, "%s/best.igs", d);
+    snprintf(js, sizeof js, "%s/body.json", d);
+    snprintf(cmd, sizeof cmd,
+             "%s convert --target ellipsoid:a=0.1,b=0.1,c=0.3,repr=nurbs --out %s && %s optimise --model %s "
+             "--var e=-0.2:0.3:0 --var k1=-0.3:0.3:0 --var k3=-0.6:0.3:0 --var-cp 'e=body.igs#1:*,2:rxy' "
+             "--var-cp 'k1=body.igs#1:*,1:rxy' --var-cp 'k3=body.igs#1:*,3:rxy' --sector theta=0:10:5,phi=0,freq=3e9 "
+             "--constraint 'volume=0.012566371~1.2566e-4' --constraint 'length:z=0.6~1e-3' --method nlopt:cobyla "
+             "--max-evals 15 --chord 1e-3 --model-out %s --json %s",
+             g, body, g, body, best, js);
+    rc = gt_run(cmd, out, sizeof out);
+    printf("%s", out);
+    j = slurp(js);
+    if (gt_check(rc == 0 && j, "NURBS body optimised (exit %d)", rc)) {
+        double s0 = json_num(j, "\"start_objective\": "), s1 = json_num(j, "\"best_objective\": ");
+        gt_check(s0 - s1 >= 5, "NURBS body: nose-on objective %.4f -> %.4f dB, %.2f dB down (>= 5)", s0, s1, s0 - s1);
+    }
+    free(j);
+    gs_nurbs_model_init(&md);
+    gs_mesh_init(&m);
+    if (gt_check(gs_iges_read(best, &md, NULL, NULL, NULL, &err) == GS_OK &&
+                     gs_nurbs_model_tessellate(&md, 2e-4, &m, NULL, &err) == GS_OK,
+                 "best.igs read back and tessellated (%s)", err.msg)) {
+        double vol = 0, area = 0, zlo = INFINITY, zhi = -INFINITY, v0 = 4.0 / 3 * 3.14159265358979323846 * 0.003;
+        size_t f, i;
+        for (f = 0; f < m.nfaces; f++) {
+            gs_vec3 a = m.pos[m.tri[f][0]], b = m.pos[m.tri[f][1]], c = m.pos[m.tri[f][2]];
+            gs_vec3 ab = gs_v3_sub(b, a), ac = gs_v3_sub(c, a);
+            vol += gs_v3_dot(a, gs_v3_cross(b, c)) / 6;
+            area += 0.5 * gs_v3_norm(gs_v3_cross(ab, ac));
+        }
+        for (i = 0; i < m.nverts; i++) {
+            zlo = m.pos[i].z < zlo ? m.pos[i].z : zlo;
+            zhi = m.pos[i].z > zhi ? m.pos[i].z : zhi;
+        }
+        gt_check(fabs(vol - v0) <= 0.01 * v0 + area * 2e-4,
+                 "best.igs: volume %.6g m^3 vs %.6g (%.3f %%; within 1 %% + area x chord %.2g)", vol, v0,
+                 100 * (vol - v0) / v0, area * 2e-4);
+        gt_check(fabs(zhi - zlo - 0.6) <= 1e-3 + 4e-4, "best.igs: length along z %.6f m (0.6 +- 1e-3 + 2 chord)",
+                 zhi - zlo);
+    }
+    gs_mesh_release(&m);
+    gs_nurbs_model_release(&md);
+#endif
 }
 
 int main(void)
@@ -136,6 +207,7 @@ int main(void)
         gt_write_file(pf, "var a=0.15:0.3:0.2\nvar r=0.3:0.1:0.2\n");
         bad(cmd, "p.txt:2: --var 'r=0.3:0.1:0.2': LOW 0.3 must be below HIGH 0.1");
     }
+    nurbs_case(d, g);
     bad("--target 'sphere:r=$q' --var a=0.1:0.3:0.2 --sector freq=1e9", "unknown variable $q");
     bad("--target 'sphere:r=$a' --var a=0.3:0.1:0.2 --sector freq=1e9", "must be below HIGH");
     bad("--target 'sphere:r=$a' --var a=0.1:0.3:0.5 --sector freq=1e9", "outside");

@@ -690,8 +690,12 @@ static gs_status build_all(gs_optp *P, const double *x, gs_mesh *mesh, gs_mesh *
     if (P->have_model) {
         char key[GS_OPTP_SPEC_MAX];
         model_key(P, x, key, sizeof key);
-        if (cache_get(P->cache, 0, key, mesh, md, has_md, &st))
+        if (cache_get(P->cache, 0, key, mesh, md, has_md, &st)) {
+            /* the copy has no edge list: mark it as the tessellator did */
+            if (!st && (st = gs_mesh_find_edges(mesh, CREASE_RAD)))
+                gs_err_set(err, st, "optimise: out of memory");
             return st;
+        }
         if ((st = edit_model(P, x, md, err)) ||
             (st = gs_nurbs_model_tessellate(md, chord_of(P), mesh, NULL, err)))
             return st;
