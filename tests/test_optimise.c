@@ -15,6 +15,10 @@
  *    scan's best plus 0.05 dB.  Then angle and one face width together against a 2-D scan.
  * 3. Reproducibility: the same problem on 1 and 2 threads gives the same history bit for bit.
  * 4. Errors: unknown variable, LOW > HIGH, START outside, infeasible start, unknown method.
+ * 5. Two ellipsoids (4 variables, gap and volume constraints) against the best of 200 random
+ *    feasible samples evaluated here; the constraints at the result by their closed forms.
+ * 6. Objectives on a sphere (sigma the same at every aspect): mean, mean-db, max, p50 against
+ *    the exact PO closed form; two weighted sectors; the below=X specification form.
  */
 #include "grecosim/optimise.h"
 #include "testutil.h"
@@ -278,6 +282,48 @@ static void two_ellipsoids_case(void)
     gs_optp_release(&P);
 }
 
+/* ---- 6. objectives: a sphere's sigma is the same at every aspect ---- */
+
+static double sphere_po_db(double r, double f)
+{
+    double k = 2 * PI * f / 299792458.0, ka = k * r;
+    return 10 * log10(PI * r * r * (1 - sin(2 * ka) / ka + sin(ka) * sin(ka) / (ka * ka)));
+}
+
+static void objectives_case(void)
+{
+    static const char *vars[] = {"r=0.2:0.4:0.3", NULL};
+    static const char *parts[] = {"sphere:r=$r", NULL};
+    static const char *one[] = {"theta=30:90:30,phi=0:90:45,freq=3e9", NULL};
+    static const char *two[] = {"theta=30:90:30,phi=0:90:45,freq=3e9", "cone=10,axis=z,freq=3e9,weight=2", NULL};
+    static const char *spec[] = {"theta=30:90:30,phi=0:90:45,freq=3e9,below=-10", NULL};
+    static const char *aggs[] = {"mean", "mean-db", "max", "p50", NULL};
+    double ref = sphere_po_db(0.3, 3e9), x[1] = {0.3}, v[4];
+    gs_optp P;
+    gs_err err = {{0}};
+    int k;
+    for (k = 0; aggs[k]; k++) {
+        if (!setup(&P, vars, parts, one, NULL, 0, 16, 1, 2))
+            return;
+        gs_optp_set_objective(&P, aggs[k], &err);
+        v[k] = eval_at(&P, x);
+        gt_check(fabs(v[k] - ref) <= 0.2, "sphere r 0.3 m, 3 GHz, objective %s: %.4f dB vs exact PO %.4f dB (tol 0.2)",
+                 aggs[k], v[k], ref);
+        gs_optp_release(&P);
+    }
+    gt_check(v[2] >= v[0] && v[0] >= v[1] - 1e-12, "max %.4f >= mean %.4f >= mean-db %.4f", v[2], v[0], v[1]);
+    if (setup(&P, vars, parts, two, NULL, 0, 16, 1, 2)) {
+        double t = eval_at(&P, x);
+        gt_check(fabs(t - 3 * ref) <= 0.6, "two sectors, weights 1 and 2: %.4f dB vs 3 x %.4f (tol 0.6)", t, ref);
+        gs_optp_release(&P);
+    }
+    if (setup(&P, vars, parts, spec, NULL, 0, 16, 1, 2)) {
+        double t = eval_at(&P, x);
+        gt_check(fabs(t - (ref + 10)) <= 0.2, "below=-10: mean excess %.4f dB vs %.4f (tol 0.2)", t, ref + 10);
+        gs_optp_release(&P);
+    }
+}
+
 /* ---- 3. the same history on 1 and 2 threads ---- */
 
 static void threads_case(void)
@@ -363,5 +409,7 @@ int main(int argc, char **argv)
         errors_case();
     if (!only || only == 5)
         two_ellipsoids_case();
+    if (!only || only == 6)
+        objectives_case();
     return gt_finish("test_optimise");
 }
