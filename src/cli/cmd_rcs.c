@@ -3,11 +3,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "grecosim/run.h"
 #include "cli.h"
 #include "grecosim/curvature.h"
 #include "grecosim/exr.h"
+#include "grecosim/po_cl.h"
 #include "grecosim/io.h"
 #include "grecosim/sbr.h"
 #include "grecosim/render.h"
@@ -15,17 +17,18 @@
 
 static cli_opt rcs_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
-    {"freq", "F", "frequency sweep, Hz: START:STOP:STEP (inclusive) or one value (required)", NULL, NULL},
+    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
+    {"freq", "F", "frequency sweep, Hz: START:STOP:STEP (inclusive) or one value, each a number in Hz or with a unit kHz, MHz, GHz (9.92GHz) (required)", NULL, NULL},
     {"theta", "A", "theta sweep of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "A", "phi sweep of the radar direction, degrees (default 0)", NULL, NULL},
-    {"pol", "P", "VV, HH, HV, VH, a comma list of them, or all (default VV)", NULL, NULL},
+    {"pol", "P", "VV, HH, HV, VH, a comma list of them, or all, any case (default VV)", NULL, NULL},
     {"ppw", "P", "pixels per wavelength at the highest frequency (default 16)", NULL, NULL},
     {"res", "N", "pixels across the larger projected extent instead of --ppw", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     CLI_TERM_OPTS,
     {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"compute", "c|opencl", "where the pixel sums run: c (default) or opencl (the first GPU, else the first device; GS_CL_PLATFORM, GS_CL_DEVICE pick one)", NULL, NULL},
     {"sweep-method", "fast|direct", "frequency sweeps: fast (phase recurrences over the uniform steps, within 1e-10 dB, default) or direct (every frequency summed anew)", NULL, NULL},
@@ -38,7 +41,8 @@ static cli_opt rcs_opts[] = {
     {"out", "FILE.csv", "write the table here (default standard output)", NULL, NULL},
     {"plot", "FILE.svg", "plot dBsm against the swept variable", NULL, NULL},
     {"exr", "FILE.exr", "one aspect only: its frame as float OpenEXR (N.x N.y N.z Z A) with re, im the per-pixel PO term (m^2) at the first frequency (the PEC term: materials are not applied)", NULL, NULL},
-    {"quiet", NULL, "with --out: print nothing but errors and warnings", NULL, NULL},
+    {"json", "FILE.json", "also write the run as JSON: the settings, the warnings, the timing and the CSV's rows (the same numbers)", NULL, NULL},
+    {"quiet", NULL, "no progress, and with --out no summary: print nothing but errors and warnings", NULL, NULL},
     /* ---- materials (issue 8 section 1) ---- */
     {"material", "NAME=KIND...", "material of the model's faces named NAME (OBJ usemtl; 'default': faces without one), repeatable; KIND: pec, impedance:eta=RE[+IMj] (Z_s/eta_0) or resistive:rs=R (R_s/eta_0); other faces PEC (docs/conventions.md, Materials)", NULL, NULL},
     {"materials", "FILE", "material file: one 'NAME = KIND' per line, # comments; --material entries override it", NULL, NULL},
@@ -58,37 +62,44 @@ cli_cmd cli_cmd_rcs = {"rcs",
                        "also go_m2,go_dbsm,go_kind: the GO estimate pi |R1 R2| summed over the aspect's\n"
                        "specular points, and point, none (no specular point resolved), singly (one radius\n"
                        "beyond the image's resolution: a cylinder's line) or flat (a plate); go_m2 and\n"
-                       "go_dbsm are nan unless point.",
+                       "go_dbsm are empty unless point.  Numbers: frequencies as integers in Hz, rcs_m2, re,\n"
+                       "im as %.10e, dBsm as %.4f; a zero cross-section's dBsm is an empty field (missing\n"
+                       "to csv/pandas, MATLAB readtable and spreadsheets; docs/conventions.md).",
                        rcs_opts,
                        cmd_rcs};
 
+/* --pol: VV, HH, HV, VH or all (any case), comma separated; an empty element ("VV,", "VV,,HH")
+ * is an error. */
 static int parse_pols(const char *s, int sel[GS_NPOL])
 {
-    char buf[64], *tok, *save = NULL;
+    const char *tok, *next;
     int p;
     memset(sel, 0, GS_NPOL * sizeof *sel);
     if (!s)
         s = "VV";
-    if (strlen(s) >= sizeof buf)
+    if (strlen(s) >= 64)
         return cli_usage_error("--pol: '%s' is too long", s);
-    strcpy(buf, s);
-    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (strcmp(tok, "all") == 0) {
+    for (tok = s;; tok = next + 1) {
+        size_t n;
+        next = strchr(tok, ',');
+        n = next ? (size_t)(next - tok) : strlen(tok);
+        if (n == 0)
+            return cli_usage_error("--pol: '%s' has an empty element", s);
+        if (n == 3 && strncasecmp(tok, "all", 3) == 0) {
             for (p = 0; p < GS_NPOL; p++)
                 sel[p] = 1;
-            continue;
+        } else {
+            for (p = 0; p < GS_NPOL; p++)
+                if (n == 2 && strncasecmp(tok, gs_pol_name((gs_pol)p), 2) == 0)
+                    break;
+            if (p == GS_NPOL)
+                return cli_usage_error("--pol: unknown polarisation '%.*s' (VV, HH, HV, VH or all, any case)", (int)n, tok);
+            sel[p] = 1;
         }
-        for (p = 0; p < GS_NPOL; p++)
-            if (strcmp(tok, gs_pol_name((gs_pol)p)) == 0)
-                break;
-        if (p == GS_NPOL)
-            return cli_usage_error("--pol: unknown polarisation '%s' (VV, HH, HV, VH or all)", tok);
-        sel[p] = 1;
+        if (!next)
+            break;
     }
-    for (p = 0; p < GS_NPOL; p++)
-        if (sel[p])
-            return 0;
-    return cli_usage_error("--pol: no polarisation in '%s'", s);
+    return 0;
 }
 
 static void fmt_db(char *buf, size_t n, double db)
@@ -108,6 +119,54 @@ static void fmt_go(char *buf, size_t n, const gs_rcs_row *r)
         snprintf(buf, n, "%.4f", gs_dbsm(r->go_m2));
 }
 
+/* CSV numbers, one format per column (docs/conventions.md, CSV): angles %.10g; frequencies as
+ * integers in Hz where exact (else fixed-point to the mHz); cross-sections and amplitudes %.10e;
+ * dBsm %.4f; a value that does not exist (the dBsm of a zero cross-section, the GO estimate where
+ * there is none) an empty field, which csv/pandas, MATLAB readtable and spreadsheets all read as
+ * missing (NaN, or an empty cell). */
+static void csv_freq(char *buf, size_t n, double hz)
+{
+    if (hz == floor(hz) && fabs(hz) < 1e15)
+        snprintf(buf, n, "%.0f", hz);
+    else
+        snprintf(buf, n, "%.3f", hz);
+}
+
+static void csv_db(char *buf, size_t n, double sigma_m2)
+{
+    if (sigma_m2 > 0)
+        snprintf(buf, n, "%.4f", gs_dbsm(sigma_m2));
+    else
+        buf[0] = 0;
+}
+
+/* One CSV row's fields, as text: the one formatting of the CSV and of --json. */
+typedef struct row_text {
+    char th[32], ph[32], fq[48], sig[32], db[32], re[32], im[32], go_m2[32], go_db[32], w[128];
+    const char *pol, *go_kind;
+} row_text;
+
+static void row_fields(const gs_rcs_row *r, int p, row_text *t)
+{
+    double complex s = r->S.s[p];
+    double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
+    snprintf(t->th, sizeof t->th, "%.10g", r->theta_deg);
+    snprintf(t->ph, sizeof t->ph, "%.10g", r->phi_deg);
+    csv_freq(t->fq, sizeof t->fq, r->freq_hz);
+    t->pol = gs_pol_name((gs_pol)p);
+    snprintf(t->sig, sizeof t->sig, "%.10e", sig);
+    csv_db(t->db, sizeof t->db, sig);
+    snprintf(t->re, sizeof t->re, "%.10e", creal(s));
+    snprintf(t->im, sizeof t->im, "%.10e", cimag(s));
+    t->go_m2[0] = t->go_db[0] = 0;
+    if (r->go_kind == GS_GO_POINT && r->go_m2 > 0) {
+        snprintf(t->go_m2, sizeof t->go_m2, "%.10e", r->go_m2);
+        csv_db(t->go_db, sizeof t->go_db, r->go_m2);
+    }
+    t->go_kind = gs_go_kind_name((gs_go_kind)r->go_kind);
+    gs_warn_join(r->warnings, ";", t->w, sizeof t->w);
+}
+
 static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], int go)
 {
     size_t r;
@@ -115,27 +174,14 @@ static void write_csv(FILE *f, const gs_rcs_row *rows, size_t nrows, const int s
     fprintf(f, "theta_deg,phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im%s,warnings\n", go ? ",go_m2,go_dbsm,go_kind" : "");
     for (r = 0; r < nrows; r++)
         for (p = 0; p < GS_NPOL; p++) {
-            double complex s = rows[r].S.s[p];
-            double sig = creal(s) * creal(s) + cimag(s) * cimag(s);
-            char db[32];
+            row_text t;
             if (!sel[p])
                 continue;
-            fmt_db(db, sizeof db, gs_dbsm(sig));
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%s,%.10g,%.10g", rows[r].theta_deg, rows[r].phi_deg,
-                    rows[r].freq_hz, gs_pol_name((gs_pol)p), sig, db, creal(s), cimag(s));
-            if (go) {
-                char gdb[32];
-                fmt_go(gdb, sizeof gdb, &rows[r]);
-                if (rows[r].go_kind == GS_GO_POINT)
-                    fprintf(f, ",%.10g,%s,%s", rows[r].go_m2, gdb, gs_go_kind_name((gs_go_kind)rows[r].go_kind));
-                else
-                    fprintf(f, ",nan,nan,%s", gs_go_kind_name((gs_go_kind)rows[r].go_kind));
-            }
-            {
-                char w[128];
-                gs_warn_join(rows[r].warnings, ";", w, sizeof w);
-                fprintf(f, ",%s\n", w);
-            }
+            row_fields(&rows[r], p, &t);
+            fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s", t.th, t.ph, t.fq, t.pol, t.sig, t.db, t.re, t.im);
+            if (go)
+                fprintf(f, ",%s,%s,%s", t.go_m2, t.go_db, t.go_kind);
+            fprintf(f, ",%s\n", t.w);
         }
 }
 
@@ -339,10 +385,105 @@ fail:
 }
 /* ---- end materials ---- */
 
+/* The run's warnings, for stderr and for --json. */
+typedef struct warn_list {
+    char text[16][256];
+    int n;
+} warn_list;
+
 static void say_warning(const char *text, void *ud)
 {
-    (void)ud;
+    warn_list *w = ud;
     cli_warn("%s", text);
+    if (w && w->n < 16)
+        snprintf(w->text[w->n++], sizeof w->text[0], "%s", text);
+}
+
+/* s as a JSON string. */
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; s && *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 0x20)
+            fprintf(f, "\\u%04x", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+static void json_sweep(FILE *f, const char *key, const gs_sweep *sw)
+{
+    fprintf(f, "    \"%s\": {\"start\": %.17g, \"stop\": %.17g, \"step\": %.17g, \"n\": %zu},\n", key, sw->start,
+            sw->stop, sw->step, sw->n);
+}
+
+/* --json: settings, warnings, timing, then every CSV row with the CSV's numbers (the same
+ * formats; an empty CSV field is null). */
+static void write_json(FILE *f, const cli_cmd *cmd, const gs_rcs_job *job, const gs_machine *mach, const gs_mesh *mesh,
+                       const gs_rcs_row *rows, size_t nrows, const int sel[GS_NPOL], const gs_rcs_times *tm,
+                       const warn_list *wl, double wall_s)
+{
+    static const char *flags[] = {"target", "model", "unit", "scale", "quad", "silhouette", "subpixel-edges", "edges",
+                                  "chord", "renderer", "compute", "sweep-method", "tracer", "materials"};
+    size_t r, k;
+    int p, first = 1, go = job->terms.go_check.on;
+    fprintf(f, "{\n  \"command\": \"rcs\",\n  \"settings\": {\n");
+    for (k = 0; k < sizeof flags / sizeof *flags; k++)
+        if (cli_get(cmd, flags[k])) {
+            fprintf(f, "    ");
+            json_str(f, flags[k]);
+            fprintf(f, ": ");
+            json_str(f, cli_get(cmd, flags[k]));
+            fprintf(f, ",\n");
+        }
+    json_sweep(f, "freq_hz", &job->freq_hz);
+    json_sweep(f, "theta_deg", &job->theta_deg);
+    json_sweep(f, "phi_deg", &job->phi_deg);
+    fprintf(f, "    \"pol\": [");
+    for (p = 0; p < GS_NPOL; p++)
+        if (sel[p]) {
+            fprintf(f, "%s\"%s\"", first ? "" : ", ", gs_pol_name((gs_pol)p));
+            first = 0;
+        }
+    fprintf(f, "],\n    \"ppw\": %.17g,\n    \"res\": %d,\n    \"max_res\": %d,\n    \"machine\": ", job->req.ppw,
+            job->req.res, job->req.max_res);
+    json_str(f, mach->name);
+    fprintf(f, ",\n    \"threads\": %d,\n    \"bounces\": %d,\n    \"go_check\": %s,\n    \"triangles\": %zu\n  },\n",
+            job->threads, job->terms.sbr.bounces, go ? "true" : "false", mesh->nfaces);
+    fprintf(f, "  \"warnings\": [");
+    for (k = 0; k < (size_t)wl->n; k++) {
+        fprintf(f, "%s", k ? ", " : "");
+        json_str(f, wl->text[k]);
+    }
+    fprintf(f, "],\n  \"timing\": {\"wall_s\": %.6g, \"render_s\": %.6g, \"decode_s\": %.6g, \"sum_s\": %.6g, "
+               "\"trace_s\": %.6g, \"sim_cycles\": %llu, \"sim_frame_s\": %.6g, \"max_width\": %d, \"max_height\": %d, "
+               "\"min_ppw\": %.6g, \"capped\": %s, \"rerendered\": %zu},\n  \"rows\": [\n",
+            wall_s, tm->render_s, tm->decode_s, tm->sum_s, tm->trace_s, (unsigned long long)tm->sim_cycles, tm->sim_frame_s,
+            tm->max_width, tm->max_height, tm->min_ppw, tm->capped ? "true" : "false", tm->rerendered);
+    first = 1;
+    for (r = 0; r < nrows; r++)
+        for (p = 0; p < GS_NPOL; p++) {
+            row_text t;
+            if (!sel[p])
+                continue;
+            row_fields(&rows[r], p, &t);
+            /* the CSV's text; an empty field is null */
+            fprintf(f, "%s    {\"theta_deg\": %s, \"phi_deg\": %s, \"freq_hz\": %s, \"pol\": \"%s\", \"rcs_m2\": %s, "
+                       "\"rcs_dbsm\": %s, \"re\": %s, \"im\": %s",
+                    first ? "" : ",\n", t.th, t.ph, t.fq, t.pol, t.sig, t.db[0] ? t.db : "null", t.re, t.im);
+            first = 0;
+            if (go)
+                fprintf(f, ", \"go_m2\": %s, \"go_dbsm\": %s, \"go_kind\": \"%s\"", t.go_m2[0] ? t.go_m2 : "null",
+                        t.go_db[0] ? t.go_db : "null", t.go_kind);
+            fprintf(f, ", \"warnings\": ");
+            json_str(f, t.w);
+            fprintf(f, "}");
+        }
+    fprintf(f, "\n  ]\n}\n");
 }
 
 int cmd_rcs(cli_cmd *cmd)
@@ -359,17 +500,21 @@ int cmd_rcs(cli_cmd *cmd)
     long res, maxres;
     double ppw;
     const char *out = cli_get(cmd, "out"), *plot = cli_get(cmd, "plot");
-    const char *exr = cli_get(cmd, "exr");
-    int wrote_exr = 0;
+    const char *exr = cli_get(cmd, "exr"), *json = cli_get(cmd, "json");
+    warn_list wl;
+    double t0, wall_s;
+    gs_outfile jf;
+    int wrote_exr = 0, wrote_json = 0;
     cli_progress prog;
     gs_outfile of;
     gs_material *mats = NULL;
 
+    wl.n = 0;
     gs_mesh_init(&mesh);
     gs_rcs_job_init(&job, &mesh, &mach); /* the library's defaults are the command's */
     if (!cli_get(cmd, "freq"))
         return cli_usage_error("rcs: --freq is required (Hz)");
-    if ((st = gs_sweep_parse(cli_get(cmd, "freq"), "--freq", &job.freq_hz, &err)) ||
+    if ((st = gs_sweep_parse_freq(cli_get(cmd, "freq"), "--freq", &job.freq_hz, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "theta") ? cli_get(cmd, "theta") : "0", "--theta", &job.theta_deg, &err)) ||
         (st = gs_sweep_parse(cli_get(cmd, "phi") ? cli_get(cmd, "phi") : "0", "--phi", &job.phi_deg, &err)))
         return cli_fail(st, &err);
@@ -391,6 +536,8 @@ int cmd_rcs(cli_cmd *cmd)
         return cli_usage_error("--out: '%s' must end in .csv", out);
     if (plot && !gs_path_has_ext(plot, ".svg"))
         return cli_usage_error("--plot: '%s' must end in .svg", plot);
+    if (json && !gs_path_has_ext(json, ".json"))
+        return cli_usage_error("--json: '%s' must end in .json", json);
     if (exr && !gs_path_has_ext(exr, ".exr"))
         return cli_usage_error("--exr: '%s' must end in .exr", exr);
     if (exr && !gs_exr_available())
@@ -481,8 +628,12 @@ int cmd_rcs(cli_cmd *cmd)
     job.req.max_res = (int)maxres;
     job.req.margin_px = 2;
     cli_progress_start(&prog, "rcs");
-    job.progress = cli_progress_cb;
-    job.progress_ud = &prog;
+    if (!cli_get(cmd, "quiet")) { /* --quiet: no progress either */
+        job.progress = cli_progress_cb;
+        job.progress_ud = &prog;
+    }
+
+    t0 = cli_now();
     st = gs_rcs_run(&job, &rows, &nrows, &tm, &err);
     cli_progress_end(&prog);
     if (st) {
@@ -490,11 +641,24 @@ int cmd_rcs(cli_cmd *cmd)
         gs_mesh_release(&mesh);
         return cli_fail(st, &err);
     }
-    gs_rcs_warnings(&tm.meas, say_warning, NULL);
-    if (tm.capped)
-        cli_warn("image capped at %ld pixels (--max-res): %.2f pixels per wavelength instead of %g; "
+    wall_s = cli_now() - t0;
+    if (job.terms.po.compute == GS_COMPUTE_OPENCL) {
+        /* the device the run's contexts picked (the same gs_cl_open, the kernel from the cache), named once */
+        gs_cl *cl;
+        if (gs_cl_open(&cl, &err) == GS_OK) {
+            fprintf(stderr, "grecosim: OpenCL: %s (%s)\n", gs_cl_device_name(cl), gs_cl_fp64(cl) ? "double" : "float");
+            gs_cl_close(cl);
+        }
+    }
+    gs_rcs_warnings(&tm.meas, say_warning, &wl);
+    if (tm.capped) {
+        char cap[256];
+        snprintf(cap, sizeof cap,
+                 "image capped at %ld pixels (--max-res): %.2f pixels per wavelength instead of %g; "
                  "PO accuracy degrades below about 8 (docs/validation.md)",
                  maxres, tm.min_ppw, res ? tm.min_ppw : ppw);
+        say_warning(cap, &wl);
+    }
     rc = CLI_EXIT_OK;
     if (exr) {
         if ((st = write_exr(exr, &job, &err))) {
@@ -506,6 +670,18 @@ int cmd_rcs(cli_cmd *cmd)
     if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &err))) {
         rc = cli_fail(st, &err);
         goto done;
+    }
+    if (json) {
+        if ((st = gs_outfile_open(&jf, json, &err))) {
+            rc = cli_fail(st, &err);
+            goto done;
+        }
+        write_json(jf.f, cmd, &job, &mach, &mesh, rows, nrows, sel, &tm, &wl, wall_s);
+        if ((st = gs_outfile_commit(&jf, &err))) {
+            rc = cli_fail(st, &err);
+            goto done;
+        }
+        wrote_json = 1;
     }
     if (out) {
         if ((st = gs_outfile_open(&of, out, &err))) {
@@ -547,6 +723,8 @@ int cmd_rcs(cli_cmd *cmd)
 done:
     if (rc != CLI_EXIT_OK && wrote_exr)
         remove(exr);
+    if (rc != CLI_EXIT_OK && wrote_json)
+        remove(json);
     free(rows);
     free(mats);
     gs_mesh_release(&mesh);
