@@ -40,6 +40,15 @@ static char *slurp(const char *path)
     return buf;
 }
 
+/* The text after the n-th comma of the line s ("" if the line has fewer). */
+static const char *field_after(const char *s, int n)
+{
+    while (n > 0 && *s && *s != '\n')
+        if (*s++ == ',')
+            n--;
+    return n == 0 ? s : "";
+}
+
 int main(void)
 {
     char cmd[8192], obj[1024], mat[1024], csv1[1024], csv2[1024], dir[1024], badmat[1024];
@@ -78,11 +87,13 @@ int main(void)
     {
         /* S_HV = S_VH on every row, and VV differs from HH off normal incidence (TM vs TE) */
         double th, ph, f, sig, re, im, hv[2] = {0, 0};
-        char pol[8], db[32];
+        char pol[8];
         const char *p = strchr(first, '\n');
         int rows = 0, recip = 1, split = 0;
         double vv = 0;
-        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,%31[^,],%lf,%lf", &th, &ph, &f, pol, &sig, db, &re, &im) == 8) {
+        /* the dBsm field is empty for a zero cross-section: re, im found after the sixth comma */
+        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,", &th, &ph, &f, pol, &sig) == 5 &&
+               sscanf(field_after(p + 1, 6), "%lf,%lf", &re, &im) == 2) {
             rows++;
             if (strcmp(pol, "VV") == 0)
                 vv = sig;
