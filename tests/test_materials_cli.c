@@ -40,15 +40,6 @@ static char *slurp(const char *path)
     return buf;
 }
 
-/* The text after the n-th comma of the line s ("" if the line has fewer). */
-static const char *field_after(const char *s, int n)
-{
-    while (n > 0 && *s && *s != '\n')
-        if (*s++ == ',')
-            n--;
-    return n == 0 ? s : "";
-}
-
 int main(void)
 {
     char cmd[8192], obj[1024], mat[1024], csv1[1024], csv2[1024], dir[1024], badmat[1024];
@@ -89,11 +80,13 @@ int main(void)
         double th, ph, f, sig, re, im, hv[2] = {0, 0};
         char pol[8];
         const char *p = strchr(first, '\n');
-        int rows = 0, recip = 1, split = 0;
+        int rows = 0, recip = 1, split = 0, n = 0;
         double vv = 0;
-        /* the dBsm field is empty for a zero cross-section: re, im found after the sixth comma */
-        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,", &th, &ph, &f, pol, &sig) == 5 &&
-               sscanf(field_after(p + 1, 6), "%lf,%lf", &re, &im) == 2) {
+        /* the dBsm field is empty where sigma is exactly 0 (docs/conventions.md): skipped by strchr */
+        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,%n", &th, &ph, &f, pol, &sig, &n) == 5 && n > 0) {
+            const char *q = strchr(p + 1 + n, ',');
+            if (!q || sscanf(q + 1, "%lf,%lf", &re, &im) != 2)
+                break;
             rows++;
             if (strcmp(pol, "VV") == 0)
                 vv = sig;
