@@ -161,5 +161,7 @@ extern cli_cmd cli_cmd_convert;
 int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_ssi;
 extern cli_cmd cli_cmd_isar, cli_cmd_hrrp; /* src/cli/cmd_isar.c */
+int cmd_optimise(cli_cmd *cmd);
+extern cli_cmd cli_cmd_optimise;
 
 #endif
