@@ -1,0 +1,470 @@
+/* Sweeps and parameter objects (include/grecosim/nurbs_sweep.h) against closed forms computed
+ * here:
+ *  - revolutions (gs_nurbs_surface_revolve) of exact profiles: a semicircle gives the sphere
+ *    |p| = r, the EMCC ogive's arc gives rho(x) = sqrt(R^2 - x^2) - (R - r), a circle off the axis
+ *    the torus (rho - a)^2 + z^2 = b^2: distances on a 61 x 61 grid within 1e-12 m; then their RCS
+ *    against the built-in analytic targets (sphere at 3 GHz, ogive at 30 GHz, PO with the
+ *    silhouette and sub-pixel edge terms, as test_nurbs_targets) within 0.05 dB;
+ *  - extrusion S = C(u) + v d and ruled surfaces S = (1 - v) C0 + v C1 of two B-splines with
+ *    different knots (after clamping an unclamped one): 1e-12;
+ *  - skinning through circles of several radii: the sections interpolated to 1e-12;
+ *  - rotation-minimising frames on a planar arc: r started along the binormal stays there; the
+ *    general sweep of a circle along a half circle against the exact torus, whose deviation falls
+ *    at the rate of the cubic interpolant (h^4) as the stations double;
+ *  - caps: a closed cylinder (extruded circle + two trimmed caps) and a box tessellated
+ *    watertight, with volume and area against pi r^2 h, 2 pi r (r + h) and abc, 2(ab + bc + ca)
+ *    within the chordal bound. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "grecosim/machine.h"
+#include "grecosim/nurbs_sweep.h"
+#include "grecosim/run.h"
+#include "grecosim/targets.h"
+#include "testutil.h"
+
+#define TOL 1e-12
+#define C0 299792458.0
+
+static double max_d(double a, double b) { return a > b ? a : b; }
+
+/* max over a grid of f(S(u, v)) */
+static double grid_max(const gs_nurbs_surface *s, double (*f)(gs_vec3, const double *), const double *par)
+{
+    double u0, u1, v0, v1, worst = 0;
+    int i, j, n = 60;
+    gs_nurbs_surface_domain(s, &u0, &u1, &v0, &v1);
+    for (i = 0; i <= n; i++)
+        for (j = 0; j <= n; j++) {
+            gs_vec3 p = gs_nurbs_surface_point(s, u0 + (u1 - u0) * i / n, v0 + (v1 - v0) * j / n);
+            worst = max_d(worst, fabs(f(p, par)));
+        }
+    return worst;
+}
+
+static double f_sphere(gs_vec3 p, const double *par) { return gs_v3_norm(p) - par[0]; }
+static double f_ogive(gs_vec3 p, const double *par) /* par: R, r, axis along x */
+{
+    double rho = sqrt(p.y * p.y + p.z * p.z);
+    return rho - (sqrt(par[0] * par[0] - p.x * p.x) - (par[0] - par[1]));
+}
+static double f_torus(gs_vec3 p, const double *par) /* par: a, b, axis z */
+{
+    double rho = sqrt(p.x * p.x + p.y * p.y);
+    return sqrt((rho - par[0]) * (rho - par[0]) + p.z * p.z) - par[1];
+}
+
+static int add_surf(gs_nurbs_model *md, gs_nurbs_surface *s)
+{
+    gs_nurbs_face f;
+    gs_err e;
+    gs_nurbs_face_init(&f);
+    f.surf = *s;
+    gs_nurbs_surface_init(s);
+    if (gs_nurbs_model_add_face(md, &f, &e)) {
+        printf("add face: %s\n", e.msg);
+        gs_nurbs_face_release(&f);
+        return -1;
+    }
+    return 0;
+}
+
+/* |S|^2 for VV and HH of mesh m at one frequency over the given sweeps. */
+static size_t rcs_cut(const gs_mesh *m, double freq_hz, const char *theta, const char *phi, double *vv, double *hh,
+                      size_t cap)
+{
+    gs_rcs_job job;
+    gs_rcs_row *rows = NULL;
+    gs_machine mach;
+    size_t n = 0, i;
+    gs_err err;
+    gs_machine_default(&mach);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.edge_currents.mode = GS_EDGES_NONE;
+    job.threads = 1;
+    job.mesh = m;
+    job.machine = &mach;
+    if (gs_sweep_parse(theta, "--theta", &job.theta_deg, &err) || gs_sweep_parse(phi, "--phi", &job.phi_deg, &err))
+        return 0;
+    job.freq_hz.start = job.freq_hz.stop = freq_hz;
+    job.freq_hz.n = 1;
+    job.req.ppw = 16;
+    job.req.max_res = 4096;
+    job.req.margin_px = 2;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = 1;
+    job.terms.subpixel_edges.on = 1;
+    if (gs_rcs_run(&job, &rows, &n, NULL, &err) || n > cap) {
+        printf("rcs failed: %s\n", err.msg);
+        free(rows);
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        double complex a = rows[i].S.s[GS_POL_VV], b = rows[i].S.s[GS_POL_HH];
+        vv[i] = creal(a) * creal(a) + cimag(a) * cimag(a);
+        hh[i] = creal(b) * creal(b) + cimag(b) * cimag(b);
+    }
+    free(rows);
+    return n;
+}
+
+static void rcs_compare(const char *what, gs_nurbs_model *md, const char *spec, double freq_hz, const char *theta,
+                        const char *phi)
+{
+    double chord = C0 / freq_hz * GS_DEFAULT_CHORD_WAVELENGTHS, vv0[64], hh0[64], vv1[64], hh1[64], worst = 0, peak = 0;
+    int judged = 0;
+    gs_mesh m0, m1;
+    gs_err e;
+    size_t n0, n1, i;
+    gs_mesh_init(&m0);
+    gs_mesh_init(&m1);
+    if (gs_target_build(spec, chord, &m0, &e) || gs_nurbs_model_tessellate(md, chord, &m1, NULL, &e)) {
+        gt_check(0, "%s: build: %s", what, e.msg);
+        goto done;
+    }
+    n0 = rcs_cut(&m0, freq_hz, theta, phi, vv0, hh0, 64);
+    n1 = rcs_cut(&m1, freq_hz, theta, phi, vv1, hh1, 64);
+    if (!gt_check(n0 > 0 && n0 == n1, "%s: %zu and %zu aspects", what, n0, n1))
+        goto done;
+    for (i = 0; i < n0; i++)
+        peak = max_d(peak, max_d(vv0[i], hh0[i]));
+    /* judged where the built-in value is within 20 dB of the cut's peak, as test_nurbs_targets */
+    for (i = 0; i < n0; i++) {
+        double dv = 10 * log10(vv1[i] / vv0[i]), dh = 10 * log10(hh1[i] / hh0[i]);
+        int judge = vv0[i] >= peak / 100 && hh0[i] >= peak / 100;
+        printf("  %s aspect %zu: built-in %s VV %.4f HH %.4f dBsm, revolved VV %.4f HH %.4f dBsm%s\n", what, i, spec,
+               10 * log10(vv0[i]), 10 * log10(hh0[i]), 10 * log10(vv1[i]), 10 * log10(hh1[i]),
+               judge ? "" : " (below peak - 20 dB, not judged)");
+        if (judge) {
+            worst = max_d(worst, max_d(fabs(dv), fabs(dh)));
+            judged++;
+        }
+    }
+    gt_check(judged > 0 && worst <= 0.05,
+             "%s vs built-in %s at %g GHz (theta %s, phi %s): %d aspects judged, worst |diff| %.4f dB (<= 0.05)", what,
+             spec, freq_hz / 1e9, theta, phi, judged, worst);
+done:
+    gs_mesh_release(&m0);
+    gs_mesh_release(&m1);
+}
+
+static void revolutions(void)
+{
+    gs_nurbs_curve arc;
+    gs_nurbs_surface s;
+    gs_nurbs_model md;
+    gs_err e;
+    double par[2], w, err1;
+    gs_nurbs_curve_init(&arc);
+    gs_nurbs_surface_init(&s);
+    /* sphere r = 0.5: the semicircle from the south pole through +x to the north pole, about z */
+    gs_nurbs_model_init(&md);
+    par[0] = 0.5;
+    if (!gs_nurbs_curve_arc(&arc, gs_v3(0, 0, 0), gs_v3(0, 0, -1), gs_v3(1, 0, 0), 0.5, 0, GS_PI, &e) &&
+        !gs_nurbs_surface_revolve(&s, &arc, gs_v3(0, 0, 0), gs_v3(0, 0, 1), 2 * GS_PI, &e)) {
+        err1 = grid_max(&s, f_sphere, par);
+        gt_check(err1 <= TOL, "revolved semicircle: max ||p| - r| = %.3g m (tol %g)", err1, TOL);
+        if (!add_surf(&md, &s))
+            rcs_compare("revolved sphere r=0.5", &md, "sphere:r=0.5", 3e9, "0:90:45", "0:90:90");
+    } else {
+        gt_check(0, "sphere profile: %s", e.msg);
+    }
+    gs_nurbs_model_release(&md);
+    /* EMCC ogive: L = 0.254, r = 0.0254, the arc about (0, -(R - r)) revolved about x */
+    gs_nurbs_model_init(&md);
+    {
+        double L = 0.254, r = 0.0254, R = (0.25 * L * L + r * r) / (2 * r), t0 = asin(0.5 * L / R);
+        par[0] = R;
+        par[1] = r;
+        if (!gs_nurbs_curve_arc(&arc, gs_v3(0, -(R - r), 0), gs_v3(0, 1, 0), gs_v3(1, 0, 0), R, -t0, t0, &e)) {
+            /* the tips exactly on the axis (the arc's ends are there to rounding) */
+            gs_nurbs_curve_get_point(&arc, 0, &w);
+            gs_nurbs_curve_set_point(&arc, 0, gs_v3(-0.5 * L, 0, 0), w);
+            gs_nurbs_curve_get_point(&arc, arc.ncp - 1, &w);
+            gs_nurbs_curve_set_point(&arc, arc.ncp - 1, gs_v3(0.5 * L, 0, 0), w);
+        }
+        if (!gs_nurbs_surface_revolve(&s, &arc, gs_v3(0, 0, 0), gs_v3(1, 0, 0), 2 * GS_PI, &e)) {
+            err1 = grid_max(&s, f_ogive, par);
+            gt_check(err1 <= TOL, "revolved ogive arc: max |rho - rho(x)| = %.3g m (tol %g)", err1, TOL);
+            if (!add_surf(&md, &s))
+                rcs_compare("revolved ogive", &md, "ogive", 30e9, "90", "0:90:15");
+        } else {
+            gt_check(0, "ogive: %s", e.msg);
+        }
+    }
+    gs_nurbs_model_release(&md);
+    /* torus a = 1, b = 0.3: the circle about (1, 0, 0) in the xz-plane, about z */
+    par[0] = 1;
+    par[1] = 0.3;
+    if (!gs_nurbs_curve_arc(&arc, gs_v3(1, 0, 0), gs_v3(1, 0, 0), gs_v3(0, 0, 1), 0.3, 0, 2 * GS_PI, &e) &&
+        !gs_nurbs_surface_revolve(&s, &arc, gs_v3(0, 0, 0), gs_v3(0, 0, 1), 2 * GS_PI, &e)) {
+        err1 = grid_max(&s, f_torus, par);
+        gt_check(err1 <= TOL, "revolved circle: max torus distance = %.3g m (tol %g)", err1, TOL);
+    } else {
+        gt_check(0, "torus: %s", e.msg);
+    }
+    gs_nurbs_curve_release(&arc);
+    gs_nurbs_surface_release(&s);
+}
+
+/* a cubic B-spline through fixed points with the given knots */
+static void bspline(gs_nurbs_curve *c, int ncp, const double *knots, double z, double scale)
+{
+    int i;
+    gs_err e;
+    gs_nurbs_curve_alloc(c, 3, ncp, &e);
+    memcpy(c->knots, knots, (size_t)(ncp + 4) * sizeof(double));
+    for (i = 0; i < ncp; i++)
+        gs_nurbs_curve_set_point(c, i, gs_v3(scale * i, scale * sin(i), z + 0.1 * cos(3 * i)), 1);
+}
+
+static void extrude_ruled(void)
+{
+    static const double k0[] = {0, 0, 0, 0, 0.3, 0.6, 1, 1, 1, 1};               /* 6 points */
+    static const double k1[] = {-3, -2, -1, 0, 1, 2, 3, 4, 5, 6, 7};            /* unclamped, 7 points, [0, 4] */
+    gs_nurbs_curve c0, c1, cc[2];
+    gs_nurbs_surface s;
+    gs_err e;
+    gs_vec3 d = gs_v3(0.2, -0.4, 1.5);
+    double worst = 0, worst_c = 0;
+    int i, j, n = 40;
+    gs_nurbs_curve_init(&c0);
+    gs_nurbs_curve_init(&c1);
+    gs_nurbs_curve_init(&cc[0]);
+    gs_nurbs_curve_init(&cc[1]);
+    gs_nurbs_surface_init(&s);
+    bspline(&c0, 6, k0, 0, 1);
+    bspline(&c1, 7, k1, 2, 0.7);
+    if (gs_nurbs_surface_extrude(&s, &c0, d, &e)) {
+        gt_check(0, "extrude: %s", e.msg);
+        return;
+    }
+    for (i = 0; i <= n; i++)
+        for (j = 0; j <= n; j++) {
+            double u = (double)i / n, v = (double)j / n;
+            gs_vec3 ref = gs_v3_add(gs_nurbs_curve_point(&c0, u), gs_v3_scale(d, v));
+            worst = max_d(worst, gs_v3_norm(gs_v3_sub(ref, gs_nurbs_surface_point(&s, u, v))));
+        }
+    gt_check(worst <= TOL, "extrusion: max |S - (C(u) + v d)| = %.3g (tol %g)", worst, TOL);
+    /* compatible: clamping the unclamped curve and merging knots leave both curves unchanged */
+    {
+        gs_nurbs_curve in[2];
+        in[0] = c0;
+        in[1] = c1;
+        if (gt_check(!gs_nurbs_curves_compatible(2, in, cc, &e), "compatible curves made (clamped, knots merged)")) {
+            for (i = 0; i <= 200; i++) {
+                double t = i / 200.0;
+                worst_c = max_d(worst_c, gs_v3_norm(gs_v3_sub(gs_nurbs_curve_point(&cc[0], t), gs_nurbs_curve_point(&c0, t))));
+                worst_c = max_d(worst_c, gs_v3_norm(gs_v3_sub(gs_nurbs_curve_point(&cc[1], t),
+                                                                 gs_nurbs_curve_point(&c1, 4 * t))));
+            }
+            gt_check(worst_c <= TOL && cc[0].ncp == cc[1].ncp && cc[0].knots[0] == 0 && cc[1].knots[3] == 0 &&
+                         !memcmp(cc[0].knots, cc[1].knots, (size_t)cc[0].nknots * sizeof(double)),
+                     "compatible curves: same knots (%d points each, clamped on [0, 1]), max change %.3g (tol %g)",
+                     cc[0].ncp, worst_c, TOL);
+        }
+    }
+    worst = 0;
+    if (!gs_nurbs_surface_ruled(&s, &c0, &c1, &e) || gt_check(0, "ruled: %s", e.msg)) {
+        for (i = 0; i <= n; i++)
+            for (j = 0; j <= n; j++) {
+                double u = (double)i / n, v = (double)j / n;
+                gs_vec3 ref = gs_v3_add(gs_v3_scale(gs_nurbs_curve_point(&c0, u), 1 - v),
+                                        gs_v3_scale(gs_nurbs_curve_point(&c1, 4 * u), v));
+                worst = max_d(worst, gs_v3_norm(gs_v3_sub(ref, gs_nurbs_surface_point(&s, u, v))));
+            }
+        gt_check(worst <= TOL, "ruled surface: max |S - ((1-v) C0 + v C1)| = %.3g (tol %g)", worst, TOL);
+    }
+    gs_nurbs_curve_release(&c0);
+    gs_nurbs_curve_release(&c1);
+    gs_nurbs_curve_release(&cc[0]);
+    gs_nurbs_curve_release(&cc[1]);
+    gs_nurbs_surface_release(&s);
+}
+
+static void skinning(void)
+{
+    enum { NS = 6 };
+    gs_nurbs_curve sec[NS];
+    gs_nurbs_surface s;
+    gs_err e;
+    double v[NS], worst = 0;
+    int k, i;
+    gs_nurbs_surface_init(&s);
+    for (k = 0; k < NS; k++) {
+        double r = 0.5 + 0.3 * sin(k), z = k * 0.4 + 0.05 * k * k;
+        gs_nurbs_curve_init(&sec[k]);
+        gs_nurbs_curve_arc(&sec[k], gs_v3(0.1 * k, 0, z), gs_v3(1, 0, 0), gs_v3(0, 1, 0), r, 0, 2 * GS_PI, &e);
+    }
+    if (!gs_nurbs_surface_skin(&s, NS, sec, 3, v, &e) || gt_check(0, "skin: %s", e.msg)) {
+        for (k = 0; k < NS; k++)
+            for (i = 0; i <= 100; i++) {
+                double u = i / 100.0;
+                worst = max_d(worst, gs_v3_norm(gs_v3_sub(gs_nurbs_surface_point(&s, u, v[k]),
+                                                            gs_nurbs_curve_point(&sec[k], u))));
+            }
+        gt_check(worst <= TOL, "skin through %d circles (degree %d in v): max |S(u, v_k) - section k| = %.3g (tol %g)",
+                 NS, s.degree_v, worst, TOL);
+    }
+    for (k = 0; k < NS; k++)
+        gs_nurbs_curve_release(&sec[k]);
+    gs_nurbs_surface_release(&s);
+}
+
+static void general_sweep(void)
+{
+    gs_nurbs_curve path, prof;
+    gs_nurbs_surface s;
+    gs_sweep_frame fr[9];
+    gs_err e;
+    double par[2] = {1, 0.2}, dev[4], worst = 0;
+    int k, nst;
+    gs_nurbs_curve_init(&path);
+    gs_nurbs_curve_init(&prof);
+    gs_nurbs_surface_init(&s);
+    /* half circle of radius 1 about z in the xy-plane; the profile a circle of radius 0.2 in the
+     * frame's (r, s) plane */
+    gs_nurbs_curve_arc(&path, gs_v3(0, 0, 0), gs_v3(1, 0, 0), gs_v3(0, 1, 0), 1, 0, GS_PI, &e);
+    gs_nurbs_curve_arc(&prof, gs_v3(0, 0, 0), gs_v3(1, 0, 0), gs_v3(0, 1, 0), 0.2, 0, 2 * GS_PI, &e);
+    if (!gs_sweep_frames(&path, gs_v3(0, 0, 1), 9, 32, fr, &e) || gt_check(0, "frames: %s", e.msg)) {
+        for (k = 0; k < 9; k++)
+            worst = max_d(worst, gs_v3_norm(gs_v3_sub(fr[k].r, gs_v3(0, 0, 1))));
+        gt_check(worst <= TOL, "rotation-minimising frame on a planar arc: r stays on the binormal, max %.3g (tol %g)",
+                 worst, TOL);
+    }
+    for (k = 0, nst = 3; k < 4; k++, nst = 2 * nst - 1) {
+        if (gs_nurbs_surface_sweep(&s, &prof, &path, gs_v3(0, 0, 1), nst, 3, &e)) {
+            gt_check(0, "sweep with %d stations: %s", nst, e.msg);
+            return;
+        }
+        dev[k] = grid_max(&s, f_torus, par);
+        printf("general sweep of a circle (r 0.2) along a half circle (R 1), %d stations, cubic in v: max torus "
+               "distance %.3e m\n",
+               nst, dev[k]);
+    }
+    /* the interpolant's error between stations falls as h^4 (ratio 16 per halving); the ends'
+     * not-a-knot-like conditions make the first halvings slower: judged on the last */
+    gt_check(dev[3] < dev[2] && dev[2] / dev[3] >= 12,
+             "general sweep converges to the torus: 17 stations %.3e m, 9 stations %.3e m, ratio %.1f (>= 12, h^4 "
+             "gives 16)",
+             dev[3], dev[2], dev[2] / dev[3]);
+    /* straight path: the sweep is exact (a translation of the profile) */
+    gs_nurbs_curve_line(&path, gs_v3(0, 0, 0), gs_v3(0.3, 0.2, 2), &e);
+    if (!gs_nurbs_surface_sweep(&s, &prof, &path, gs_v3(1, 0, 0), 4, 3, &e)) {
+        double u, v, worst2 = 0;
+        gs_vec3 t = gs_v3_unit(gs_v3(0.3, 0.2, 2)), r = gs_v3_unit(gs_v3_sub(gs_v3(1, 0, 0), gs_v3_scale(t, t.x)));
+        gs_vec3 sv = gs_v3_cross(t, r);
+        for (u = 0; u <= 1; u += 0.05)
+            for (v = 0; v <= 1; v += 0.05) {
+                gs_vec3 p = gs_nurbs_curve_point(&prof, u), q = gs_v3_scale(gs_v3(0.3, 0.2, 2), v);
+                q = gs_v3_add(q, gs_v3_add(gs_v3_scale(r, p.x), gs_v3_scale(sv, p.y)));
+                worst2 = max_d(worst2, gs_v3_norm(gs_v3_sub(q, gs_nurbs_surface_point(&s, u, v))));
+            }
+        gt_check(worst2 <= TOL, "sweep along a straight path: max |S - (path + profile)| = %.3g (tol %g)", worst2, TOL);
+    }
+    gs_nurbs_curve_release(&path);
+    gs_nurbs_curve_release(&prof);
+    gs_nurbs_surface_release(&s);
+}
+
+/* volume by the divergence theorem (sum of signed tetrahedra from the origin) */
+static double mesh_volume(const gs_mesh *m)
+{
+    double v = 0;
+    size_t f;
+    for (f = 0; f < m->nfaces; f++) {
+        gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
+        v += gs_v3_dot(a, gs_v3_cross(b, c)) / 6;
+    }
+    return v;
+}
+
+static void solid_check(const char *what, const gs_nurbs_model *md, double chord, double vol_ref, double area_ref,
+                        double vol_tol, double area_tol)
+{
+    gs_mesh m;
+    gs_err e;
+    gs_mesh_init(&m);
+    if (gs_nurbs_model_tessellate(md, chord, &m, NULL, &e)) {
+        gt_check(0, "%s: tessellate: %s", what, e.msg);
+        return;
+    }
+    {
+        size_t open = gt_open_edges(&m);
+        double vol = mesh_volume(&m), area = gt_mesh_area(&m);
+        gt_check(open == 0, "%s: %zu triangles, %zu open edges (watertight)", what, m.nfaces, open);
+        gt_check(fabs(vol - vol_ref) <= vol_tol,
+                 "%s: volume %.9f m^3, exact %.9f, diff %.3g (chordal bound %.3g)", what, vol, vol_ref,
+                 vol - vol_ref, vol_tol);
+        gt_check(fabs(area - area_ref) <= area_tol, "%s: area %.9f m^2, exact %.9f, diff %.3g (bound %.3g)", what,
+                 area, area_ref, area - area_ref, area_tol);
+    }
+    gs_mesh_release(&m);
+}
+
+static void caps_and_box(void)
+{
+    gs_nurbs_model md;
+    gs_nurbs_curve circ;
+    gs_nurbs_face f;
+    gs_err e;
+    double r = 0.4, h = 1.1, chord = 1e-4, A, V;
+    gs_nurbs_model_init(&md);
+    gs_nurbs_curve_init(&circ);
+    gs_nurbs_face_init(&f);
+    gs_nurbs_curve_arc(&circ, gs_v3(0, 0, 0), gs_v3(1, 0, 0), gs_v3(0, 1, 0), r, 0, 2 * GS_PI, &e);
+    if (gs_nurbs_surface_extrude(&f.surf, &circ, gs_v3(0, 0, h), &e) || gs_nurbs_model_add_face(&md, &f, &e) ||
+        gs_nurbs_face_cap(&f, 1, &circ, gs_v3(0, 0, -1), &e) || gs_nurbs_model_add_face(&md, &f, &e)) {
+        gt_check(0, "cylinder: %s", e.msg);
+        goto done;
+    }
+    {
+        gs_nurbs_curve top;
+        gs_nurbs_curve_init(&top);
+        gs_nurbs_curve_arc(&top, gs_v3(0, 0, h), gs_v3(1, 0, 0), gs_v3(0, 1, 0), r, 0, 2 * GS_PI, &e);
+        if (gs_nurbs_face_cap(&f, 1, &top, gs_v3(0, 0, 1), &e) || gs_nurbs_model_add_face(&md, &f, &e)) {
+            gt_check(0, "top cap: %s", e.msg);
+            gs_nurbs_curve_release(&top);
+            goto done;
+        }
+        gs_nurbs_curve_release(&top);
+    }
+    /* The mesh's rim is a polygon inscribed within the chord: volume and area are short of the
+     * exact ones by at most chord x (the surface area), plus rounding. */
+    A = 2 * GS_PI * r * (r + h);
+    V = GS_PI * r * r * h;
+    solid_check("extruded circle with two caps", &md, chord, V, A, chord * A, 2 * chord * 2 * GS_PI * r * (h + 2));
+    gs_nurbs_model_release(&md);
+    gs_nurbs_model_init(&md);
+    if (!gs_nurbs_model_add_box(&md, 0.3, 0.5, 0.7, 0, &e) || gt_check(0, "box: %s", e.msg))
+        solid_check("box 0.3 x 0.5 x 0.7", &md, 1e-3, 0.3 * 0.5 * 0.7, 2 * (0.15 + 0.35 + 0.21), 1e-12, 1e-12);
+    /* a cap of an open or non-planar loop is refused */
+    {
+        gs_nurbs_curve half;
+        gs_nurbs_curve_init(&half);
+        gs_nurbs_curve_arc(&half, gs_v3(0, 0, 0), gs_v3(1, 0, 0), gs_v3(0, 1, 0), r, 0, GS_PI, &e);
+        gt_check(gs_nurbs_face_cap(&f, 1, &half, gs_v3(0, 0, 1), &e) == GS_ERR_ARG, "cap of a half circle refused: %s",
+                 e.msg);
+        gs_nurbs_curve_set_point(&circ, 2, gs_v3(r, r, 0.01), sqrt(0.5));
+        gt_check(gs_nurbs_face_cap(&f, 1, &circ, gs_v3(0, 0, 1), &e) == GS_ERR_ARG, "cap of a non-planar loop refused: %s",
+                 e.msg);
+        gs_nurbs_curve_release(&half);
+    }
+done:
+    gs_nurbs_face_release(&f);
+    gs_nurbs_curve_release(&circ);
+    gs_nurbs_model_release(&md);
+}
+
+int main(void)
+{
+    revolutions();
+    extrude_ruled();
+    skinning();
+    general_sweep();
+    caps_and_box();
+    return gt_finish("test_sweeps");
+}
