@@ -698,7 +698,7 @@ static void test_list(void)
     const gs_target_info *t;
     size_t n = 0;
     static const char *want[] = {"sphere", "plate", "disc", "cylinder", "ellipsoid", "dihedral", "trihedral", "almond",
-                                 "ogive"};
+                                 "ogive", "box", "double-ogive", "cone-sphere", "cone-sphere-gap"};
     size_t i;
     for (t = gs_targets_list(); t->name; t++) {
         const gs_target_param *p;

@@ -70,6 +70,13 @@ gs_status gs_nurbs_face_cap(gs_nurbs_face *f, int ncurves, const gs_nurbs_curve 
 gs_status gs_nurbs_model_add_box(gs_nurbs_model *md, double a, double b, double c, int mat,
                                  gs_err *err);
 
+/* Append one face per profile curve, each revolved by a full turn about the axis through
+ * axis_point along axis_dir (gs_nurbs_surface_revolve), material mat.  A profile chained head to
+ * tail and run in one sense gives consistently oriented faces whose shared rims are the same
+ * circles (the tessellator closes them watertight); ends on the axis are poles. */
+gs_status gs_nurbs_model_add_revolved(gs_nurbs_model *md, int n, const gs_nurbs_curve *profile,
+                                      gs_vec3 axis_point, gs_vec3 axis_dir, int mat, gs_err *err);
+
 /* Apply p' = R p + t to every control point of the model (R a rotation: exact on the
  * homogeneous points). */
 void gs_nurbs_model_transform(gs_nurbs_model *md, const double R[3][3], gs_vec3 t);

@@ -608,6 +608,25 @@ gs_status gs_nurbs_model_add_box(gs_nurbs_model *md, double a, double b, double 
     return GS_OK;
 }
 
+gs_status gs_nurbs_model_add_revolved(gs_nurbs_model *md, int n, const gs_nurbs_curve *profile,
+                                      gs_vec3 axis_point, gs_vec3 axis_dir, int mat, gs_err *err)
+{
+    gs_status st;
+    int k;
+    for (k = 0; k < n; k++) {
+        gs_nurbs_face f;
+        gs_nurbs_face_init(&f);
+        if ((st = gs_nurbs_surface_revolve(&f.surf, &profile[k], axis_point, axis_dir, 2 * GS_PI, err)))
+            return st;
+        f.material = mat;
+        if ((st = gs_nurbs_model_add_face(md, &f, err))) {
+            gs_nurbs_face_release(&f);
+            return st;
+        }
+    }
+    return GS_OK;
+}
+
 void gs_nurbs_model_transform(gs_nurbs_model *md, const double R[3][3], gs_vec3 t)
 {
     int f, i;

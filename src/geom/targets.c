@@ -73,6 +73,28 @@ static const gs_target_param p_ogive[] = {{"length", "0.254", "tip-to-tip length
                                           {"radius", "0.0254", "maximum radius (at x = 0), m"},
                                           {NULL, NULL, NULL}};
 
+static const gs_target_param p_box[] = {{"a", "1", "side along x, m"},
+                                        {"b", "1", "side along y, m"},
+                                        {"c", "1", "side along z, m"},
+                                        {NULL, NULL, NULL}};
+/* EMCC double ogive, cone-sphere and cone-sphere with gap (Woo, Wang, Schuh and Sanders 1993):
+ * dimensions and their sources in docs/modelling.md. */
+static const gs_target_param p_double_ogive[] = {
+    {"length1", "0.127", "front half: tip (x = -length1) to the joint at x = 0, m (EMCC: 5 in)"},
+    {"length2", "0.0635", "rear half: joint to the tip at x = +length2, m (EMCC: 2.5 in)"},
+    {"radius", "0.0254", "radius at the joint, m (EMCC: 1 in)"},
+    {NULL, NULL, NULL}};
+static const gs_target_param p_cone_sphere[] = {
+    {"length", "0.6050534", "cone from the tip to the tangent circle, m (EMCC: 23.821 in)"},
+    {"radius", "0.0748538", "sphere radius, m (EMCC: 2.947 in)"},
+    {NULL, NULL, NULL}};
+static const gs_target_param p_cone_sphere_gap[] = {
+    {"length", "0.6050534", "cone from the tip to the tangent circle, m (EMCC: 23.821 in)"},
+    {"radius", "0.0748538", "sphere radius, m (EMCC: 2.947 in)"},
+    {"gap_width", "0.00635", "groove width along x, ending at the junction, m"},
+    {"gap_depth", "0.00635", "groove depth below the junction radius, m"},
+    {NULL, NULL, NULL}};
+
 static const gs_target_info target_table[] = {
     {"sphere", "sphere of radius r centred at the origin", p_sphere},
     {"plate", "flat rectangular plate a (along x) by b (along y), centred, normal +z", p_plate},
@@ -95,6 +117,18 @@ static const gs_target_info target_table[] = {
      "EMCC ogive: axis x, tips at x=+-length/2, circular-arc profile, maximum radius at x=0 "
      "(default 10 in by 1 in)",
      p_ogive},
+    {"box", "rectangular box a x b x c along x, y, z, centred (a solid of six flat faces)", p_box},
+    {"double-ogive",
+     "EMCC double ogive: axis x, two half-ogives joined at their maximum radius at x=0, tips at "
+     "x=-length1 and x=+length2",
+     p_double_ogive},
+    {"cone-sphere",
+     "EMCC cone-sphere: tip at the origin, axis +x, cone tangent to a sphere (half-angle 7 deg by "
+     "default), rear pole at the far end",
+     p_cone_sphere},
+    {"cone-sphere-gap",
+     "EMCC cone-sphere with a circumferential groove on the cone ending at the cone-sphere junction",
+     p_cone_sphere_gap},
     {NULL, NULL, NULL}};
 
 const gs_target_info *gs_targets_list(void) { return target_table; }
@@ -1142,8 +1176,67 @@ static gs_status t_ogive(const double *v, const char *const *txt, double chord, 
     return build_body(&b, chord, spec, m, err);
 }
 
-static const target_builder builders[] = {t_sphere,   t_plate,    t_disc,      t_cylinder, t_ellipsoid,
-                                          t_dihedral, t_trihedral, t_almond,   t_ogive};
+/* One per entry of target_table; NULL: the target exists only as its NURBS form (built with
+ * gs_target_build_nurbs and tessellated, whatever repr says). */
+static const target_builder builders[] = {t_sphere,   t_plate,     t_disc,   t_cylinder, t_ellipsoid,
+                                          t_dihedral, t_trihedral, t_almond, t_ogive,    NULL,
+                                          NULL,       NULL,        NULL};
+
+/* the placement keys, in the order of gs_target_spec.place */
+static const char *const place_keys[6] = {"cx", "cy", "cz", "rx", "ry", "rz"};
+
+/* cos and sin of an angle in degrees, exact at multiples of 90 */
+static void cos_sin_deg(double deg, double *c, double *s)
+{
+    double q = deg / 90.0;
+    if (q == nearbyint(q)) {
+        static const double cq[4] = {1, 0, -1, 0}, sq[4] = {0, 1, 0, -1};
+        long m = ((long)fmod(q, 4.0) + 4) % 4;
+        *c = cq[m];
+        *s = sq[m];
+        return;
+    }
+    *c = cos(deg * GS_PI / 180.0);
+    *s = sin(deg * GS_PI / 180.0);
+}
+
+void gs_target_placement(const gs_target_spec *p, double R[3][3])
+{
+    double cx, sx, cy, sy, cz, sz;
+    cos_sin_deg(p->place[3], &cx, &sx);
+    cos_sin_deg(p->place[4], &cy, &sy);
+    cos_sin_deg(p->place[5], &cz, &sz);
+    /* Rz Ry Rx */
+    R[0][0] = cz * cy;
+    R[0][1] = cz * sy * sx - sz * cx;
+    R[0][2] = cz * sy * cx + sz * sx;
+    R[1][0] = sz * cy;
+    R[1][1] = sz * sy * sx + cz * cx;
+    R[1][2] = sz * sy * cx - cz * sx;
+    R[2][0] = -sy;
+    R[2][1] = cy * sx;
+    R[2][2] = cy * cx;
+}
+
+/* Move a built mesh by the spec's placement: positions R p + c, normals R n. */
+static void place_mesh(const gs_target_spec *p, gs_mesh *m)
+{
+    double R[3][3];
+    size_t i;
+    gs_target_placement(p, R);
+    for (i = 0; i < m->nverts; i++) {
+        gs_vec3 q = m->pos[i];
+        m->pos[i] = gs_v3(R[0][0] * q.x + R[0][1] * q.y + R[0][2] * q.z + p->place[0],
+                          R[1][0] * q.x + R[1][1] * q.y + R[1][2] * q.z + p->place[1],
+                          R[2][0] * q.x + R[2][1] * q.y + R[2][2] * q.z + p->place[2]);
+        if (m->nrm) {
+            q = m->nrm[i];
+            m->nrm[i] = gs_v3(R[0][0] * q.x + R[0][1] * q.y + R[0][2] * q.z,
+                              R[1][0] * q.x + R[1][1] * q.y + R[1][2] * q.z,
+                              R[2][0] * q.x + R[2][1] * q.y + R[2][2] * q.z);
+        }
+    }
+}
 
 /* ---------------------------------------------------------------- spec parser ---- */
 
@@ -1178,6 +1271,7 @@ gs_status gs_target_spec_parse(const char *spec, gs_target_spec *ps, gs_err *err
     const char **txt = ps->txt;
     double *val = ps->val;
     const char *repr = NULL;
+    int placed_seen[6] = {0, 0, 0, 0, 0, 0};
     const gs_target_info *t = NULL;
     size_t ti, np = 0, i;
 
@@ -1185,6 +1279,8 @@ gs_status gs_target_spec_parse(const char *spec, gs_target_spec *ps, gs_err *err
     ps->target = NULL;
     ps->index = -1;
     ps->repr_nurbs = 0;
+    ps->placed = 0;
+    memset(ps->place, 0, sizeof ps->place);
 
     if (!spec)
         return gs_err_set(err, GS_ERR_ARG, "target: no spec given");
@@ -1244,12 +1340,31 @@ gs_status gs_target_spec_parse(const char *spec, gs_target_spec *ps, gs_err *err
                     return gs_err_set(err, GS_ERR_ARG,
                                       "target '%s': %s has no NURBS form (repr=nurbs: " GS_TARGETS_NURBS_LIST ")", spec,
                                       t->name);
+                if (strcmp(value, "mesh") == 0 && !builders[ti])
+                    return gs_err_set(err, GS_ERR_ARG, "target '%s': %s is built from its NURBS form only (repr=nurbs)",
+                                      spec, t->name);
                 repr = value;
                 ps->repr_nurbs = strcmp(value, "nurbs") == 0;
                 item = next;
                 continue;
             }
             /* END repr */
+            /* BEGIN placement keys cx, cy, cz (m), rx, ry, rz (degrees): any finite value */
+            for (i = 0; i < 6; i++)
+                if (strcmp(key, place_keys[i]) == 0)
+                    break;
+            if (i < 6) {
+                if (placed_seen[i])
+                    return gs_err_set(err, GS_ERR_ARG, "target '%s': duplicate key '%s'", spec, key);
+                if (gs_parse_double(value, &ps->place[i]) || !isfinite(ps->place[i]))
+                    return gs_err_set(err, GS_ERR_ARG, "target '%s': %s must be a finite number (%s), got '%s'", spec,
+                                      key, i < 3 ? "translation, m" : "rotation, degrees", value);
+                placed_seen[i] = 1;
+                ps->placed = 1;
+                item = next;
+                continue;
+            }
+            /* END placement keys */
             for (i = 0; i < np; i++)
                 if (strcmp(t->params[i].key, key) == 0)
                     break;
@@ -1300,6 +1415,8 @@ gs_status gs_target_spec_parse(const char *spec, gs_target_spec *ps, gs_err *err
     }
     ps->target = t;
     ps->index = (int)ti;
+    if (!builders[ti])
+        ps->repr_nurbs = 1;
     return GS_OK;
 }
 
@@ -1339,6 +1456,8 @@ gs_status gs_target_build(const char *spec, double chord_m, gs_mesh *m, gs_err *
             }
         } else { /* END repr=nurbs */
             st = builders[ps.index](ps.val, ps.txt, chord_m, spec, &out, &local);
+            if (!st && ps.placed) /* the NURBS path is placed by gs_target_build_nurbs */
+                place_mesh(&ps, &out);
         }
         if (st) {
             if (!local.msg[0])

@@ -16,7 +16,12 @@
  *    origin, S(u, v) = u ((1 - v) P + v Q), exactly the triangle (0, P, Q);
  *  - ogive: the circular arc rho(x) = sqrt(R^2 - x^2) - (R - r), R = (L^2/4 + r^2) / (2 r),
  *    from tip to tip (gs_nurbs_curve_arc), revolved about the x axis; its end points are put
- *    exactly on the axis so that the tips are poles.
+ *    exactly on the axis so that the tips are poles;
+ *  - box: six bilinear patches (gs_nurbs_model_add_box);
+ *  - double-ogive, cone-sphere, cone-sphere-gap (EMCC, docs/modelling.md): a profile chain in the
+ *    xy-plane (arcs and lines, run from the front tip to the rear) revolved about the x axis, one
+ *    face per piece (gs_nurbs_model_add_revolved); the shared rims are the same circles.
+ * Placement keys (cx, cy, cz, rx, ry, rz) move the finished model (gs_nurbs_model_transform).
  * Round faces are untrimmed patches with a collapsed side rather than trimmed squares: the
  * boundary is then an iso-parameter line of the patch (its tessellation lies on the exact rim,
  * and the cylinder's cap and side have the same rim parametrisation), nothing depends on the
@@ -25,14 +30,16 @@
  * faces (plate, disc, dihedral, trihedral) face the same side as the analytic ones.
  */
 #include "grecosim/nurbs_model.h"
+#include "grecosim/nurbs_sweep.h"
 
 #include "targets_spec.h"
 
 #include <math.h>
 #include <string.h>
 
-static const char *const nurbs_targets[] = {"sphere",    "plate",    "disc",      "cylinder",
-                                            "ellipsoid", "dihedral", "trihedral", "ogive"};
+static const char *const nurbs_targets[] = {"sphere",    "plate",    "disc",        "cylinder",
+                                            "ellipsoid", "dihedral", "trihedral",   "ogive",
+                                            "box",       "double-ogive", "cone-sphere", "cone-sphere-gap"};
 
 int gs_target_has_nurbs(const char *name)
 {
@@ -226,6 +233,122 @@ static gs_status n_ogive(const gs_target_spec *p, gs_nurbs_model *md, gs_err *er
     return add_surface(md, &s, err);
 }
 
+static gs_status n_box(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
+{
+    int mat;
+    gs_status st = gs_nurbs_model_material(md, "default", &mat, err);
+    return st ? st : gs_nurbs_model_add_box(md, p->val[0], p->val[1], p->val[2], mat, err);
+}
+
+/* Revolve the n-piece profile chain about the x axis (material "default") and release it. */
+static gs_status revolve_profile(gs_nurbs_model *md, gs_nurbs_curve *prof, int n, gs_err *err)
+{
+    int mat, k;
+    gs_status st = gs_nurbs_model_material(md, "default", &mat, err);
+    if (!st)
+        st = gs_nurbs_model_add_revolved(md, n, prof, gs_v3(0, 0, 0), gs_v3(1, 0, 0), mat, err);
+    for (k = 0; k < n; k++)
+        gs_nurbs_curve_release(&prof[k]);
+    return st;
+}
+
+/* Put the end point (first or last control point) of a profile curve exactly at q (weight kept):
+ * the ends computed through sin and cos land on the axis or the next piece only to rounding. */
+static void pin_end(gs_nurbs_curve *c, int last, gs_vec3 q)
+{
+    double w;
+    int i = last ? c->ncp - 1 : 0;
+    gs_nurbs_curve_get_point(c, i, &w);
+    gs_nurbs_curve_set_point(c, i, q, w);
+}
+
+/*
+ * PURPOSE  EMCC double ogive: two half-ogives joined at their common maximum radius r at x = 0,
+ *          front tip at x = -length1, rear tip at x = +length2.
+ * METHOD   each half is the arc of radius R = (L^2 + r^2) / (2 r) about (0, -(R - r)) from its
+ *          tip to the joint (horizontal there), tip half-angle asin(L / R).
+ */
+static gs_status n_double_ogive(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
+{
+    double L1 = p->val[0], L2 = p->val[1], r = p->val[2];
+    double R1 = (L1 * L1 + r * r) / (2 * r), R2 = (L2 * L2 + r * r) / (2 * r);
+    gs_nurbs_curve prof[2];
+    gs_status st;
+    gs_nurbs_curve_init(&prof[0]);
+    gs_nurbs_curve_init(&prof[1]);
+    if ((st = gs_nurbs_curve_arc(&prof[0], gs_v3(0, -(R1 - r), 0), gs_v3(0, 1, 0), gs_v3(1, 0, 0), R1,
+                                 -asin(L1 / R1), 0, err)) ||
+        (st = gs_nurbs_curve_arc(&prof[1], gs_v3(0, -(R2 - r), 0), gs_v3(0, 1, 0), gs_v3(1, 0, 0), R2, 0,
+                                 asin(L2 / R2), err))) {
+        gs_nurbs_curve_release(&prof[0]);
+        gs_nurbs_curve_release(&prof[1]);
+        return st;
+    }
+    pin_end(&prof[0], 0, gs_v3(-L1, 0, 0));
+    pin_end(&prof[0], 1, gs_v3(0, r, 0));
+    pin_end(&prof[1], 0, gs_v3(0, r, 0));
+    pin_end(&prof[1], 1, gs_v3(L2, 0, 0));
+    return revolve_profile(md, prof, 2, err);
+}
+
+/*
+ * PURPOSE  EMCC cone-sphere (with gap when gap_w > 0): a cone with its tip at the origin along +x,
+ *          tangent to a sphere of radius r; the cone is `length` from the tip to the tangent
+ *          circle.  The gap: a groove of width gap_w ending at the junction, whose bottom is the
+ *          cylinder of radius (junction radius - gap_d), with flat walls.
+ * METHOD   sphere centre at d on the axis: tangency gives x_t = d cos^2 a, r = d sin a, so
+ *          d^2 - x_t d - r^2 = 0, d = (x_t + sqrt(x_t^2 + 4 r^2)) / 2, sin a = r / d; the junction
+ *          radius is x_t tan a = r cos a.  The sphere's arc runs from the junction (angle
+ *          -(90 deg + a) about the centre, with the arc's y axis along -y) to the rear pole.
+ */
+static gs_status cone_sphere(const gs_target_spec *p, double gap_w, double gap_d, gs_nurbs_model *md,
+                             gs_err *err)
+{
+    double xt = p->val[0], r = p->val[1], d = 0.5 * (xt + sqrt(xt * xt + 4 * r * r)), sa = r / d;
+    double ca = sqrt(1 - sa * sa), a = asin(sa), rho_t = r * ca, ta = sa / ca;
+    gs_nurbs_curve prof[5];
+    gs_vec3 junction = gs_v3(xt, rho_t, 0), pole = gs_v3(d + r, 0, 0);
+    gs_status st = GS_OK;
+    int n = 0, k;
+    for (k = 0; k < 5; k++)
+        gs_nurbs_curve_init(&prof[k]);
+    if (gap_w > 0) {
+        double xa = xt - gap_w, rho_a = xa * ta, rho_b = rho_t - gap_d;
+        if (!(xa > 0) || !(rho_b > 0) || !(rho_b < rho_a))
+            return gs_err_set(err, GS_ERR_ARG,
+                              "target '%s': the gap must lie on the cone and cut into it: gap_width < length "
+                              "(%g m), %g m < gap_depth < junction radius %g m",
+                              p->spec, xt, gap_w * ta, rho_t);
+        if ((st = gs_nurbs_curve_line(&prof[n++], gs_v3(0, 0, 0), gs_v3(xa, rho_a, 0), err)) ||
+            (st = gs_nurbs_curve_line(&prof[n++], gs_v3(xa, rho_a, 0), gs_v3(xa, rho_b, 0), err)) ||
+            (st = gs_nurbs_curve_line(&prof[n++], gs_v3(xa, rho_b, 0), gs_v3(xt, rho_b, 0), err)) ||
+            (st = gs_nurbs_curve_line(&prof[n++], gs_v3(xt, rho_b, 0), junction, err)))
+            goto fail;
+    } else if ((st = gs_nurbs_curve_line(&prof[n++], gs_v3(0, 0, 0), junction, err))) {
+        goto fail;
+    }
+    if ((st = gs_nurbs_curve_arc(&prof[n], gs_v3(d, 0, 0), gs_v3(1, 0, 0), gs_v3(0, -1, 0), r,
+                                 -(0.5 * GS_PI + a), 0, err)))
+        goto fail;
+    pin_end(&prof[n], 0, junction);
+    pin_end(&prof[n], 1, pole);
+    return revolve_profile(md, prof, n + 1, err);
+fail:
+    for (k = 0; k < 5; k++)
+        gs_nurbs_curve_release(&prof[k]);
+    return st;
+}
+
+static gs_status n_cone_sphere(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
+{
+    return cone_sphere(p, 0, 0, md, err);
+}
+
+static gs_status n_cone_sphere_gap(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
+{
+    return cone_sphere(p, p->val[2], p->val[3], md, err);
+}
+
 typedef gs_status (*nurbs_builder)(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err);
 
 static const struct {
@@ -233,7 +356,9 @@ static const struct {
     nurbs_builder build;
 } nurbs_builders[] = {{"sphere", n_sphere},       {"plate", n_plate},         {"disc", n_disc},
                       {"cylinder", n_cylinder},   {"ellipsoid", n_ellipsoid}, {"dihedral", n_dihedral},
-                      {"trihedral", n_trihedral}, {"ogive", n_ogive}};
+                      {"trihedral", n_trihedral}, {"ogive", n_ogive},             {"box", n_box},
+                      {"double-ogive", n_double_ogive}, {"cone-sphere", n_cone_sphere},
+                      {"cone-sphere-gap", n_cone_sphere_gap}};
 
 gs_status gs_target_build_nurbs(const char *spec, gs_nurbs_model *md, gs_err *err)
 {
@@ -258,6 +383,11 @@ gs_status gs_target_build_nurbs(const char *spec, gs_nurbs_model *md, gs_err *er
         if (strncmp(local.msg, "target '", 8) == 0)
             return gs_err_set(err, st, "%s", local.msg);
         return gs_err_set(err, st, "target '%s': %s", spec, local.msg[0] ? local.msg : "could not be built");
+    }
+    if (ps.placed) {
+        double R[3][3];
+        gs_target_placement(&ps, R);
+        gs_nurbs_model_transform(&out, (const double(*)[3])R, gs_v3(ps.place[0], ps.place[1], ps.place[2]));
     }
     gs_nurbs_model_release(md);
     *md = out;

@@ -19,7 +19,14 @@ typedef struct gs_target_spec {
     const char *txt[TGT_MAX_PARAMS]; /* each parameter's text, the default where not given */
     double val[TGT_MAX_PARAMS];      /* numeric parameters' values (0 for choice parameters) */
     int repr_nurbs;                  /* the key repr: 0 mesh (default), 1 nurbs */
+    double place[6];                 /* placement keys cx, cy, cz (m), rx, ry, rz (degrees); 0 if absent */
+    int placed;                      /* 1 if any placement key was given */
 } gs_target_spec;
+
+/* The rotation of the placement keys: R = Rz(rz) Ry(ry) Rx(rx) (about x first, then y, then z,
+ * each right-handed about the fixed axes); a point moves to R p + (cx, cy, cz).  Multiples of
+ * 90 degrees are exact. */
+void gs_target_placement(const gs_target_spec *p, double R[3][3]);
 
 /* Parse spec into *p: name, keys (the target's own and repr=mesh|nurbs; repr=nurbs on a target
  * with no NURBS form is an error), values checked as gs_target_build documents.  GS_ERR_ARG with
@@ -29,6 +36,8 @@ gs_status gs_target_spec_parse(const char *spec, gs_target_spec *p, gs_err *err)
 /* 1 if the named target has an exact NURBS form (gs_target_build_nurbs). */
 int gs_target_has_nurbs(const char *name);
 /* The names of the targets with a NURBS form, ", "-separated. */
-#define GS_TARGETS_NURBS_LIST "sphere, plate, disc, cylinder, ellipsoid, dihedral, trihedral, ogive"
+#define GS_TARGETS_NURBS_LIST                                                                       \
+    "sphere, plate, disc, cylinder, ellipsoid, dihedral, trihedral, ogive, box, double-ogive, "     \
+    "cone-sphere, cone-sphere-gap"
 
 #endif

@@ -459,6 +459,174 @@ done:
     gs_nurbs_model_release(&md);
 }
 
+/* ------------------------------------------------------- built-in targets ---- */
+
+/* max over the mesh's vertices of |f(p)|, and the max angle between the vertex normal and g(p) */
+static void mesh_vs(const gs_mesh *m, double (*f)(gs_vec3, const double *), const double *par, double *dist)
+{
+    size_t i;
+    *dist = 0;
+    for (i = 0; i < m->nverts; i++)
+        *dist = max_d(*dist, fabs(f(m->pos[i], par)));
+}
+
+static double f_sphere_at(gs_vec3 p, const double *par)
+{
+    return gs_v3_norm(gs_v3_sub(p, gs_v3(par[1], par[2], par[3]))) - par[0];
+}
+
+static void placement(void)
+{
+    static const char *const specs[] = {"sphere:r=0.5,cx=1,cy=-2,cz=0.25",
+                                        "sphere:r=0.5,cx=1,cy=-2,cz=0.25,repr=nurbs"};
+    double par[4] = {0.5, 1, -2, 0.25}, chord = 1e-3, d;
+    gs_mesh m;
+    gs_err e;
+    int k;
+    for (k = 0; k < 2; k++) {
+        gs_mesh_init(&m);
+        if (gs_target_build(specs[k], chord, &m, &e)) {
+            gt_check(0, "%s: %s", specs[k], e.msg);
+            continue;
+        }
+        mesh_vs(&m, f_sphere_at, par, &d);
+        gt_check(d <= 1e-12, "%s: vertices on the sphere about (1, -2, 0.25): max %.3g m (tol 1e-12)", specs[k], d);
+        gs_mesh_release(&m);
+    }
+    /* rotation order: rx = 90 then rz = 90 takes a plate's normal +z to -y, then to +x, and its
+     * side a (along x) to y; the other order would leave the normal at -y */
+    {
+        static const char *const pl[] = {"plate:a=1,b=0.5,rx=90,rz=90,cz=2", "plate:a=1,b=0.5,rx=90,rz=90,cz=2,repr=nurbs"};
+        for (k = 0; k < 2; k++) {
+            double worst_n = 0, ymax = 0, zmax = 0, xmax = 0;
+            size_t i;
+            gs_mesh_init(&m);
+            if (gs_target_build(pl[k], chord, &m, &e)) {
+                gt_check(0, "%s: %s", pl[k], e.msg);
+                continue;
+            }
+            for (i = 0; i < m.nverts; i++) {
+                worst_n = max_d(worst_n, gs_v3_norm(gs_v3_sub(m.nrm[i], gs_v3(1, 0, 0))));
+                xmax = max_d(xmax, fabs(m.pos[i].x));
+                ymax = max_d(ymax, fabs(m.pos[i].y));
+                zmax = max_d(zmax, fabs(m.pos[i].z - 2));
+            }
+            gt_check(worst_n == 0 && xmax == 0 && ymax == 0.5 && zmax == 0.25,
+                     "%s: normals +x (max off %.3g), |x| <= %g, |y| <= %g, |z - 2| <= %g (want exactly 0, 0.5, 0.25)",
+                     pl[k], worst_n, xmax, ymax, zmax);
+            gs_mesh_release(&m);
+        }
+    }
+    gs_mesh_init(&m);
+    gt_check(gs_target_build("sphere:rx=1e999", chord, &m, &e) == GS_ERR_ARG, "sphere:rx=1e999 refused: %s", e.msg);
+    gt_check(gs_target_build("sphere:cx=1,cx=2", chord, &m, &e) == GS_ERR_ARG, "duplicate cx refused: %s", e.msg);
+    gt_check(gs_target_build("cone-sphere:repr=mesh", chord, &m, &e) == GS_ERR_ARG, "cone-sphere:repr=mesh refused: %s",
+             e.msg);
+    gs_mesh_release(&m);
+}
+
+/* volume of a half-ogive of length L and base radius r: pi int_0^L rho^2, rho = sqrt(R^2 - x^2) - c */
+static double half_ogive_volume(double L, double r)
+{
+    double R = (L * L + r * r) / (2 * r), c = R - r;
+    return GS_PI * ((R * R + c * c) * L - L * L * L / 3 - c * (L * c + R * R * asin(L / R)));
+}
+
+static double f_double_ogive(gs_vec3 p, const double *par) /* L1, L2, r */
+{
+    double L = p.x < 0 ? par[0] : par[1], r = par[2], R = (L * L + r * r) / (2 * r);
+    return sqrt(p.y * p.y + p.z * p.z) - (sqrt(R * R - p.x * p.x) - (R - r));
+}
+
+static double f_cone_sphere(gs_vec3 p, const double *par) /* xt, r, d, tan a, gap: xa (0: none), rho_b */
+{
+    double rho = sqrt(p.y * p.y + p.z * p.z), xt = par[0], r = par[1], d = par[2], ta = par[3];
+    double xa = par[4], rb = par[5], eps = 1e-12;
+    if (p.x > xt + eps)
+        return gs_v3_norm(gs_v3_sub(p, gs_v3(d, 0, 0))) - r; /* the sphere */
+    if (xa > 0 && p.x >= xa - eps) {
+        /* the groove: a wall (x = xa or xt, between the bottom and the cone) or the bottom */
+        if (fabs(p.x - xa) < eps || fabs(p.x - xt) < eps)
+            return rho >= rb - eps && rho <= p.x * ta + eps ? 0 : 1;
+        return rho - rb;
+    }
+    return (rho - p.x * ta) / sqrt(1 + ta * ta); /* the cone */
+}
+
+static void emcc_targets(void)
+{
+    double in = 0.0254, chord = 1e-4;
+    double L1 = 5 * in, L2 = 2.5 * in, r = 1 * in;
+    double xt = 0.6050534, rs = 0.0748538, d = 0.5 * (xt + sqrt(xt * xt + 4 * rs * rs)), sa = rs / d;
+    double ca = sqrt(1 - sa * sa), ta = sa / ca, rho_t = xt * ta, w = 0.00635, dep = 0.00635;
+    double xa = xt - w, rb = rho_t - dep, h = d + rs - xt;
+    double v_cs = GS_PI * rho_t * rho_t * xt / 3 + GS_PI * h * h * (3 * rs - h) / 3;
+    double v_gap = GS_PI * (ta * ta * (xt * xt * xt - xa * xa * xa) / 3 - rb * rb * w);
+    struct {
+        const char *spec;
+        double (*f)(gs_vec3, const double *);
+        double par[6];
+        double vol;
+    } cases[] = {
+        {"double-ogive", f_double_ogive, {L1, L2, r, 0, 0, 0}, half_ogive_volume(L1, r) + half_ogive_volume(L2, r)},
+        {"cone-sphere", f_cone_sphere, {xt, rs, d, ta, 0, 0}, v_cs},
+        {"cone-sphere-gap", f_cone_sphere, {xt, rs, d, ta, xa, rb}, v_cs - v_gap},
+    };
+    size_t k;
+    printf("cone-sphere: half-angle %.4f deg (EMCC 7), sphere centre at %.6f m, total length %.6f m\n",
+           asin(sa) * 180 / GS_PI, d, d + rs);
+    for (k = 0; k < sizeof cases / sizeof *cases; k++) {
+        gs_nurbs_model md;
+        gs_mesh m;
+        gs_err e;
+        double worst = 0, vol, area;
+        int f;
+        gs_nurbs_model_init(&md);
+        gs_mesh_init(&m);
+        if (gs_target_build_nurbs(cases[k].spec, &md, &e) || gs_nurbs_model_tessellate(&md, chord, &m, NULL, &e)) {
+            gt_check(0, "%s: %s", cases[k].spec, e.msg);
+            continue;
+        }
+        for (f = 0; f < md.nfaces; f++)
+            worst = max_d(worst, grid_max(&md.faces[f].surf, cases[k].f, cases[k].par));
+        gt_check(worst <= TOL, "%s: %d faces, max distance of 61 x 61 points per face to the analytic surface %.3g m "
+                 "(tol %g)", cases[k].spec, md.nfaces, worst, TOL);
+        vol = mesh_volume(&m);
+        area = gt_mesh_area(&m);
+        gt_check(gt_open_edges(&m) == 0, "%s: tessellated at %g m: %zu triangles, %zu open edges (watertight)",
+                 cases[k].spec, chord, m.nfaces, gt_open_edges(&m));
+        /* every triangle is within the chord of the surface: the volume differs by at most
+         * chord x area */
+        gt_check(fabs(vol - cases[k].vol) <= chord * area,
+                 "%s: volume %.9g m^3, closed form %.9g, diff %.3g (chordal bound %.3g)", cases[k].spec, vol,
+                 cases[k].vol, vol - cases[k].vol, chord * area);
+        gs_mesh_release(&m);
+        gs_nurbs_model_release(&md);
+    }
+}
+
+static void box_rcs(void)
+{
+    /* box face-on: plate PO 4 pi A^2 / lambda^2 (the side faces are edge-on) */
+    gs_mesh m;
+    gs_err e;
+    double vv[4], hh[4], lambda = C0 / 9e9, ref = 4 * GS_PI * 1.0 / (lambda * lambda);
+    gs_mesh_init(&m);
+    if (gs_target_build("box:a=1,b=2,c=0.5,rz=90", 1e-3, &m, &e)) {
+        gt_check(0, "box: %s", e.msg);
+        return;
+    }
+    /* after rz = 90 the 2 m side lies along x: the faces seen along y are 2 x 0.5 m */
+    if (rcs_cut(&m, 9e9, "90", "90", vv, hh, 4) == 1)
+        gt_check(fabs(10 * log10(vv[0] / ref)) <= 0.05 && fabs(10 * log10(hh[0] / ref)) <= 0.05,
+                 "box:a=1,b=2,c=0.5,rz=90 at 9 GHz, theta 90 phi 90 (a 2 x 0.5 m face): VV %.4f HH %.4f dBsm, "
+                 "4 pi A^2/lambda^2 = %.4f dBsm (tol 0.05 dB)",
+                 10 * log10(vv[0]), 10 * log10(hh[0]), 10 * log10(ref));
+    else
+        gt_check(0, "box rcs");
+    gs_mesh_release(&m);
+}
+
 int main(void)
 {
     revolutions();
@@ -466,5 +634,8 @@ int main(void)
     skinning();
     general_sweep();
     caps_and_box();
-    return gt_finish("test_sweeps");
+    placement();
+    emcc_targets();
+    box_rcs();
+    return gt_finish("test_modelling");
 }
