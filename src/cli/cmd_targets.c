@@ -11,7 +11,8 @@ cli_cmd cli_cmd_targets = {"targets",
                            "the built-in targets, their parameters and defaults",
                            "List the built-in targets with their parameters (metres) and defaults.\n"
                            "Use them as --target NAME[:key=value,...]; every target but almond also takes\n"
-                           "repr=mesh|nurbs (the exact NURBS model, tessellated to the same chord).",
+                           "repr=mesh|nurbs (the exact NURBS model, tessellated to the same chord), and\n"
+                           "every target takes the placement keys cx,cy,cz (m) and rx,ry,rz (degrees).",
                            targets_opts,
                            cmd_targets};
 
@@ -26,6 +27,9 @@ int cmd_targets(cli_cmd *cmd)
             printf("    %-8s %-12s %s\n", p->key, p->def, p->help);
     }
     printf("every target but almond also takes repr=mesh|nurbs (default mesh: the analytic tessellation; nurbs:\n"
-           "its exact NURBS model, tessellated to the same chord)\n");
+           "its exact NURBS model, tessellated to the same chord; box, double-ogive, cone-sphere and\n"
+           "cone-sphere-gap exist only as NURBS)\n"
+           "every target takes the placement keys cx, cy, cz (translation, m) and rx, ry, rz (rotations in\n"
+           "degrees about x, then y, then z, applied before the translation)\n");
     return 0;
 }
