@@ -77,6 +77,10 @@ gs_status gs_nurbs_model_add_box(gs_nurbs_model *md, double a, double b, double 
 gs_status gs_nurbs_model_add_revolved(gs_nurbs_model *md, int n, const gs_nurbs_curve *profile,
                                       gs_vec3 axis_point, gs_vec3 axis_dir, int mat, gs_err *err);
 
+/* R = Rz(rz) Ry(ry) Rx(rx): rotations in degrees about the fixed x, then y, then z axes,
+ * right-handed; multiples of 90 degrees exact (the placement keys of targets and model files). */
+void gs_rotation_xyz_deg(double rx_deg, double ry_deg, double rz_deg, double R[3][3]);
+
 /* Apply p' = R p + t to every control point of the model (R a rotation: exact on the
  * homogeneous points). */
 void gs_nurbs_model_transform(gs_nurbs_model *md, const double R[3][3], gs_vec3 t);

@@ -627,6 +627,38 @@ gs_status gs_nurbs_model_add_revolved(gs_nurbs_model *md, int n, const gs_nurbs_
     return GS_OK;
 }
 
+/* cos and sin of an angle in degrees, exact at multiples of 90 */
+static void cos_sin_deg(double deg, double *c, double *s)
+{
+    double q = deg / 90.0;
+    if (q == nearbyint(q) && fabs(q) < 1e15) {
+        static const double cq[4] = {1, 0, -1, 0}, sq[4] = {0, 1, 0, -1};
+        long m = ((long)fmod(q, 4.0) + 4) % 4;
+        *c = cq[m];
+        *s = sq[m];
+        return;
+    }
+    *c = cos(deg * GS_PI / 180.0);
+    *s = sin(deg * GS_PI / 180.0);
+}
+
+void gs_rotation_xyz_deg(double rx_deg, double ry_deg, double rz_deg, double R[3][3])
+{
+    double cx, sx, cy, sy, cz, sz;
+    cos_sin_deg(rx_deg, &cx, &sx);
+    cos_sin_deg(ry_deg, &cy, &sy);
+    cos_sin_deg(rz_deg, &cz, &sz);
+    R[0][0] = cz * cy;
+    R[0][1] = cz * sy * sx - sz * cx;
+    R[0][2] = cz * sy * cx + sz * sx;
+    R[1][0] = sz * cy;
+    R[1][1] = sz * sy * sx + cz * cx;
+    R[1][2] = sz * sy * cx - cz * sx;
+    R[2][0] = -sy;
+    R[2][1] = cy * sx;
+    R[2][2] = cy * cx;
+}
+
 void gs_nurbs_model_transform(gs_nurbs_model *md, const double R[3][3], gs_vec3 t)
 {
     int f, i;

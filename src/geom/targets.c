@@ -30,6 +30,7 @@
 #include "grecosim/targets.h"
 
 #include "grecosim/nurbs_model.h"
+#include "grecosim/nurbs_sweep.h"
 #include "targets_spec.h"
 #include "weld.h"
 
@@ -1185,37 +1186,9 @@ static const target_builder builders[] = {t_sphere,   t_plate,     t_disc,   t_c
 /* the placement keys, in the order of gs_target_spec.place */
 static const char *const place_keys[6] = {"cx", "cy", "cz", "rx", "ry", "rz"};
 
-/* cos and sin of an angle in degrees, exact at multiples of 90 */
-static void cos_sin_deg(double deg, double *c, double *s)
-{
-    double q = deg / 90.0;
-    if (q == nearbyint(q)) {
-        static const double cq[4] = {1, 0, -1, 0}, sq[4] = {0, 1, 0, -1};
-        long m = ((long)fmod(q, 4.0) + 4) % 4;
-        *c = cq[m];
-        *s = sq[m];
-        return;
-    }
-    *c = cos(deg * GS_PI / 180.0);
-    *s = sin(deg * GS_PI / 180.0);
-}
-
 void gs_target_placement(const gs_target_spec *p, double R[3][3])
 {
-    double cx, sx, cy, sy, cz, sz;
-    cos_sin_deg(p->place[3], &cx, &sx);
-    cos_sin_deg(p->place[4], &cy, &sy);
-    cos_sin_deg(p->place[5], &cz, &sz);
-    /* Rz Ry Rx */
-    R[0][0] = cz * cy;
-    R[0][1] = cz * sy * sx - sz * cx;
-    R[0][2] = cz * sy * cx + sz * sx;
-    R[1][0] = sz * cy;
-    R[1][1] = sz * sy * sx + cz * cx;
-    R[1][2] = sz * sy * cx - cz * sx;
-    R[2][0] = -sy;
-    R[2][1] = cy * sx;
-    R[2][2] = cy * cx;
+    gs_rotation_xyz_deg(p->place[3], p->place[4], p->place[5], R);
 }
 
 /* Move a built mesh by the spec's placement: positions R p + c, normals R n. */
