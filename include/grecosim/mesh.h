@@ -60,5 +60,10 @@ gs_status gs_mesh_append(gs_mesh *dst, const gs_mesh *src);
 /* Find boundary and crease edges (vertices welded by exact position); crease_rad is the face
  * normal angle above which an interior edge counts as a crease.  Replaces m->edges. */
 gs_status gs_mesh_find_edges(gs_mesh *m, double crease_rad);
+/* Enclosed volume, m^3, by the divergence theorem (sum of the signed tetrahedra (0, a, b, c)):
+ * the volume of a closed mesh wound about its outward normals, independent of the origin. */
+double gs_mesh_volume(const gs_mesh *m);
+/* Sum of the triangles' areas, m^2. */
+double gs_mesh_area(const gs_mesh *m);
 
 #endif

@@ -134,6 +134,23 @@ gs_status gs_iges_write(const char *path, const gs_nurbs_model *md, gs_err *err)
 /* 1 if path ends in .igs or .iges (any case). */
 int gs_is_iges_path(const char *path);
 
+/* ---- the grecosim model file (.gsm: docs/modelling.md) -------------------------------- */
+
+/* Read a model file into md (init'ed or holding a model; replaced only on success): curves,
+ * patches, sweeps, caps, boxes, built-in targets, and the parts placed from them with their
+ * materials.  Errors: GS_ERR_PARSE "FILE:LINE: what" (a constructor's refusal included), GS_ERR_IO,
+ * GS_ERR_NOMEM. */
+gs_status gs_gsm_read(const char *path, gs_nurbs_model *md, gs_err *err);
+/* 1 if path ends in .gsm (any case). */
+int gs_is_gsm_path(const char *path);
+
+/* A NURBS model file by its extension: IGES (.igs, .iges: gs_iges_read, warnings through warn) or
+ * a model file (.gsm: gs_gsm_read).  GS_ERR_ARG for another extension.  src/io/model.c. */
+gs_status gs_nurbs_file_read(const char *path, gs_nurbs_model *md, gs_warn_fn warn, void *warn_ud,
+                             gs_err *err);
+/* 1 if gs_nurbs_file_read reads path (by its extension). */
+int gs_is_nurbs_path(const char *path);
+
 /* ---- built-in targets as exact NURBS (the `repr=nurbs` key of a target spec) ----------- */
 
 /* Build the exact NURBS model of a built-in target spec (the same names, keys and defaults as

@@ -43,6 +43,8 @@ gs_status gs_target_build(const char *spec, double chord_m, gs_mesh *m, gs_err *
 gs_status gs_model_load(const char *path, gs_mesh *m, gs_err *err);
 gs_status gs_stl_load(const char *path, gs_mesh *m, gs_err *err);
 gs_status gs_obj_load(const char *path, gs_mesh *m, gs_err *err);
+/* Write a Wavefront OBJ (v, vn, f v//vn, usemtl per material run), metres, atomically. */
+gs_status gs_obj_write(const char *path, const gs_mesh *m, gs_err *err);
 /* Write a binary STL (used by tests and later by `convert`). */
 gs_status gs_stl_write(const char *path, const gs_mesh *m, gs_err *err);
 

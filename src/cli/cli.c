@@ -219,7 +219,7 @@ gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err
         return gs_err_set(err, GS_ERR_ARG, "%s: give exactly one of --target SPEC or --model FILE", cmd->name);
     if (cs && (gs_parse_double(cs, &chord) || !(chord > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--chord: '%s' must be a positive length in metres", cs);
-    if (model && gs_is_iges_path(model))
+    if (model && gs_is_nurbs_path(model)) /* IGES or a model file (.gsm) */
         return cli_load_iges(model, chord, fmax_hz, m, NULL, NULL, err);
     if (model)
         return gs_model_load(model, m, err);
@@ -266,7 +266,7 @@ gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mes
     gs_nurbs_model md;
     gs_status st;
     gs_nurbs_model_init(&md);
-    if ((st = gs_iges_read(path, &md, NULL, cli_iges_warn, NULL, err)))
+    if ((st = gs_nurbs_file_read(path, &md, cli_iges_warn, NULL, err)))
         return st;
     st = gs_nurbs_model_tessellate(&md, cli_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
     if (!st && keep)

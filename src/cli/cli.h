@@ -62,7 +62,7 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
  * frequency fmax_hz (0 if none): chord = --chord, or lambda/300, or without a frequency 1/2000 of
  * the target's size. */
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err);
-/* IGES models: warnings through cli_warn (a gs_warn_fn); the chord for a NURBS model (chord_m if
+/* NURBS models (IGES, or a .gsm model file: gs_nurbs_file_read): warnings through cli_warn (a gs_warn_fn); the chord for a NURBS model (chord_m if
  * > 0, else lambda/300 at fmax_hz, else 1/2000 of the model's size); read and tessellate path
  * (the model kept in *keep, init'ed, when keep is not NULL; the report in *rep if not NULL). */
 struct gs_nurbs_model;
@@ -123,9 +123,11 @@ int cmd_compare(cli_cmd *cmd);
 int cmd_preview(cli_cmd *cmd);
 int cmd_info(cli_cmd *cmd);
 int cmd_convert(cli_cmd *cmd);
+int cmd_model(cli_cmd *cmd);
 extern cli_cmd cli_cmd_rcs, cli_cmd_render, cli_cmd_targets, cli_cmd_profile, cli_cmd_trace, cli_cmd_hwbench,
     cli_cmd_compare, cli_cmd_preview, cli_cmd_info;
 extern cli_cmd cli_cmd_convert;
+extern cli_cmd cli_cmd_model;
 int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_ssi;
 

@@ -8,7 +8,7 @@
 
 static cli_cmd *commands[] = {&cli_cmd_rcs,     &cli_cmd_render, &cli_cmd_targets, &cli_cmd_profile,
                               &cli_cmd_trace,   &cli_cmd_hwbench, &cli_cmd_compare, &cli_cmd_preview,
-                              &cli_cmd_info,    &cli_cmd_convert, &cli_cmd_ssi};
+                              &cli_cmd_info,    &cli_cmd_convert, &cli_cmd_ssi,     &cli_cmd_model};
 #define NCMD (sizeof commands / sizeof *commands)
 
 static void usage(FILE *f)
@@ -49,6 +49,28 @@ int main(int argc, char **argv)
                 if (argc < 3 || strcmp(argv[2], "record") != 0)
                     return cli_usage_error("trace: expected 'trace record ...' (see 'grecosim trace --help')");
                 skip = 3;
+            }
+            if (commands[i] == &cli_cmd_model && argc > 2 && argv[2][0] != '-') {
+                /* "model SUB [FILE] ...": SUB as --sub, FILE as --file */
+                char *args[64];
+                int k, n = 0;
+                if (argc > 60)
+                    return cli_usage_error("model: too many arguments");
+                args[n++] = "--sub";
+                args[n++] = argv[2];
+                k = 3;
+                if (argc > 3 && argv[3][0] != '-') {
+                    args[n++] = "--file";
+                    args[n++] = argv[k++];
+                }
+                for (; k < argc; k++)
+                    args[n++] = argv[k];
+                rc = cli_parse(commands[i], n, args);
+                if (rc == 1)
+                    return 0;
+                if (rc)
+                    return rc;
+                return commands[i]->run(commands[i]);
             }
             if (commands[i] == &cli_cmd_info && argc > 2 && argv[2][0] != '-') {
                 /* "info FILE ...": the file as --file */

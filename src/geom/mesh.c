@@ -484,3 +484,25 @@ done:
     free(rep);
     return st;
 }
+
+double gs_mesh_volume(const gs_mesh *m)
+{
+    double v = 0;
+    size_t f;
+    for (f = 0; f < m->nfaces; f++) {
+        gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
+        v += gs_v3_dot(a, gs_v3_cross(b, c));
+    }
+    return v / 6;
+}
+
+double gs_mesh_area(const gs_mesh *m)
+{
+    double s = 0;
+    size_t f;
+    for (f = 0; f < m->nfaces; f++) {
+        gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
+        s += gs_v3_norm(gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(c, a)));
+    }
+    return s / 2;
+}

@@ -1,6 +1,8 @@
 /*
- * gs_model_load: pick the loader from the file name's extension (.stl or .obj, any case).
+ * gs_model_load: pick the loader from the file name's extension (.stl or .obj, any case);
+ * gs_nurbs_file_read: the same for NURBS model files (.igs/.iges, .gsm).
  */
+#include "grecosim/nurbs_model.h"
 #include "grecosim/targets.h"
 
 #include <ctype.h>
@@ -39,4 +41,26 @@ gs_status gs_model_load(const char *path, gs_mesh *m, gs_err *err)
         return gs_err_set(err, GS_ERR_PARSE, "%s: the model has no faces", path);
     }
     return st;
+}
+
+int gs_is_nurbs_path(const char *path) { return gs_is_iges_path(path) || gs_is_gsm_path(path); }
+
+gs_status gs_nurbs_file_read(const char *path, gs_nurbs_model *md, gs_warn_fn warn, void *warn_ud,
+                             gs_err *err)
+{
+    gs_nurbs_model tmp;
+    gs_status st;
+    if (!path || !*path)
+        return gs_err_set(err, GS_ERR_ARG, "model: no file name given");
+    if (gs_is_gsm_path(path))
+        return gs_gsm_read(path, md, err);
+    if (!gs_is_iges_path(path))
+        return gs_err_set(err, GS_ERR_ARG, "%s: not a NURBS model file (expected .igs, .iges or .gsm)", path);
+    /* gs_iges_read wants an empty model */
+    gs_nurbs_model_init(&tmp);
+    if ((st = gs_iges_read(path, &tmp, NULL, warn, warn_ud, err)))
+        return st;
+    gs_nurbs_model_release(md);
+    *md = tmp;
+    return GS_OK;
 }

@@ -673,3 +673,34 @@ gs_status gs_obj_load(const char *path, gs_mesh *m, gs_err *err)
     *m = out;
     return GS_OK;
 }
+
+gs_status gs_obj_write(const char *path, const gs_mesh *m, gs_err *err)
+{
+    gs_outfile o;
+    gs_status st;
+    size_t i;
+    int cur = -1;
+    if ((st = gs_outfile_open(&o, path, err)))
+        return st;
+    fprintf(o.f, "# grecosim: %zu vertices, %zu triangles, metres\n", m->nverts, m->nfaces);
+    for (i = 0; i < m->nverts; i++)
+        fprintf(o.f, "v %.17g %.17g %.17g\n", m->pos[i].x, m->pos[i].y, m->pos[i].z);
+    if (m->nrm)
+        for (i = 0; i < m->nverts; i++)
+            fprintf(o.f, "vn %.17g %.17g %.17g\n", m->nrm[i].x, m->nrm[i].y, m->nrm[i].z);
+    for (i = 0; i < m->nfaces; i++) {
+        int mat = m->mat ? m->mat[i] : 0;
+        if (mat != cur && (size_t)mat < m->nmats) {
+            fprintf(o.f, "usemtl %s\n", m->mat_names[mat]);
+            cur = mat;
+        }
+        if (m->nrm)
+            fprintf(o.f, "f %u//%u %u//%u %u//%u\n", m->tri[i][0] + 1, m->tri[i][0] + 1, m->tri[i][1] + 1,
+                    m->tri[i][1] + 1, m->tri[i][2] + 1, m->tri[i][2] + 1);
+        else
+            fprintf(o.f, "f %u %u %u\n", m->tri[i][0] + 1, m->tri[i][1] + 1, m->tri[i][2] + 1);
+    }
+    if ((st = gs_outfile_commit(&o, err)))
+        gs_outfile_abort(&o);
+    return st;
+}
