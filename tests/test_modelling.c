@@ -22,6 +22,7 @@
 
 #include "grecosim/machine.h"
 #include "grecosim/nurbs_sweep.h"
+#include "grecosim/nurbs_types.h"
 #include "grecosim/run.h"
 #include "grecosim/targets.h"
 #include "testutil.h"
@@ -627,6 +628,226 @@ static void box_rcs(void)
     gs_mesh_release(&m);
 }
 
+/* ---------------------------------------------------------- the model file ---- */
+
+static const char *write_tmp(const char *name, const char *text)
+{
+    static char path[8][512];
+    static int k;
+    char *p = path[k++ % 8];
+    snprintf(p, 512, "%s/%s", gt_tmpdir(), name);
+    gt_write_file(p, text);
+    return p;
+}
+
+/* the model files in models/ against the built-in targets they describe, and the closed forms */
+static void model_files(void)
+{
+    static const char *const pairs[][2] = {{"models/double-ogive.gsm", "double-ogive"},
+                                           {"models/cone-sphere.gsm", "cone-sphere"},
+                                           {"models/cone-sphere-gap.gsm", "cone-sphere-gap"}};
+    char src[512];
+    size_t k;
+    for (k = 0; k < sizeof pairs / sizeof *pairs; k++) {
+        gs_nurbs_model md;
+        gs_mesh a, b;
+        gs_err e;
+        double va, vb;
+        snprintf(src, sizeof src, "%s", pairs[k][0]); /* tests run from the source root */
+        gs_nurbs_model_init(&md);
+        gs_mesh_init(&a);
+        gs_mesh_init(&b);
+        if (gs_gsm_read(src, &md, &e) || gs_nurbs_model_tessellate(&md, 1e-4, &a, NULL, &e) ||
+            gs_target_build(pairs[k][1], 1e-4, &b, &e)) {
+            gt_check(0, "%s: %s", src, e.msg);
+            continue;
+        }
+        va = gs_mesh_volume(&a);
+        vb = gs_mesh_volume(&b);
+        gt_check(gt_open_edges(&a) == 0 && fabs(va - vb) <= 1e-9 * vb,
+                 "%s: %d faces, watertight (%zu open edges), volume %.9g m^3 against the built-in %s %.9g", src,
+                 md.nfaces, gt_open_edges(&a), va, pairs[k][1], vb);
+        if (k == 1) {
+            double vv0[8], hh0[8], vv1[8], hh1[8], worst = 0;
+            size_t n0, n1, i;
+            gs_mesh_release(&a);
+            gs_mesh_release(&b);
+            gs_mesh_init(&a);
+            gs_mesh_init(&b);
+            gs_nurbs_model_tessellate(&md, C0 / 9e9 / 300, &a, NULL, &e);
+            gs_target_build(pairs[k][1], C0 / 9e9 / 300, &b, &e);
+            n0 = rcs_cut(&a, 9e9, "90", "0:180:90", vv0, hh0, 8);
+            n1 = rcs_cut(&b, 9e9, "90", "0:180:90", vv1, hh1, 8);
+            for (i = 0; i < n0 && n0 == n1; i++)
+                worst = max_d(worst, max_d(fabs(10 * log10(vv0[i] / vv1[i])), fabs(10 * log10(hh0[i] / hh1[i]))));
+            gt_check(n0 == 3 && n0 == n1 && worst <= 0.05,
+                     "%s at 9 GHz, 3 aspects: worst |model file - built-in| %.4f dB (tol 0.05)", src, worst);
+        }
+        gs_mesh_release(&a);
+        gs_mesh_release(&b);
+        gs_nurbs_model_release(&md);
+    }
+    /* the fuselage: skinned through 10 frames, two swept and capped wings */
+    {
+        gs_nurbs_model md;
+        gs_mesh m;
+        gs_err e;
+        snprintf(src, sizeof src, "models/fuselage.gsm");
+        gs_nurbs_model_init(&md);
+        gs_mesh_init(&m);
+        if (gs_gsm_read(src, &md, &e) || gs_nurbs_model_tessellate(&md, 2e-3, &m, NULL, &e)) {
+            gt_check(0, "%s: %s", src, e.msg);
+        } else {
+            gt_check(md.nfaces == 9 && md.faces[0].surf.ncp_v == 10 && gt_open_edges(&m) == 0,
+                     "%s: %d faces (hull skinned through %d frames, 2 caps, 2 x (sweep + 2 caps)), %zu triangles, "
+                     "%zu open edges",
+                     src, md.nfaces, md.faces[0].surf.ncp_v, m.nfaces, gt_open_edges(&m));
+        }
+        gs_mesh_release(&m);
+        gs_nurbs_model_release(&md);
+    }
+}
+
+/* every curve type and a patch written in a file give the API's conversions exactly */
+static void file_types(void)
+{
+    const char *path = write_tmp("types.gsm",
+                                 "# every type\n"
+                                 "curve h hermite\n p 0 0 0\n t 1 0 0\n p 1 1 0\n t 0 1 0\n p 2 0 0.5\n t 1 -1 0\nend\n"
+                                 "curve c catmull-rom\n p 0 0 0\n p 1 0 0\n p 1 1 0\n p 0 1 1\n p -1 2 0\nend\n"
+                                 "curve b beta beta 2 3\n p 0 0 0\n p 1 0 0\n p 1 1 0\n p 0 1 1\nend\n"
+                                 "curve u uniform-bspline degree 2\n p 0 0 0\n p 1 0 0\n p 1 1 0\n p 0 1 1\nend\n"
+                                 "curve n nurbs degree 2\n p 0 0 0 1\n p 1 0 0 2\n p 1 1 0 0.5\n knots 0 0 0 1 1 1\nend\n"
+                                 "patch s bezier 3 hermite 2\n"
+                                 " p 0 0 0\n p 1 0 0\n p 2 0 0\n"   /* v node 0: values */
+                                 " p 0 0 1\n p 0 0 1\n p 0 0 1\n"   /* its v derivatives */
+                                 " p 0 1 0\n p 1 1 0.5\n p 2 1 0\n" /* v node 1 */
+                                 " p 0 0 1\n p 0 0 -1\n p 0 0 1\n"
+                                 "end\n"
+                                 "extrude eh 0 0 1 h\nextrude ec 0 0 1 c\nextrude eb 0 0 1 b\nextrude eu 0 0 1 u\n"
+                                 "extrude en 0 0 1 n\n"
+                                 "part a eh\npart b2 ec material steel\npart c3 eb\npart d eu\npart e en\npart f s rotate 0 0 90 move 1 2 3\n");
+    static const gs_vec3 hp[6] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0.5}, {1, -1, 0}};
+    static const gs_vec3 cp[5] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 1}, {-1, 2, 0}};
+    static const double nk[6] = {0, 0, 0, 1, 1, 1}, nw[3] = {1, 2, 0.5};
+    gs_curve_def defs[5] = {{GS_CURVE_HERMITE, 3, 3, NULL, 1, 0},
+                            {GS_CURVE_CATMULL_ROM, 5, 3, NULL, 1, 0},
+                            {GS_CURVE_BETA, 4, 3, NULL, 2, 3},
+                            {GS_CURVE_BSPLINE_UNIFORM, 4, 2, NULL, 1, 0},
+                            {GS_CURVE_NURBS, 3, 2, nk, 1, 0}};
+    gs_nurbs_model md;
+    gs_err e;
+    int k, same = 1;
+    gs_nurbs_model_init(&md);
+    if (gs_gsm_read(path, &md, &e)) {
+        gt_check(0, "types.gsm: %s", e.msg);
+        return;
+    }
+    for (k = 0; k < 5; k++) {
+        gs_nurbs_curve c;
+        const gs_nurbs_surface *s = &md.faces[k].surf;
+        gs_nurbs_curve_init(&c);
+        gs_curve_def_to_nurbs(&defs[k], k == 0 ? hp : cp, k == 4 ? nw : NULL, &c, &e);
+        if (s->ncp_u != c.ncp || memcmp(s->cpw, c.cpw, (size_t)c.ncp * 4 * sizeof(double)) ||
+            memcmp(s->knots_u, c.knots, (size_t)c.nknots * sizeof(double)))
+            same = 0;
+        gs_nurbs_curve_release(&c);
+    }
+    gt_check(same && md.nfaces == 6 && md.nmats == 2 && strcmp(md.mat_names[md.faces[1].material], "steel") == 0,
+             "types.gsm: hermite, catmull-rom, beta (2, 3), uniform-bspline, nurbs curves bit-identical to the API's "
+             "conversions; 6 faces, material steel on part b2");
+    /* the patch: placed by rotate 0 0 90 then move 1 2 3: its corner (2, 0, 0) goes to (1, 4, 3) */
+    {
+        gs_vec3 p = gs_nurbs_surface_point(&md.faces[5].surf, 1, 0);
+        gt_check(gs_v3_norm(gs_v3_sub(p, gs_v3(1, 4, 3))) <= 1e-15,
+                 "types.gsm: patch corner S(1, 0) = (%g, %g, %g), want (1, 4, 3) after rotate and move", p.x, p.y, p.z);
+    }
+    gs_nurbs_model_release(&md);
+}
+
+/* malformed files: FILE:LINE: what, through the library and the command line (exit 2) */
+static void file_errors(void)
+{
+    static const struct {
+        const char *text, *want;
+    } bad[] = {
+        {"curve a bezier\n p 0 0 0\n p 1 0 0\n", ":1: curve 'a' has no end (the file is truncated)"},
+        {"line a 0 0 0 1 0 0\nbogus x\n", ":2: unknown keyword 'bogus'"},
+        {"line a 0 0 0 1 0 0\nrevolve r 0 0 0 1 0 0 a b\n", ":2: no curve named 'b'"},
+        {"line a 0 0 0 1 1 0\nrevolve r 0 0 0 1 0 0 a\npart p r\npart p r\n", ":4: part 'p' is already defined"},
+        {"line a 0 0 0 1 1 0\nrevolve r 0 0 0 1 0 0 a\npart p a\n", ":3: 'a' is a curve, not a shape"},
+        {"line a 0 0 0 1 x 0\n", ":1: line: 'x' is not a finite number"},
+        {"arc h 0 0 0 1 0 0 0 1 0 1 0 180\ncap c 0 0 1 h\npart p c\n", ":2: cap: cap: the loop is open"},
+        {"curve q catmull-rom\n p 0 0 0\n p 1 0 0\nend\n", ":1: curve 'q': catmull-rom: 2 points, need at least 4"},
+        {"curve n bspline degree 2\n p 0 0 0\n p 1 0 0\n p 1 1 0\n knots 0 0 1 1\nend\n",
+         ":1: bspline: 3 points of degree 2 need 6 knots, got 4"},
+        {"line a 0 0 0 1 1 0\n", ":1: no part: nothing to render"},
+        {"unit furlong\n", ":1: unknown unit 'furlong'"},
+        {"line a 0 0 0 1 1 0\nline a 0 0 0 1 1 0\n", ":2: 'a' is already defined"},
+    };
+    size_t k;
+    char cmd[1024], out[2048];
+    for (k = 0; k < sizeof bad / sizeof *bad; k++) {
+        char name[32];
+        const char *path;
+        gs_nurbs_model md;
+        gs_err e;
+        gs_status st;
+        int rc;
+        snprintf(name, sizeof name, "bad%zu.gsm", k);
+        path = write_tmp(name, bad[k].text);
+        gs_nurbs_model_init(&md);
+        st = gs_gsm_read(path, &md, &e);
+        gt_check(st == GS_ERR_PARSE && strstr(e.msg, path) == e.msg && strstr(e.msg, bad[k].want),
+                 "malformed %s: '%s' (want '...%s')", name, st ? e.msg : "accepted", bad[k].want);
+        gs_nurbs_model_release(&md);
+        snprintf(cmd, sizeof cmd, "%s model check %s 2>&1", gt_build_path("grecosim"), path);
+        rc = gt_run(cmd, out, sizeof out);
+        gt_check(rc == 2 && gt_count_lines(out) == 1 && strstr(out, bad[k].want),
+                 "grecosim model check %s: exit %d (want 2), one line: %s", name, rc, out);
+    }
+}
+
+/* model build (IGES, STL, OBJ) and check (text and JSON, on the model file and on the IGES) */
+static void model_cli(void)
+{
+    char cmd[2048], out[4096], igs[512], stl[512], obj[512];
+    int rc;
+    snprintf(igs, sizeof igs, "%s/cs.igs", gt_tmpdir());
+    snprintf(stl, sizeof stl, "%s/cs.stl", gt_tmpdir());
+    snprintf(obj, sizeof obj, "%s/cs.obj", gt_tmpdir());
+    snprintf(cmd, sizeof cmd,
+             "%s model build models/cone-sphere.gsm --out %s && %s model build models/cone-sphere.gsm --out %s "
+             "--chord 5e-4 && %s model build models/cone-sphere.gsm --out %s --chord 5e-4 2>&1",
+             gt_build_path("grecosim"), igs, gt_build_path("grecosim"), stl, gt_build_path("grecosim"), obj);
+    rc = gt_run(cmd, out, sizeof out);
+    gt_check(rc == 0 && gt_file_size(igs) > 0 && gt_file_size(stl) > 0 && gt_file_size(obj) > 0,
+             "model build cone-sphere.gsm to .igs, .stl, .obj: exit %d: %.300s", rc, out);
+    {
+        gs_mesh a, b;
+        gs_err e;
+        gs_mesh_init(&a);
+        gs_mesh_init(&b);
+        if (!gs_stl_load(stl, &a, &e) && !gs_obj_load(obj, &b, &e))
+            gt_check(a.nfaces == b.nfaces && a.nfaces > 0 && fabs(gs_mesh_volume(&a) - gs_mesh_volume(&b)) < 1e-9,
+                     "STL and OBJ outputs: %zu and %zu triangles, volumes %.9g and %.9g m^3", a.nfaces, b.nfaces,
+                     gs_mesh_volume(&a), gs_mesh_volume(&b));
+        else
+            gt_check(0, "read back: %s", e.msg);
+        gs_mesh_release(&a);
+        gs_mesh_release(&b);
+    }
+    snprintf(cmd, sizeof cmd, "%s model check %s --chord 1e-4 --json 2>&1", gt_build_path("grecosim"), igs);
+    rc = gt_run(cmd, out, sizeof out);
+    gt_check(rc == 0 && strstr(out, "\"volume_m3\": 0.00453231") && strstr(out, "\"open_edges\": 0") &&
+                 strstr(out, "\"faces\": 2") && strstr(out, "\"tolerance_m\": 0.0001") && strstr(out, "\"area_m2\": "),
+             "model check cs.igs --json (the IGES written by build): %s", out);
+    snprintf(cmd, sizeof cmd, "%s rcs --model models/fuselage.gsm --freq 3e8 --theta 90 --phi 0:90:90 2>&1",
+             gt_build_path("grecosim"));
+    rc = gt_run(cmd, out, sizeof out);
+    gt_check(rc == 0 && gt_count_lines(out) >= 3, "rcs --model models/fuselage.gsm: exit %d: %.300s", rc, out);
+}
+
 int main(void)
 {
     revolutions();
@@ -637,5 +858,10 @@ int main(void)
     placement();
     emcc_targets();
     box_rcs();
+    model_files();
+    file_types();
+    file_errors();
+    model_cli();
+    gt_cleanup_tmpdir();
     return gt_finish("test_modelling");
 }

@@ -65,5 +65,9 @@ gs_status gs_mesh_find_edges(gs_mesh *m, double crease_rad);
 double gs_mesh_volume(const gs_mesh *m);
 /* Sum of the triangles' areas, m^2. */
 double gs_mesh_area(const gs_mesh *m);
+/* Edges, taken by vertex position (exact), not used by exactly two triangles in opposite
+ * directions: 0 for a closed, consistently oriented (watertight) mesh.  (size_t)-1 if out of
+ * memory. */
+size_t gs_mesh_open_edges(const gs_mesh *m);
 
 #endif

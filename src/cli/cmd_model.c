@@ -27,7 +27,8 @@ cli_cmd cli_cmd_model = {
     "from them with their materials; docs/modelling.md) or an IGES file.  'build' writes the NURBS model\n"
     "exactly as IGES, or its tessellation (as rcs would make it) as STL or OBJ, atomically.  'check'\n"
     "tessellates it and reports faces, trimmed faces, triangles, the volume (divergence theorem) and area\n"
-    "of the tessellation, its open (boundary) edges (0: watertight), the chordal tolerance used and the\n"
+    "of the tessellation, its open edges (by position, not used by exactly two triangles in opposite\n"
+    "directions; 0: watertight), the chordal tolerance used and the\n"
     "measured chordal error; --json gives volume_m3, area_m2, open_edges, faces, tolerance_m (and more).\n"
     "Errors in the file are one line 'FILE:LINE: what', exit status 2.",
     model_opts,
@@ -102,11 +103,13 @@ int cmd_model(cli_cmd *cmd)
         goto done;
     }
     {
-        size_t open = 0, i;
+        size_t open = gs_mesh_open_edges(&mesh), i;
         int f, trimmed = 0;
         double vol = gs_mesh_volume(&mesh), area = gs_mesh_area(&mesh);
-        for (i = 0; i < mesh.nedges; i++)
-            open += mesh.edges[i].kind == GS_EDGE_BOUNDARY;
+        if (open == (size_t)-1) {
+            st = gs_err_set(&err, GS_ERR_NOMEM, "model check: out of memory");
+            goto done;
+        }
         for (f = 0; f < md.nfaces; f++)
             trimmed += md.faces[f].nloops > 0;
         if (cli_get(cmd, "json")) {

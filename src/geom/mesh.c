@@ -506,3 +506,51 @@ double gs_mesh_area(const gs_mesh *m)
     }
     return s / 2;
 }
+
+typedef struct edge_rec {
+    uint32_t a, b; /* position representatives, a < b */
+    int dir;       /* +1 if the triangle runs a -> b */
+} edge_rec;
+
+static int cmp_edge_rec(const void *x, const void *y)
+{
+    const edge_rec *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    if (p->b != q->b)
+        return p->b < q->b ? -1 : 1;
+    return p->dir - q->dir;
+}
+
+size_t gs_mesh_open_edges(const gs_mesh *m)
+{
+    edge_rec *e = malloc(3 * m->nfaces * sizeof *e + 1);
+    uint32_t *rep = malloc((m->nverts + 1) * sizeof *rep);
+    size_t n = 0, i, bad = 0;
+    int k;
+    if (!e || !rep || gs_weld_positions(m->pos, m->nverts, rep)) {
+        free(e);
+        free(rep);
+        return (size_t)-1;
+    }
+    for (i = 0; i < m->nfaces; i++)
+        for (k = 0; k < 3; k++) {
+            uint32_t a = rep[m->tri[i][k]], b = rep[m->tri[i][(k + 1) % 3]];
+            e[n].a = a < b ? a : b;
+            e[n].b = a < b ? b : a;
+            e[n].dir = a < b ? 1 : -1;
+            n++;
+        }
+    qsort(e, n, sizeof *e, cmp_edge_rec);
+    for (i = 0; i < n;) {
+        size_t j = i;
+        while (j < n && e[j].a == e[i].a && e[j].b == e[i].b)
+            j++;
+        if (j - i != 2 || e[i].dir == e[i + 1].dir)
+            bad++;
+        i = j;
+    }
+    free(e);
+    free(rep);
+    return bad;
+}

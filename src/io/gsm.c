@@ -611,11 +611,19 @@ static gs_status st_shape(gsm *g, char **t, int n)
             st = fail_from(g, "sweep", &e);
             goto done;
         }
+        /* the swept face first, then its caps: the tessellator samples a shared rim on the
+         * first face that has it, and a flat cap's own samples are too sparse for the curved
+         * face (docs/modelling.md) */
         if ((st = add_shape(g, t[1], &s)))
             goto done;
         if (capped && (st = sweep_caps(g, s, &surf, &list[1])))
             goto done;
         st = shape_surface(g, s, &surf);
+        if (!st && capped) { /* move the swept face (appended last) to the front */
+            gs_nurbs_face sw = s->faces[s->nfaces - 1];
+            memmove(s->faces + 1, s->faces, (size_t)(s->nfaces - 1) * sizeof *s->faces);
+            s->faces[0] = sw;
+        }
     } else if (strcmp(kw, "cap") == 0) {
         gs_vec3 o;
         gs_nurbs_face f;
@@ -878,6 +886,8 @@ gs_status gs_gsm_read(const char *path, gs_nurbs_model *md, gs_err *err)
     while (line && !st) {
         char *next = strchr(line, '\n'), *c;
         int n = 0;
+        if (!next && !*line)
+            break; /* the empty rest after the last line break is no line */
         g.line++;
         if (next)
             *next++ = '\0';
