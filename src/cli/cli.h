@@ -124,10 +124,12 @@ int cmd_preview(cli_cmd *cmd);
 int cmd_info(cli_cmd *cmd);
 int cmd_convert(cli_cmd *cmd);
 int cmd_model(cli_cmd *cmd);
+int cmd_mesh(cli_cmd *cmd);
 extern cli_cmd cli_cmd_rcs, cli_cmd_render, cli_cmd_targets, cli_cmd_profile, cli_cmd_trace, cli_cmd_hwbench,
     cli_cmd_compare, cli_cmd_preview, cli_cmd_info;
 extern cli_cmd cli_cmd_convert;
 extern cli_cmd cli_cmd_model;
+extern cli_cmd cli_cmd_mesh;
 int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_ssi;
 

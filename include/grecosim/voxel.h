@@ -1,0 +1,47 @@
+/*
+ * Occupancy grids (space partitions, the source thesis's 2.2.4, for FDTD and CG-FFT): the voxels
+ * of a regular grid whose centres are inside a closed mesh.  src/geom/voxel.c; docs/modelling.md.
+ *
+ * Inside is decided per row of voxel centres along x by the winding number of the mesh about the
+ * row's points: the row is crossed against every triangle whose (y, z) projection holds it, with
+ * a symbolic perturbation of the row's (y, z) (Edelsbrunner and Muecke's simulation of simplicity)
+ * so that a row through an edge or a vertex is counted once; a centre is inside where the winding
+ * number is positive (so overlapping closed parts fill as their union).  The result is exact for
+ * the mesh; for a tessellated NURBS model it is exact for the B-rep at every centre farther than
+ * the tessellation's chord from the surface.
+ */
+#ifndef GRECOSIM_VOXEL_H
+#define GRECOSIM_VOXEL_H
+
+#include <stdint.h>
+
+#include "grecosim/mesh.h"
+
+#define GS_VOXEL_MAX 1000000000.0 /* voxels of a grid, at most */
+
+typedef struct gs_voxel_grid {
+    int nx, ny, nz;     /* voxels along x, y, z */
+    double voxel_m;     /* edge of a voxel, m */
+    gs_vec3 origin;     /* corner of voxel (0, 0, 0) (its lowest x, y, z), m */
+    uint8_t *occ;       /* nx * ny * nz values, 1 inside, 0 outside; x fastest, then y, then z */
+    size_t filled;      /* voxels inside */
+} gs_voxel_grid;
+
+void gs_voxel_grid_init(gs_voxel_grid *g);
+void gs_voxel_grid_release(gs_voxel_grid *g);
+
+/* Fill *g (init'ed or holding a grid; replaced on success) for mesh m with voxels of edge
+ * voxel_m: the grid covers the mesh's bounding box with one voxel to spare on every side.
+ * GS_ERR_ARG for a non-positive size or an empty mesh, GS_ERR_RANGE over GS_VOXEL_MAX voxels,
+ * GS_ERR_NOMEM. */
+gs_status gs_voxelize(const gs_mesh *m, double voxel_m, gs_voxel_grid *g, gs_err *err);
+
+/* Write the grid: .raw (the occ bytes as stored, no header) or .h5 (HDF5: dataset "occupancy",
+ * uint8, dimensions (nz, ny, nx), attributes "voxel_m" and "origin_m"; only where built with
+ * HDF5, else GS_ERR_ARG saying so).  Atomic. */
+gs_status gs_voxel_write(const char *path, const gs_voxel_grid *g, gs_err *err);
+
+/* 1 if HDF5 output is compiled in. */
+int gs_voxel_have_hdf5(void);
+
+#endif

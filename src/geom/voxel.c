@@ -1,0 +1,288 @@
+/*
+ * Occupancy grids from a closed mesh (include/grecosim/voxel.h): rows of voxel centres along x
+ * crossed against the triangles binned by their (y, z) projection, winding numbers with a
+ * symbolic perturbation of the row, .raw and HDF5 output.
+ */
+#include "grecosim/voxel.h"
+
+#include "grecosim/file.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef GS_HAVE_HDF5
+#include <hdf5.h>
+#endif
+
+void gs_voxel_grid_init(gs_voxel_grid *g) { memset(g, 0, sizeof *g); }
+
+void gs_voxel_grid_release(gs_voxel_grid *g)
+{
+    free(g->occ);
+    gs_voxel_grid_init(g);
+}
+
+/* lexicographic order of two points in (y, z) */
+static int yz_less(gs_vec3 a, gs_vec3 b) { return a.y < b.y || (a.y == b.y && a.z < b.z); }
+
+/*
+ * PURPOSE: Side of the row point p = (y, z) against the edge a -> b, perturbed.
+ * RETURNS: +1 or -1 (never 0 for a non-degenerate edge).
+ * METHOD:  e = (b - a) x (p - a) in (y, z), computed from the lexicographically smaller end so that
+ *          an edge shared by two triangles gives exactly opposite values; where e = 0 the point is
+ *          moved by (eps, eps^2): the sign of de/dy = -(b.z - a.z), then of de/dz = (b.y - a.y).
+ */
+static int edge_side(gs_vec3 a, gs_vec3 b, double py, double pz)
+{
+    int flip = 0;
+    double e, dy, dz;
+    if (yz_less(b, a)) {
+        gs_vec3 t = a;
+        a = b;
+        b = t;
+        flip = 1;
+    }
+    dy = b.y - a.y;
+    dz = b.z - a.z;
+    e = dy * (pz - a.z) - dz * (py - a.y);
+    if (e == 0)
+        e = -dz != 0 ? -dz : dy;
+    return (e > 0) != flip ? 1 : -1;
+}
+
+gs_status gs_voxelize(const gs_mesh *m, double voxel_m, gs_voxel_grid *g, gs_err *err)
+{
+    gs_voxel_grid out;
+    gs_vec3 lo, hi;
+    size_t *start = NULL, *fill = NULL, *list = NULL, nrows, f, total = 0;
+    double *xs = NULL;
+    int *sg = NULL;
+    size_t capx = 0;
+    gs_status st = GS_OK;
+    double nvox;
+    int j, k;
+    if (!(voxel_m > 0) || !isfinite(voxel_m))
+        return gs_err_set(err, GS_ERR_ARG, "voxel: the voxel size must be a positive length, got %g m", voxel_m);
+    if (!m->nfaces)
+        return gs_err_set(err, GS_ERR_ARG, "voxel: the mesh has no triangles");
+    gs_mesh_bounds(m, &lo, &hi);
+    gs_voxel_grid_init(&out);
+    out.voxel_m = voxel_m;
+    nvox = 1;
+    {
+        double ext[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}, n[3];
+        int a;
+        for (a = 0; a < 3; a++) {
+            n[a] = ceil(ext[a] / voxel_m) + 2;
+            nvox *= n[a];
+        }
+        if (!(nvox <= GS_VOXEL_MAX))
+            return gs_err_set(err, GS_ERR_RANGE, "voxel: %.3g voxels of %g m (at most %.0f): use larger voxels", nvox,
+                              voxel_m, GS_VOXEL_MAX);
+        out.nx = (int)n[0];
+        out.ny = (int)n[1];
+        out.nz = (int)n[2];
+        /* centred on the box */
+        out.origin = gs_v3(0.5 * (lo.x + hi.x) - 0.5 * out.nx * voxel_m, 0.5 * (lo.y + hi.y) - 0.5 * out.ny * voxel_m,
+                           0.5 * (lo.z + hi.z) - 0.5 * out.nz * voxel_m);
+    }
+    nrows = (size_t)out.ny * (size_t)out.nz;
+    out.occ = calloc((size_t)nvox, 1);
+    start = calloc(nrows + 1, sizeof *start);
+    fill = calloc(nrows + 1, sizeof *fill);
+    if (!out.occ || !start || !fill) {
+        st = gs_err_set(err, GS_ERR_NOMEM, "voxel: out of memory for %.0f voxels", nvox);
+        goto done;
+    }
+    /* bin the triangles by the rows their (y, z) box covers: count, then place */
+    for (int pass = 0; pass < 2; pass++) {
+        for (f = 0; f < m->nfaces; f++) {
+            gs_vec3 a = m->pos[m->tri[f][0]], b = m->pos[m->tri[f][1]], c = m->pos[m->tri[f][2]];
+            double ylo = fmin(a.y, fmin(b.y, c.y)), yhi = fmax(a.y, fmax(b.y, c.y));
+            double zlo = fmin(a.z, fmin(b.z, c.z)), zhi = fmax(a.z, fmax(b.z, c.z));
+            /* rows j with centre y = origin.y + (j + 0.5) h in [ylo, yhi] */
+            int j0 = (int)ceil((ylo - out.origin.y) / voxel_m - 0.5), j1 = (int)floor((yhi - out.origin.y) / voxel_m - 0.5);
+            int k0 = (int)ceil((zlo - out.origin.z) / voxel_m - 0.5), k1 = (int)floor((zhi - out.origin.z) / voxel_m - 0.5);
+            j0 = j0 < 0 ? 0 : j0;
+            k0 = k0 < 0 ? 0 : k0;
+            j1 = j1 >= out.ny ? out.ny - 1 : j1;
+            k1 = k1 >= out.nz ? out.nz - 1 : k1;
+            for (k = k0; k <= k1; k++)
+                for (j = j0; j <= j1; j++) {
+                    size_t r = (size_t)j + (size_t)k * out.ny;
+                    if (pass == 0)
+                        start[r + 1]++;
+                    else
+                        list[start[r] + fill[r]++] = f;
+                }
+        }
+        if (pass == 0) {
+            size_t r;
+            for (r = 0; r < nrows; r++)
+                start[r + 1] += start[r];
+            total = start[nrows];
+            list = malloc((total + 1) * sizeof *list);
+            if (!list) {
+                st = gs_err_set(err, GS_ERR_NOMEM, "voxel: out of memory");
+                goto done;
+            }
+        }
+    }
+    /* each row: its crossings (x, sign), sorted; winding number left of each centre */
+    for (k = 0; k < out.nz && !st; k++)
+        for (j = 0; j < out.ny; j++) {
+            size_t r = (size_t)j + (size_t)k * out.ny, t, n = 0, q;
+            double py = out.origin.y + (j + 0.5) * voxel_m, pz = out.origin.z + (k + 0.5) * voxel_m;
+            int i, wind = 0;
+            if (start[r + 1] - start[r] > capx) {
+                size_t cap = 2 * (start[r + 1] - start[r]);
+                double *nx2 = realloc(xs, cap * sizeof *xs);
+                int *ns = nx2 ? realloc(sg, cap * sizeof *sg) : NULL;
+                if (nx2)
+                    xs = nx2;
+                if (!nx2 || !ns) {
+                    st = gs_err_set(err, GS_ERR_NOMEM, "voxel: out of memory");
+                    break;
+                }
+                sg = ns;
+                capx = cap;
+            }
+            for (t = start[r]; t < start[r + 1]; t++) {
+                const uint32_t *v = m->tri[list[t]];
+                gs_vec3 a = m->pos[v[0]], b = m->pos[v[1]], c = m->pos[v[2]];
+                double area = (b.y - a.y) * (c.z - a.z) - (b.z - a.z) * (c.y - a.y);
+                int s0, s1, s2, orient;
+                if (area == 0)
+                    continue; /* edge-on: no crossing under the perturbation */
+                orient = area > 0 ? 1 : -1;
+                s0 = edge_side(a, b, py, pz);
+                s1 = edge_side(b, c, py, pz);
+                s2 = edge_side(c, a, py, pz);
+                if (s0 != orient || s1 != orient || s2 != orient)
+                    continue;
+                {
+                    /* barycentric in (y, z), then x */
+                    double l1 = ((py - a.y) * (c.z - a.z) - (pz - a.z) * (c.y - a.y)) / area;
+                    double l2 = ((b.y - a.y) * (pz - a.z) - (b.z - a.z) * (py - a.y)) / area;
+                    xs[n] = a.x + l1 * (b.x - a.x) + l2 * (c.x - a.x);
+                    /* normal along +x: the row leaves the solid there */
+                    sg[n] = -orient;
+                    n++;
+                }
+            }
+            /* insertion sort by x (rows hold few crossings) */
+            for (q = 1; q < n; q++) {
+                double x = xs[q];
+                int s = sg[q];
+                size_t p = q;
+                while (p > 0 && xs[p - 1] > x) {
+                    xs[p] = xs[p - 1];
+                    sg[p] = sg[p - 1];
+                    p--;
+                }
+                xs[p] = x;
+                sg[p] = s;
+            }
+            q = 0;
+            for (i = 0; i < out.nx; i++) {
+                double cx = out.origin.x + (i + 0.5) * voxel_m;
+                while (q < n && xs[q] < cx)
+                    wind += sg[q++];
+                if (wind > 0) {
+                    out.occ[(size_t)i + r * (size_t)out.nx] = 1;
+                    out.filled++;
+                }
+            }
+        }
+    if (!st) {
+        gs_voxel_grid_release(g);
+        *g = out;
+        gs_voxel_grid_init(&out);
+    }
+done:
+    gs_voxel_grid_release(&out);
+    free(start);
+    free(fill);
+    free(list);
+    free(xs);
+    free(sg);
+    return st;
+}
+
+int gs_voxel_have_hdf5(void)
+{
+#ifdef GS_HAVE_HDF5
+    return 1;
+#else
+    return 0;
+#endif
+}
+
+#ifdef GS_HAVE_HDF5
+static gs_status write_h5(const char *tmp, const gs_voxel_grid *g)
+{
+    hid_t file, space, set, aspace, attr;
+    hsize_t dims[3] = {(hsize_t)g->nz, (hsize_t)g->ny, (hsize_t)g->nx}, three = 3, one = 1;
+    double origin[3] = {g->origin.x, g->origin.y, g->origin.z};
+    herr_t ok = 0;
+    file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file < 0)
+        return GS_ERR_IO;
+    space = H5Screate_simple(3, dims, NULL);
+    set = H5Dcreate2(file, "occupancy", H5T_NATIVE_UINT8, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (space < 0 || set < 0 || H5Dwrite(set, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, g->occ) < 0)
+        ok = -1;
+    aspace = H5Screate_simple(1, &one, NULL);
+    attr = H5Acreate2(set, "voxel_m", H5T_NATIVE_DOUBLE, aspace, H5P_DEFAULT, H5P_DEFAULT);
+    if (attr < 0 || H5Awrite(attr, H5T_NATIVE_DOUBLE, &g->voxel_m) < 0)
+        ok = -1;
+    H5Aclose(attr);
+    H5Sclose(aspace);
+    aspace = H5Screate_simple(1, &three, NULL);
+    attr = H5Acreate2(set, "origin_m", H5T_NATIVE_DOUBLE, aspace, H5P_DEFAULT, H5P_DEFAULT);
+    if (attr < 0 || H5Awrite(attr, H5T_NATIVE_DOUBLE, origin) < 0)
+        ok = -1;
+    H5Aclose(attr);
+    H5Sclose(aspace);
+    H5Dclose(set);
+    H5Sclose(space);
+    if (H5Fclose(file) < 0)
+        ok = -1;
+    return ok < 0 ? GS_ERR_IO : GS_OK;
+}
+#endif
+
+gs_status gs_voxel_write(const char *path, const gs_voxel_grid *g, gs_err *err)
+{
+    gs_outfile o;
+    gs_status st;
+    size_t n = (size_t)g->nx * (size_t)g->ny * (size_t)g->nz;
+    int h5 = gs_path_has_ext(path, ".h5");
+    if (!h5 && !gs_path_has_ext(path, ".raw"))
+        return gs_err_set(err, GS_ERR_ARG, "%s: unknown grid format (expected .raw or .h5)", path);
+#ifndef GS_HAVE_HDF5
+    if (h5)
+        return gs_err_set(err, GS_ERR_ARG, "%s: HDF5 output needs a build with HDF5 (WITH_HDF5; write .raw)", path);
+#endif
+    if ((st = gs_outfile_open(&o, path, err)))
+        return st;
+    if (!h5) {
+        if (fwrite(g->occ, 1, n, o.f) != n) {
+            gs_outfile_abort(&o);
+            return gs_err_set(err, GS_ERR_IO, "%s: write failed", path);
+        }
+    }
+#ifdef GS_HAVE_HDF5
+    else {
+        /* HDF5 writes the temporary by name (the open stream holds nothing), commit renames */
+        if (write_h5(o.tmp, g)) {
+            gs_outfile_abort(&o);
+            return gs_err_set(err, GS_ERR_IO, "%s: HDF5 write failed", path);
+        }
+    }
+#endif
+    if ((st = gs_outfile_commit(&o, err)))
+        gs_outfile_abort(&o);
+    return st;
+}
