@@ -8,7 +8,12 @@
  *    crosses can be wrong, and their centres lie within sqrt(3) h / 2 of it), and converging;
  *  - two overlapping boxes in a model file fill as their union (winding number > 0), exactly;
  *  - .raw and .h5 output (read back with the HDF5 library where built with it), and the command's
- *    errors (exit 2). */
+ *    errors (exit 2);
+ *  - surface meshes (gs_mesh_refine_edges): the sphere r = 1 at chord 3.3e-3 refined to edges of at
+ *    most L = 0.1 m: every edge <= L, still closed and conforming (no open edge by position), area
+ *    between A (1 - 2 c / r) (an inscribed mesh within c of the sphere) and A; the Gmsh file read
+ *    back: node and element counts, indices in range, Euler characteristic V - E + F = 2 of a
+ *    sphere; the NASTRAN file's GRID* and CTRIA3 counts. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,9 +57,10 @@ int main(void)
         d = fabs(got - V);
         gt_check(d <= A * sqrt(3.0) * h,
                  "sphere r=1, voxel %g m: %zu voxels, %.6f m^3 against 4/3 pi = %.6f, |error| %.3g (bound A sqrt(3) h = "
-                 "%.3g)%s%.2f",
-                 h, g.filled, got, V, d, A * sqrt(3.0) * h, k ? ", order log2(previous/this) = " : "",
-                 k ? log2(prev / d) : 0.0);
+                 "%.3g)",
+                 h, g.filled, got, V, d, A * sqrt(3.0) * h);
+        if (k)
+            printf("sphere: order of convergence log2(error at %g / error at %g) = %.2f\n", 2 * h, h, log2(prev / d));
         if (k)
             gt_check(d < prev, "sphere: the error falls when the voxel halves (%.3g after %.3g)", d, prev);
         prev = d;
@@ -122,6 +128,68 @@ int main(void)
         snprintf(cmd, sizeof cmd, "%s mesh --target sphere --out %s 2>&1", gt_build_path("grecosim"), raw);
         rc = gt_run(cmd, out, sizeof out);
         gt_check(rc == 2 && strstr(out, "--voxel"), "mesh without --voxel: exit %d (want 2): %s", rc, out);
+    }
+    /* surface meshes */
+    {
+        gs_mesh fine;
+        double L = 0.1, c = L / 30, longest = 0, area, A = 4 * GS_PI;
+        size_t f, i;
+        char msh[512], nas[512], line[256];
+        gs_mesh_init(&m);
+        gs_mesh_init(&fine);
+        if (gs_target_build("sphere:r=1", c, &m, &e) || gs_mesh_refine_edges(&m, L, &fine, &e)) {
+            gt_check(0, "surface mesh: %s", e.msg);
+        } else {
+            for (f = 0; f < fine.nfaces; f++)
+                for (i = 0; i < 3; i++) {
+                    double l = gs_v3_norm(gs_v3_sub(fine.pos[fine.tri[f][i]], fine.pos[fine.tri[f][(i + 1) % 3]]));
+                    longest = l > longest ? l : longest;
+                }
+            area = gs_mesh_area(&fine);
+            gt_check(longest <= L && gs_mesh_open_edges(&fine) == 0,
+                     "sphere refined to L = %g m: %zu -> %zu triangles, longest edge %.6f m, %zu open edges", L,
+                     m.nfaces, fine.nfaces, longest, gs_mesh_open_edges(&fine));
+            gt_check(area <= A && area >= A * (1 - 2 * c),
+                     "sphere surface mesh area %.6f m^2 within [A (1 - 2c/r), A] = [%.6f, %.6f]", area, A * (1 - 2 * c), A);
+            snprintf(msh, sizeof msh, "%s/s.msh", gt_tmpdir());
+            snprintf(nas, sizeof nas, "%s/s.nas", gt_tmpdir());
+            if (gs_surface_mesh_write(msh, &fine, &e) || gs_surface_mesh_write(nas, &fine, &e)) {
+                gt_check(0, "write: %s", e.msg);
+            } else {
+                FILE *fp = fopen(msh, "r");
+                long nn = -1, ne = -1, bad = 0, k2, grids = 0, trias = 0;
+                while (fp && fgets(line, sizeof line, fp)) {
+                    if (strncmp(line, "$Nodes", 6) == 0 && fgets(line, sizeof line, fp)) {
+                        nn = atol(line);
+                        for (k2 = 0; k2 < nn && fgets(line, sizeof line, fp); k2++)
+                            ;
+                    } else if (strncmp(line, "$Elements", 9) == 0 && fgets(line, sizeof line, fp)) {
+                        ne = atol(line);
+                        for (k2 = 0; k2 < ne && fgets(line, sizeof line, fp); k2++) {
+                            long id, type, ntag, t1, t2, a, b, cc;
+                            if (sscanf(line, "%ld %ld %ld %ld %ld %ld %ld %ld", &id, &type, &ntag, &t1, &t2, &a, &b, &cc) != 8 ||
+                                type != 2 || a < 1 || b < 1 || cc < 1 || a > nn || b > nn || cc > nn)
+                                bad++;
+                        }
+                    }
+                }
+                if (fp)
+                    fclose(fp);
+                gt_check(nn > 0 && ne == (long)fine.nfaces && bad == 0 && nn - 3 * ne / 2 + ne == 2,
+                         "s.msh: %ld nodes, %ld triangles, %ld bad elements, Euler V - E + F = %ld (sphere: 2)", nn, ne,
+                         bad, nn - 3 * ne / 2 + ne);
+                fp = fopen(nas, "r");
+                while (fp && fgets(line, sizeof line, fp)) {
+                    grids += strncmp(line, "GRID*", 5) == 0;
+                    trias += strncmp(line, "CTRIA3", 6) == 0;
+                }
+                if (fp)
+                    fclose(fp);
+                gt_check(grids == nn && trias == ne, "s.nas: %ld GRID*, %ld CTRIA3 (as the .msh)", grids, trias);
+            }
+        }
+        gs_mesh_release(&m);
+        gs_mesh_release(&fine);
     }
     gs_voxel_grid_release(&g);
     gt_cleanup_tmpdir();

@@ -1,6 +1,7 @@
 /*
  * Occupancy grids (space partitions, the source thesis's 2.2.4, for FDTD and CG-FFT): the voxels
- * of a regular grid whose centres are inside a closed mesh.  src/geom/voxel.c; docs/modelling.md.
+ * of a regular grid whose centres are inside a closed mesh; and surface meshes with a largest edge
+ * (for MoM with RWG functions).  src/geom/voxel.c; docs/modelling.md.
  *
  * Inside is decided per row of voxel centres along x by the winding number of the mesh about the
  * row's points: the row is crossed against every triangle whose (y, z) projection holds it, with
@@ -40,6 +41,23 @@ gs_status gs_voxelize(const gs_mesh *m, double voxel_m, gs_voxel_grid *g, gs_err
  * uint8, dimensions (nz, ny, nx), attributes "voxel_m" and "origin_m"; only where built with
  * HDF5, else GS_ERR_ARG saying so).  Atomic. */
 gs_status gs_voxel_write(const char *path, const gs_voxel_grid *g, gs_err *err);
+
+/* ---- surface meshes for the integral-equation solvers ---------------------------------- */
+
+/* Refine mesh in (positions only; normals dropped) into *out (init'ed, empty) until no edge is
+ * longer than max_edge_m: every edge longer is split at its midpoint, each triangle into 2, 3 or 4
+ * according to how many of its edges were split (the longest edge first, so that the pieces stay
+ * shaped), again until none is too long.  An edge is split the same way from both its triangles
+ * (its midpoint from the two end positions, in a fixed order), so a mesh conforming by position
+ * stays conforming.  New points lie on the triangles (the surface's chordal error stays that of
+ * the input).  Materials kept.  GS_ERR_ARG for a non-positive length, GS_ERR_RANGE above
+ * GS_VOXEL_MAX triangles. */
+gs_status gs_mesh_refine_edges(const gs_mesh *in, double max_edge_m, gs_mesh *out, gs_err *err);
+
+/* Write a triangle mesh with its vertices merged by position as Gmsh MSH 2.2 ASCII (.msh: nodes,
+ * 3-node triangles, physical and elementary tag = material id + 1) or NASTRAN bulk data (.nas or
+ * .bdf: GRID* large-field nodes, CTRIA3 with PID = material id + 1).  Atomic. */
+gs_status gs_surface_mesh_write(const char *path, const gs_mesh *m, gs_err *err);
 
 /* 1 if HDF5 output is compiled in. */
 int gs_voxel_have_hdf5(void);

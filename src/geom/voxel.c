@@ -7,6 +7,10 @@
 
 #include "grecosim/file.h"
 
+#include "weld.h"
+
+#include <stdio.h>
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -282,6 +286,222 @@ gs_status gs_voxel_write(const char *path, const gs_voxel_grid *g, gs_err *err)
         }
     }
 #endif
+    if ((st = gs_outfile_commit(&o, err)))
+        gs_outfile_abort(&o);
+    return st;
+}
+
+/* ---------------------------------------------------------- surface meshes ---- */
+
+typedef struct split_rec {
+    uint32_t a, b; /* position representatives, a < b */
+    uint32_t mid;  /* the midpoint's vertex in the output */
+} split_rec;
+
+static int cmp_split(const void *x, const void *y)
+{
+    const split_rec *p = x, *q = y;
+    if (p->a != q->a)
+        return p->a < q->a ? -1 : 1;
+    return p->b < q->b ? -1 : p->b > q->b;
+}
+
+static double edge_len(const gs_mesh *m, uint32_t a, uint32_t b) { return gs_v3_norm(gs_v3_sub(m->pos[a], m->pos[b])); }
+
+/*
+ * PURPOSE: One pass of gs_mesh_refine_edges: split every edge longer than L once.
+ * INPUT:   in (positions), L.  OUTPUT: *out (init'ed, empty); *nsplit edges split.
+ * METHOD:  vertices welded by position; the long edges (by representative pair) sorted and given a
+ *          midpoint vertex 0.5 (p_a + p_b) with a < b; each triangle rotated so that its longest
+ *          split edge comes first, then cut into 2 (one split), 3 (two) or 4 (three) triangles of
+ *          the same winding.
+ */
+static gs_status refine_pass(const gs_mesh *in, double L, gs_mesh *out, size_t *nsplit, gs_err *err)
+{
+    uint32_t *rep = malloc((in->nverts + 1) * sizeof *rep);
+    split_rec *sp = malloc((3 * in->nfaces + 1) * sizeof *sp);
+    size_t ns = 0, f, i;
+    gs_status st = GS_OK;
+    *nsplit = 0;
+    if (!rep || !sp || gs_weld_positions(in->pos, in->nverts, rep)) {
+        st = gs_err_set(err, GS_ERR_NOMEM, "surface mesh: out of memory");
+        goto done;
+    }
+    for (f = 0; f < in->nfaces; f++)
+        for (i = 0; i < 3; i++) {
+            uint32_t a = rep[in->tri[f][i]], b = rep[in->tri[f][(i + 1) % 3]];
+            if (edge_len(in, a, b) > L) {
+                sp[ns].a = a < b ? a : b;
+                sp[ns].b = a < b ? b : a;
+                ns++;
+            }
+        }
+    qsort(sp, ns, sizeof *sp, cmp_split);
+    {
+        size_t w = 0;
+        for (i = 0; i < ns; i++)
+            if (!w || sp[i].a != sp[w - 1].a || sp[i].b != sp[w - 1].b)
+                sp[w++] = sp[i];
+        ns = w;
+    }
+    *nsplit = ns;
+    if ((double)in->nfaces + 3.0 * ns > GS_VOXEL_MAX) {
+        st = gs_err_set(err, GS_ERR_RANGE, "surface mesh: more than %.0f triangles", GS_VOXEL_MAX);
+        goto done;
+    }
+    if ((st = gs_mesh_reserve(out, in->nverts + ns, in->nfaces + 3 * ns, 0))) {
+        gs_err_set(err, st, "surface mesh: out of memory");
+        goto done;
+    }
+    for (i = 0; i < in->nmats && !st; i++) {
+        uint16_t id;
+        st = gs_mesh_material(out, in->mat_names[i], &id);
+    }
+    for (i = 0; i < in->nverts && !st; i++) {
+        uint32_t idx;
+        st = gs_mesh_add_vertex(out, in->pos[i], gs_v3(0, 0, 0), &idx);
+    }
+    for (i = 0; i < ns && !st; i++) {
+        gs_vec3 pa = in->pos[sp[i].a], pb = in->pos[sp[i].b];
+        st = gs_mesh_add_vertex(out, gs_v3(0.5 * (pa.x + pb.x), 0.5 * (pa.y + pb.y), 0.5 * (pa.z + pb.z)), gs_v3(0, 0, 0),
+                                &sp[i].mid);
+    }
+    for (f = 0; f < in->nfaces && !st; f++) {
+        uint32_t v[3], mid[3];
+        uint16_t mat = in->mat ? in->mat[f] : 0;
+        int cut[3], r = 0, ncut = 0;
+        double best = -1;
+        for (i = 0; i < 3; i++)
+            v[i] = in->tri[f][i];
+        for (i = 0; i < 3; i++) {
+            split_rec key, *hit;
+            uint32_t a = rep[v[i]], b = rep[v[(i + 1) % 3]];
+            key.a = a < b ? a : b;
+            key.b = a < b ? b : a;
+            hit = ns ? bsearch(&key, sp, ns, sizeof *sp, cmp_split) : NULL;
+            cut[i] = hit != NULL;
+            mid[i] = hit ? hit->mid : 0;
+            ncut += cut[i];
+            if (cut[i] && edge_len(in, v[i], v[(i + 1) % 3]) > best) {
+                best = edge_len(in, v[i], v[(i + 1) % 3]);
+                r = (int)i;
+            }
+        }
+        if (ncut == 0) {
+            st = gs_mesh_add_face(out, v[0], v[1], v[2], mat);
+            continue;
+        }
+        {
+            /* rotate: the longest cut edge is edge 0 (v0 -> v1) */
+            uint32_t a = v[r], b = v[(r + 1) % 3], c = v[(r + 2) % 3];
+            uint32_t mab = mid[r], mbc = mid[(r + 1) % 3], mca = mid[(r + 2) % 3];
+            int cbc = cut[(r + 1) % 3], cca = cut[(r + 2) % 3];
+            /* always split from the longest edge's midpoint to the opposite corner c */
+            if (cbc && cca) {
+                if (!(st = gs_mesh_add_face(out, a, mab, mca, mat)) && !(st = gs_mesh_add_face(out, mab, c, mca, mat)) &&
+                    !(st = gs_mesh_add_face(out, mab, b, mbc, mat)))
+                    st = gs_mesh_add_face(out, mab, mbc, c, mat);
+            } else if (cbc) {
+                if (!(st = gs_mesh_add_face(out, a, mab, c, mat)) && !(st = gs_mesh_add_face(out, mab, b, mbc, mat)))
+                    st = gs_mesh_add_face(out, mab, mbc, c, mat);
+            } else if (cca) {
+                if (!(st = gs_mesh_add_face(out, a, mab, mca, mat)) && !(st = gs_mesh_add_face(out, mab, c, mca, mat)))
+                    st = gs_mesh_add_face(out, mab, b, c, mat);
+            } else {
+                if (!(st = gs_mesh_add_face(out, a, mab, c, mat)))
+                    st = gs_mesh_add_face(out, mab, b, c, mat);
+            }
+        }
+    }
+    if (st && err && !err->msg[0])
+        gs_err_set(err, st, "surface mesh: out of memory");
+done:
+    free(rep);
+    free(sp);
+    return st;
+}
+
+gs_status gs_mesh_refine_edges(const gs_mesh *in, double max_edge_m, gs_mesh *out, gs_err *err)
+{
+    gs_mesh cur, next;
+    gs_status st;
+    size_t nsplit = 1;
+    int pass;
+    if (!(max_edge_m > 0) || !isfinite(max_edge_m))
+        return gs_err_set(err, GS_ERR_ARG, "surface mesh: the largest edge must be a positive length, got %g m",
+                          max_edge_m);
+    if (err)
+        err->msg[0] = '\0';
+    gs_mesh_init(&cur);
+    if ((st = gs_mesh_reserve(&cur, in->nverts, in->nfaces, 0)) || (st = gs_mesh_append(&cur, in))) {
+        gs_mesh_release(&cur);
+        return gs_err_set(err, st, "surface mesh: out of memory");
+    }
+    /* each pass halves every long edge: at most log2(longest / L) + a few passes */
+    for (pass = 0; pass < 200 && nsplit; pass++) {
+        gs_mesh_init(&next);
+        if ((st = refine_pass(&cur, max_edge_m, &next, &nsplit, err))) {
+            gs_mesh_release(&next);
+            gs_mesh_release(&cur);
+            return st;
+        }
+        gs_mesh_release(&cur);
+        cur = next;
+    }
+    gs_mesh_release(out);
+    *out = cur;
+    return GS_OK;
+}
+
+gs_status gs_surface_mesh_write(const char *path, const gs_mesh *m, gs_err *err)
+{
+    gs_outfile o;
+    gs_status st;
+    uint32_t *rep = malloc((m->nverts + 1) * sizeof *rep), *id = malloc((m->nverts + 1) * sizeof *id);
+    size_t i, n = 0;
+    int msh = gs_path_has_ext(path, ".msh");
+    if (!msh && !gs_path_has_ext(path, ".nas") && !gs_path_has_ext(path, ".bdf")) {
+        free(rep);
+        free(id);
+        return gs_err_set(err, GS_ERR_ARG, "%s: unknown surface mesh format (expected .msh, .nas or .bdf)", path);
+    }
+    if (!rep || !id || gs_weld_positions(m->pos, m->nverts, rep)) {
+        free(rep);
+        free(id);
+        return gs_err_set(err, GS_ERR_NOMEM, "%s: out of memory", path);
+    }
+    for (i = 0; i < m->nverts; i++)
+        id[i] = rep[i] == i ? (uint32_t)++n : 0; /* 1-based node numbers of the representatives */
+    if ((st = gs_outfile_open(&o, path, err))) {
+        free(rep);
+        free(id);
+        return st;
+    }
+    if (msh) {
+        fprintf(o.f, "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n%zu\n", n);
+        for (i = 0; i < m->nverts; i++)
+            if (id[i])
+                fprintf(o.f, "%u %.17g %.17g %.17g\n", id[i], m->pos[i].x, m->pos[i].y, m->pos[i].z);
+        fprintf(o.f, "$EndNodes\n$Elements\n%zu\n", m->nfaces);
+        for (i = 0; i < m->nfaces; i++) {
+            int tag = (m->mat ? m->mat[i] : 0) + 1;
+            fprintf(o.f, "%zu 2 2 %d %d %u %u %u\n", i + 1, tag, tag, id[rep[m->tri[i][0]]], id[rep[m->tri[i][1]]],
+                    id[rep[m->tri[i][2]]]);
+        }
+        fprintf(o.f, "$EndElements\n");
+    } else {
+        fprintf(o.f, "$ grecosim surface mesh: %zu nodes, %zu CTRIA3, metres\nCEND\nBEGIN BULK\n", n, m->nfaces);
+        for (i = 0; i < m->nverts; i++)
+            if (id[i])
+                fprintf(o.f, "GRID*   %16u%16s%16.9E%16.9E\n*       %16.9E\n", id[i], "", m->pos[i].x, m->pos[i].y,
+                        m->pos[i].z);
+        for (i = 0; i < m->nfaces; i++)
+            fprintf(o.f, "CTRIA3  %8zu%8d%8u%8u%8u\n", i + 1, (m->mat ? m->mat[i] : 0) + 1, id[rep[m->tri[i][0]]],
+                    id[rep[m->tri[i][1]]], id[rep[m->tri[i][2]]]);
+        fprintf(o.f, "ENDDATA\n");
+    }
+    free(rep);
+    free(id);
     if ((st = gs_outfile_commit(&o, err)))
         gs_outfile_abort(&o);
     return st;
