@@ -2,7 +2,7 @@
  * The command stream and its functional interpreter:
  *   1. gs_cmd_words: the host-bus words of every opcode, counted here from the payload sizes;
  *   2. gs_driver_encode + gs_hw_execute give bit for bit the buffers and counts of gs_render_fast
- *      on all nine built-in targets at several aspects, on random smooth and flat meshes (with
+ *      on all the built-in targets at several aspects, on random smooth and flat meshes (with
  *      views cut so that triangles cross depth 0 and 1 and the viewport edges), on two machines;
  *   3. TRISTRIP and QUADS give the buffers of the equivalent TRIANGLES (in the order cmd.h
  *      gives), with lighting on and off, the depth test on and off, one- and two-sided;
@@ -143,9 +143,11 @@ static void test_targets(void)
     static const double aspects[][2] = {{90, 0}, {60, 30}, {10, 200}, {135, 77}, {0, 0}, {180, 0}, {90, 45}};
     const gs_target_info *t = gs_targets_list();
     gs_machine m[2];
-    int ntarget = 0, nflat = 0, frames = 0, ok = 1, a, mi;
+    int ntarget = 0, nflat = 0, frames = 0, ok = 1, a, mi, nlisted = 0;
     size_t pixels = 0;
     machines(m);
+    for (; t[nlisted].name; nlisted++)
+        ;
     for (; t->name; t++) {
         gs_mesh mesh;
         gs_err err;
@@ -188,7 +190,7 @@ static void test_targets(void)
         }
         gs_mesh_release(&mesh);
     }
-    gt_check(ok && ntarget == 9 && nflat == 9,
+    gt_check(ok && ntarget == nlisted && nflat == nlisted,
              "driver + execute == gs_render_fast, bit for bit and in every count, "
              "on %d built-in targets, smooth and flat (%d), x %d aspects x 2 machines: %d frames, %zu covered pixels",
              ntarget, nflat, (int)(sizeof aspects / sizeof aspects[0]), frames, pixels);
