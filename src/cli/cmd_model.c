@@ -28,8 +28,8 @@ cli_cmd cli_cmd_model = {
     "exactly as IGES, or its tessellation (as rcs would make it) as STL or OBJ, atomically.  'check'\n"
     "tessellates it and reports faces, trimmed faces, triangles, the volume (divergence theorem) and area\n"
     "of the tessellation, its open edges (by position, not used by exactly two triangles in opposite\n"
-    "directions; 0: watertight), the chordal tolerance used and the\n"
-    "measured chordal error; --json gives volume_m3, area_m2, open_edges, faces, tolerance_m (and more).\n"
+    "directions; 0: watertight), the chordal tolerance used and the measured chordal error; --json gives\n"
+    "volume_m3, area_m2, open_edges, faces, tolerance_m (and more).\n"
     "Errors in the file are one line 'FILE:LINE: what', exit status 2.",
     model_opts,
     cmd_model};
