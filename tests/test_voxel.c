@@ -9,6 +9,9 @@
  *  - two overlapping boxes in a model file fill as their union (winding number > 0), exactly;
  *  - .raw and .h5 output (read back with the HDF5 library where built with it), and the command's
  *    errors (exit 2);
+ *  - the octree of the sphere's grid: the leaves tile the root cube (sum of 8^(L - level) = 8^L),
+ *    each leaf's voxels all agree with its flag, the inside leaves hold exactly the filled voxels,
+ *    and there are far fewer leaves than voxels;
  *  - surface meshes (gs_mesh_refine_edges): the sphere r = 1 at chord 3.3e-3 refined to edges of at
  *    most L = 0.1 m: every edge <= L, still closed and conforming (no open edge by position), area
  *    between A (1 - 2 c / r) (an inscribed mesh within c of the sphere) and A; the Gmsh file read
@@ -128,6 +131,45 @@ int main(void)
         snprintf(cmd, sizeof cmd, "%s mesh --target sphere --out %s 2>&1", gt_build_path("grecosim"), raw);
         rc = gt_run(cmd, out, sizeof out);
         gt_check(rc == 2 && strstr(out, "--voxel"), "mesh without --voxel: exit %d (want 2): %s", rc, out);
+    }
+    /* the octree */
+    {
+        char tree[512], line[256];
+        FILE *fp;
+        long L = -1, lev, i, j, kk, in, a, b, c;
+        double cover = 0, filled = 0;
+        size_t leaves = 0, bad = 0;
+        gs_mesh_init(&m);
+        snprintf(tree, sizeof tree, "%s/t.txt", gt_tmpdir());
+        if (gs_target_build("sphere:r=1", 5e-4, &m, &e) || gs_voxelize(&m, 0.05, &g, &e) ||
+            gs_voxel_octree_write(tree, &g, NULL, NULL, &e) || !(fp = fopen(tree, "r"))) {
+            gt_check(0, "octree: %s", e.msg);
+        } else {
+            if (fgets(line, sizeof line, fp))
+                sscanf(line, "# grecosim octree levels %ld", &L);
+            while (fgets(line, sizeof line, fp) && sscanf(line, "%ld %ld %ld %ld %ld", &lev, &i, &j, &kk, &in) == 5) {
+                long n = 1L << (L - lev);
+                leaves++;
+                cover += pow(8.0, (double)(L - lev));
+                if (in)
+                    filled += pow(8.0, (double)(L - lev));
+                for (c = kk * n; c < (kk + 1) * n; c++)
+                    for (b = j * n; b < (j + 1) * n; b++)
+                        for (a = i * n; a < (i + 1) * n; a++) {
+                            int v = a < g.nx && b < g.ny && c < g.nz
+                                        ? g.occ[(size_t)a + (size_t)g.nx * ((size_t)b + (size_t)g.ny * (size_t)c)]
+                                        : 0;
+                            bad += v != in;
+                        }
+            }
+            fclose(fp);
+            gt_check(L == 6 && cover == pow(8.0, 6) && bad == 0 && filled == (double)g.filled &&
+                         leaves * 4 < (size_t)g.nx * g.ny * g.nz,
+                     "octree of the sphere's 42^3 grid (voxel 0.05 m): %ld levels, %zu leaves tiling 8^L = %.0f voxels "
+                     "(%.0f), %zu voxels disagreeing with their leaf, %.0f inside (grid: %zu)",
+                     L, leaves, pow(8.0, 6), cover, bad, filled, g.filled);
+        }
+        gs_mesh_release(&m);
     }
     /* surface meshes */
     {

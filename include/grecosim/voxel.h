@@ -42,6 +42,16 @@ gs_status gs_voxelize(const gs_mesh *m, double voxel_m, gs_voxel_grid *g, gs_err
  * HDF5, else GS_ERR_ARG saying so).  Atomic. */
 gs_status gs_voxel_write(const char *path, const gs_voxel_grid *g, gs_err *err);
 
+/* Octree of the grid (the thesis's octrees: cells refined only where the surface passes): the
+ * cube of 2^levels voxels per side from the grid's origin (levels the smallest that covers the
+ * grid; voxels beyond the grid are outside); a cell is a leaf when all its voxels agree (1 inside,
+ * 0 outside), else it has eight children, down to single voxels at the surface.  Written as text:
+ * a header line "# grecosim octree levels L origin X Y Z size S" (S the root's side, m), then one
+ * line "LEVEL I J K INSIDE" per leaf (cell side S / 2^LEVEL, corner origin + (I, J, K) side), in
+ * depth-first order.  *leaves and *inside_leaves count them (either may be NULL).  Atomic. */
+gs_status gs_voxel_octree_write(const char *path, const gs_voxel_grid *g, size_t *leaves, size_t *inside_leaves,
+                                gs_err *err);
+
 /* ---- surface meshes for the integral-equation solvers ---------------------------------- */
 
 /* Refine mesh in (positions only; normals dropped) into *out (init'ed, empty) until no edge is

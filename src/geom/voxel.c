@@ -506,3 +506,75 @@ gs_status gs_surface_mesh_write(const char *path, const gs_mesh *m, gs_err *err)
         gs_outfile_abort(&o);
     return st;
 }
+
+/* ------------------------------------------------------------------ octree ---- */
+
+typedef struct octree_ctx {
+    const gs_voxel_grid *g;
+    FILE *f;
+    int levels;
+    size_t leaves, inside;
+} octree_ctx;
+
+/* 0 all outside, 1 all inside, 2 mixed, for the cell of side n voxels at voxel (i, j, k); voxels
+ * beyond the grid are outside */
+static int cell_state(const gs_voxel_grid *g, long i, long j, long k, long n)
+{
+    long a, b, c;
+    int first;
+    if (i >= g->nx || j >= g->ny || k >= g->nz)
+        return 0; /* cells are aligned: one that starts beyond the grid lies wholly beyond it */
+    first = g->occ[(size_t)i + (size_t)g->nx * ((size_t)j + (size_t)g->ny * (size_t)k)];
+    for (c = k; c < k + n && c < g->nz; c++)
+        for (b = j; b < j + n && b < g->ny; b++)
+            for (a = i; a < i + n && a < g->nx; a++)
+                if (g->occ[(size_t)a + (size_t)g->nx * ((size_t)b + (size_t)g->ny * (size_t)c)] != first)
+                    return 2;
+    if (first && (i + n > g->nx || j + n > g->ny || k + n > g->nz))
+        return 2;
+    return first;
+}
+
+static void octree_node(octree_ctx *cx, int level, long i, long j, long k)
+{
+    long n = 1L << (cx->levels - level);
+    int st = cell_state(cx->g, i * n, j * n, k * n, n);
+    if (st != 2 || level == cx->levels) {
+        fprintf(cx->f, "%d %ld %ld %ld %d\n", level, i, j, k, st == 1);
+        cx->leaves++;
+        cx->inside += st == 1;
+        return;
+    }
+    {
+        int c;
+        for (c = 0; c < 8; c++)
+            octree_node(cx, level + 1, 2 * i + (c & 1), 2 * j + ((c >> 1) & 1), 2 * k + ((c >> 2) & 1));
+    }
+}
+
+gs_status gs_voxel_octree_write(const char *path, const gs_voxel_grid *g, size_t *leaves, size_t *inside_leaves,
+                                gs_err *err)
+{
+    gs_outfile o;
+    gs_status st;
+    octree_ctx cx;
+    int n = g->nx > g->ny ? g->nx : g->ny;
+    n = n > g->nz ? n : g->nz;
+    memset(&cx, 0, sizeof cx);
+    cx.g = g;
+    while ((1L << cx.levels) < n)
+        cx.levels++;
+    if ((st = gs_outfile_open(&o, path, err)))
+        return st;
+    cx.f = o.f;
+    fprintf(o.f, "# grecosim octree levels %d origin %.17g %.17g %.17g size %.17g\n", cx.levels, g->origin.x,
+            g->origin.y, g->origin.z, g->voxel_m * (double)(1L << cx.levels));
+    octree_node(&cx, 0, 0, 0, 0);
+    if ((st = gs_outfile_commit(&o, err)))
+        gs_outfile_abort(&o);
+    if (leaves)
+        *leaves = cx.leaves;
+    if (inside_leaves)
+        *inside_leaves = cx.inside;
+    return st;
+}
