@@ -37,6 +37,10 @@ void gs_voxel_grid_release(gs_voxel_grid *g);
  * GS_ERR_NOMEM. */
 gs_status gs_voxelize(const gs_mesh *m, double voxel_m, gs_voxel_grid *g, gs_err *err);
 
+/* The winding number of closed mesh m about point p (the same crossing rule along +x as the grid
+ * rows): > 0 inside. */
+int gs_mesh_winding(const gs_mesh *m, gs_vec3 p);
+
 /* Write the grid: .raw (the occ bytes as stored, no header) or .h5 (HDF5: dataset "occupancy",
  * uint8, dimensions (nz, ny, nx), attributes "voxel_m" and "origin_m"; only where built with
  * HDF5, else GS_ERR_ARG saying so).  Atomic. */

@@ -4,12 +4,18 @@
 #include <string.h>
 
 #include "cli.h"
+#include "grecosim/csg.h"
 #include "grecosim/file.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/targets.h"
 
 static cli_opt model_opts[] = {
-    {"sub", "build|check", "what to do (given as the word after 'model')", NULL, NULL},
+    {"sub", "build|check|csg", "what to do (given as the word after 'model')", NULL, NULL},
+    {"a", "SOLID", "csg: the first solid: a built-in target spec (with placement keys) or a .gsm/.igs file", NULL,
+     NULL},
+    {"b", "SOLID", "csg: the second solid (as --a)", NULL, NULL},
+    {"op", "OP", "csg: union, difference (a - b) or intersection", NULL, NULL},
+    {"eps", "E", "csg: the intersection curves' tolerance, m (default 1e-7 of... see the text: 1e-7 m)", NULL, NULL},
     {"file", "FILE", "the model: .gsm (model file, docs/modelling.md) or .igs/.iges (given after the subcommand)",
      NULL, NULL},
     {"out", "FILE", "build: output .igs/.iges (IGES 5.3, exact NURBS), .stl (binary) or .obj (triangles)", NULL, NULL},
@@ -20,7 +26,8 @@ static cli_opt model_opts[] = {
 
 cli_cmd cli_cmd_model = {
     "model",
-    "build FILE --out X.igs|X.stl|X.obj [--chord M | --freq F]  |  model check FILE [--json] [--chord M | --freq F]",
+    "build FILE --out X.igs|X.stl|X.obj [--chord M | --freq F]  |  model check FILE [--json] [--chord M | --freq F]\n"
+    "                      |  model csg --a SOLID --b SOLID --op union|difference|intersection --out X.igs [--eps E]",
     "build a model file into IGES/STL/OBJ, or check it (volume, area, watertightness)",
     "FILE is a grecosim model file (.gsm: curves of the appendix 2A types, patches, revolutions,\n"
     "extrusions, ruled, skinned and swept surfaces, caps, boxes, built-in targets, and the parts placed\n"
@@ -30,7 +37,11 @@ cli_cmd cli_cmd_model = {
     "of the tessellation, its open edges (by position, not used by exactly two triangles in opposite\n"
     "directions; 0: watertight), the chordal tolerance used and the measured chordal error; --json gives\n"
     "volume_m3, area_m2, open_edges, faces, tolerance_m (and more).\n"
-    "Errors in the file are one line 'FILE:LINE: what', exit status 2.",
+    "Errors in the file are one line 'FILE:LINE: what', exit status 2.\n"
+    "'csg' does one boolean of two closed solids (built-in target specs or model files) with trimming\n"
+    "curves from the surface/surface intersection within --eps (default 1e-7 m) and writes the trimmed\n"
+    "NURBS result as IGES (144/142); supported: untrimmed faces meeting along closed loops inside both\n"
+    "faces' domains (docs/modelling.md); other cases are refused with the reason, exit 2.",
     model_opts,
     cmd_model};
 
@@ -52,6 +63,46 @@ static gs_status write_mesh(const char *out, const gs_mesh *m, gs_err *err)
     return st;
 }
 
+/* A csg operand: a model file by its extension, else a built-in target's NURBS form. */
+static gs_status csg_solid(const char *what, gs_nurbs_model *md, gs_err *err)
+{
+    if (gs_is_nurbs_path(what))
+        return gs_nurbs_file_read(what, md, cli_iges_warn, NULL, err);
+    return gs_target_build_nurbs(what, md, err);
+}
+
+static int model_csg(cli_cmd *cmd)
+{
+    const char *sa = cli_get(cmd, "a"), *sb = cli_get(cmd, "b"), *so = cli_get(cmd, "op"), *out = cli_get(cmd, "out");
+    gs_nurbs_model a, b, r;
+    gs_csg_report rep;
+    gs_csg_op op;
+    gs_err err = {{0}};
+    gs_status st;
+    double eps = 1e-7;
+    int rc;
+    if (!sa || !sb || !so || !out)
+        return cli_usage_error("model csg: give --a SOLID --b SOLID --op union|difference|intersection --out X.igs");
+    if (gs_csg_op_parse(so, &op))
+        return cli_usage_error("model csg: --op '%s': expected union, difference or intersection", so);
+    if (!gs_is_iges_path(out))
+        return cli_usage_error("model csg: --out %s: the result is written as IGES (.igs, .iges)", out);
+    if ((rc = cli_double(cmd, "eps", 1e-7, 1, &eps)))
+        return rc;
+    gs_nurbs_model_init(&a);
+    gs_nurbs_model_init(&b);
+    gs_nurbs_model_init(&r);
+    if (!(st = csg_solid(sa, &a, &err)) && !(st = csg_solid(sb, &b, &err)) &&
+        !(st = gs_csg(&a, &b, op, eps, &r, &rep, &err)) && !(st = gs_iges_write(out, &r, &err)))
+        printf("wrote %s: %d faces (%d of %d pieces kept), %d intersection loops of %zu points within %g m "
+               "(measured %.3g m)\n",
+               out, r.nfaces, rep.faces_out, rep.faces_in, rep.loops, rep.loop_points, eps, rep.max_err_m);
+    gs_nurbs_model_release(&a);
+    gs_nurbs_model_release(&b);
+    gs_nurbs_model_release(&r);
+    return st ? cli_fail(st, &err) : CLI_EXIT_OK;
+}
+
 int cmd_model(cli_cmd *cmd)
 {
     const char *sub = cli_get(cmd, "sub"), *file = cli_get(cmd, "file"), *out = cli_get(cmd, "out");
@@ -62,8 +113,15 @@ int cmd_model(cli_cmd *cmd)
     gs_status st;
     double freq = 0, chord = 0;
     int rc, build;
+    if (sub && strcmp(sub, "csg") == 0) {
+        if (file)
+            return cli_usage_error("model csg: the solids go with --a and --b");
+        return model_csg(cmd);
+    }
     if (!sub || (strcmp(sub, "build") != 0 && strcmp(sub, "check") != 0))
-        return cli_usage_error("model: expected 'model build FILE ...' or 'model check FILE ...'");
+        return cli_usage_error("model: expected 'model build FILE ...', 'model check FILE ...' or 'model csg ...'");
+    if (cli_get(cmd, "a") || cli_get(cmd, "b") || cli_get(cmd, "op") || cli_get(cmd, "eps"))
+        return cli_usage_error("model %s: --a, --b, --op and --eps go with 'model csg'", sub);
     build = strcmp(sub, "build") == 0;
     if (!file)
         return cli_usage_error("model %s: give the model file", sub);

@@ -55,6 +55,37 @@ static int edge_side(gs_vec3 a, gs_vec3 b, double py, double pz)
     return (e > 0) != flip ? 1 : -1;
 }
 
+/* The crossing of the +x ray's line through (py, pz) with triangle (a, b, c): 1 and *x, *sign
+ * (+1 entering, -1 leaving along +x) if the perturbed line passes through it. */
+static int row_cross(gs_vec3 a, gs_vec3 b, gs_vec3 c, double py, double pz, double *x, int *sign)
+{
+    double area = (b.y - a.y) * (c.z - a.z) - (b.z - a.z) * (c.y - a.y), l1, l2;
+    int orient;
+    if (area == 0)
+        return 0; /* edge-on: no crossing under the perturbation */
+    orient = area > 0 ? 1 : -1;
+    if (edge_side(a, b, py, pz) != orient || edge_side(b, c, py, pz) != orient || edge_side(c, a, py, pz) != orient)
+        return 0;
+    l1 = ((py - a.y) * (c.z - a.z) - (pz - a.z) * (c.y - a.y)) / area;
+    l2 = ((b.y - a.y) * (pz - a.z) - (b.z - a.z) * (py - a.y)) / area;
+    *x = a.x + l1 * (b.x - a.x) + l2 * (c.x - a.x);
+    *sign = -orient; /* normal along +x: the line leaves the solid there */
+    return 1;
+}
+
+int gs_mesh_winding(const gs_mesh *m, gs_vec3 p)
+{
+    size_t f;
+    int w = 0;
+    for (f = 0; f < m->nfaces; f++) {
+        double x;
+        int sgn;
+        if (row_cross(m->pos[m->tri[f][0]], m->pos[m->tri[f][1]], m->pos[m->tri[f][2]], p.y, p.z, &x, &sgn) && x < p.x)
+            w += sgn;
+    }
+    return w;
+}
+
 gs_status gs_voxelize(const gs_mesh *m, double voxel_m, gs_voxel_grid *g, gs_err *err)
 {
     gs_voxel_grid out;
@@ -154,26 +185,8 @@ gs_status gs_voxelize(const gs_mesh *m, double voxel_m, gs_voxel_grid *g, gs_err
             }
             for (t = start[r]; t < start[r + 1]; t++) {
                 const uint32_t *v = m->tri[list[t]];
-                gs_vec3 a = m->pos[v[0]], b = m->pos[v[1]], c = m->pos[v[2]];
-                double area = (b.y - a.y) * (c.z - a.z) - (b.z - a.z) * (c.y - a.y);
-                int s0, s1, s2, orient;
-                if (area == 0)
-                    continue; /* edge-on: no crossing under the perturbation */
-                orient = area > 0 ? 1 : -1;
-                s0 = edge_side(a, b, py, pz);
-                s1 = edge_side(b, c, py, pz);
-                s2 = edge_side(c, a, py, pz);
-                if (s0 != orient || s1 != orient || s2 != orient)
-                    continue;
-                {
-                    /* barycentric in (y, z), then x */
-                    double l1 = ((py - a.y) * (c.z - a.z) - (pz - a.z) * (c.y - a.y)) / area;
-                    double l2 = ((b.y - a.y) * (pz - a.z) - (b.z - a.z) * (py - a.y)) / area;
-                    xs[n] = a.x + l1 * (b.x - a.x) + l2 * (c.x - a.x);
-                    /* normal along +x: the row leaves the solid there */
-                    sg[n] = -orient;
+                if (row_cross(m->pos[v[0]], m->pos[v[1]], m->pos[v[2]], py, pz, &xs[n], &sg[n]))
                     n++;
-                }
             }
             /* insertion sort by x (rows hold few crossings) */
             for (q = 1; q < n; q++) {
