@@ -73,45 +73,6 @@ static int add_surf(gs_nurbs_model *md, gs_nurbs_surface *s)
     return 0;
 }
 
-/* |S|^2 for VV and HH of mesh m at one frequency over the given sweeps. */
-static size_t rcs_cut(const gs_mesh *m, double freq_hz, const char *theta, const char *phi, double *vv, double *hh,
-                      size_t cap)
-{
-    gs_rcs_job job;
-    gs_rcs_row *rows = NULL;
-    gs_machine mach;
-    size_t n = 0, i;
-    gs_err err;
-    gs_machine_default(&mach);
-    gs_rcs_job_init(&job, NULL, NULL);
-    job.terms.edge_currents.mode = GS_EDGES_NONE;
-    job.threads = 1;
-    job.mesh = m;
-    job.machine = &mach;
-    if (gs_sweep_parse(theta, "--theta", &job.theta_deg, &err) || gs_sweep_parse(phi, "--phi", &job.phi_deg, &err))
-        return 0;
-    job.freq_hz.start = job.freq_hz.stop = freq_hz;
-    job.freq_hz.n = 1;
-    job.req.ppw = 16;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.terms.po.quad = GS_QUAD_SINC;
-    job.terms.silhouette.on = 1;
-    job.terms.subpixel_edges.on = 1;
-    if (gs_rcs_run(&job, &rows, &n, NULL, &err) || n > cap) {
-        printf("rcs failed: %s\n", err.msg);
-        free(rows);
-        return 0;
-    }
-    for (i = 0; i < n; i++) {
-        double complex a = rows[i].S.s[GS_POL_VV], b = rows[i].S.s[GS_POL_HH];
-        vv[i] = creal(a) * creal(a) + cimag(a) * cimag(a);
-        hh[i] = creal(b) * creal(b) + cimag(b) * cimag(b);
-    }
-    free(rows);
-    return n;
-}
-
 static void rcs_compare(const char *what, gs_nurbs_model *md, const char *spec, double freq_hz, const char *theta,
                         const char *phi)
 {
@@ -126,8 +87,8 @@ static void rcs_compare(const char *what, gs_nurbs_model *md, const char *spec, 
         gt_check(0, "%s: build: %s", what, e.msg);
         goto done;
     }
-    n0 = rcs_cut(&m0, freq_hz, theta, phi, vv0, hh0, 64);
-    n1 = rcs_cut(&m1, freq_hz, theta, phi, vv1, hh1, 64);
+    n0 = gt_rcs_po(&m0, NULL, freq_hz, theta, phi, vv0, hh0, 64);
+    n1 = gt_rcs_po(&m1, NULL, freq_hz, theta, phi, vv1, hh1, 64);
     if (!gt_check(n0 > 0 && n0 == n1, "%s: %zu and %zu aspects", what, n0, n1))
         goto done;
     for (i = 0; i < n0; i++)
@@ -618,7 +579,7 @@ static void box_rcs(void)
         return;
     }
     /* after rz = 90 the 2 m side lies along x: the faces seen along y are 2 x 0.5 m */
-    if (rcs_cut(&m, 9e9, "90", "90", vv, hh, 4) == 1)
+    if (gt_rcs_po(&m, NULL, 9e9, "90", "90", vv, hh, 4) == 1)
         gt_check(fabs(10 * log10(vv[0] / ref)) <= 0.05 && fabs(10 * log10(hh[0] / ref)) <= 0.05,
                  "box:a=1,b=2,c=0.5,rz=90 at 9 GHz, theta 90 phi 90 (a 2 x 0.5 m face): VV %.4f HH %.4f dBsm, "
                  "4 pi A^2/lambda^2 = %.4f dBsm (tol 0.05 dB)",
@@ -676,8 +637,8 @@ static void model_files(void)
             gs_mesh_init(&b);
             gs_nurbs_model_tessellate(&md, C0 / 9e9 / 300, &a, NULL, &e);
             gs_target_build(pairs[k][1], C0 / 9e9 / 300, &b, &e);
-            n0 = rcs_cut(&a, 9e9, "90", "0:180:90", vv0, hh0, 8);
-            n1 = rcs_cut(&b, 9e9, "90", "0:180:90", vv1, hh1, 8);
+            n0 = gt_rcs_po(&a, NULL, 9e9, "90", "0:180:90", vv0, hh0, 8);
+            n1 = gt_rcs_po(&b, NULL, 9e9, "90", "0:180:90", vv1, hh1, 8);
             for (i = 0; i < n0 && n0 == n1; i++)
                 worst = max_d(worst, max_d(fabs(10 * log10(vv0[i] / vv1[i])), fabs(10 * log10(hh0[i] / hh1[i]))));
             gt_check(n0 == 3 && n0 == n1 && worst <= 0.05,

@@ -565,41 +565,7 @@ typedef struct rcase {
 /* |S|^2 (m^2) for VV and HH at every aspect of the sweep; returns the row count or 0. */
 static size_t rcs_cut(const gs_mesh *m, const gs_machine *mach, const rcase *rc, double *vv, double *hh, size_t cap)
 {
-    gs_rcs_job job;
-    gs_rcs_row *rows = NULL;
-    size_t n = 0, i;
-    gs_err err;
-    gs_rcs_job_init(&job, NULL, NULL);
-    job.terms.silhouette.on = job.terms.subpixel_edges.on = 0; /* set below where wanted */
-    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
-    job.threads = 1;
-    job.mesh = m;
-    job.machine = mach;
-    if (gs_sweep_parse(rc->theta, "--theta", &job.theta_deg, &err) ||
-        gs_sweep_parse(rc->phi, "--phi", &job.phi_deg, &err)) {
-        printf("sweep: %s\n", err.msg);
-        return 0;
-    }
-    job.freq_hz.start = job.freq_hz.stop = rc->freq_hz;
-    job.freq_hz.n = 1;
-    job.req.ppw = RCS_PPW;
-    job.req.max_res = 4096;
-    job.req.margin_px = 2;
-    job.terms.po.quad = GS_QUAD_SINC;
-    job.terms.silhouette.on = 1;
-    job.terms.subpixel_edges.on = 1;
-    if (gs_rcs_run(&job, &rows, &n, NULL, &err) || n > cap) {
-        printf("rcs failed: %s\n", err.msg);
-        free(rows);
-        return 0;
-    }
-    for (i = 0; i < n; i++) {
-        double complex a = rows[i].S.s[GS_POL_VV], b = rows[i].S.s[GS_POL_HH];
-        vv[i] = creal(a) * creal(a) + cimag(a) * cimag(a);
-        hh[i] = creal(b) * creal(b) + cimag(b) * cimag(b);
-    }
-    free(rows);
-    return n;
+    return gt_rcs_po(m, mach, rc->freq_hz, rc->theta, rc->phi, vv, hh, cap);
 }
 
 static double db(double x)

@@ -1,5 +1,10 @@
 #include "testutil.h"
 
+#include "grecosim/machine.h"
+#include "grecosim/run.h"
+
+#include <complex.h>
+
 #include <dirent.h>
 #include <math.h>
 #include <stdarg.h>
@@ -280,3 +285,43 @@ int gt_box_mesh(gs_mesh *m, double w, double l)
 }
 
 size_t gt_open_edges(const gs_mesh *m) { return gs_mesh_open_edges(m); }
+
+size_t gt_rcs_po(const gs_mesh *m, const gs_machine *mach, double freq_hz, const char *theta, const char *phi,
+                 double *vv, double *hh, size_t cap)
+{
+    gs_rcs_job job;
+    gs_rcs_row *rows = NULL;
+    gs_machine def;
+    size_t n = 0, i;
+    gs_err err;
+    gs_machine_default(&def);
+    gs_rcs_job_init(&job, NULL, NULL);
+    job.terms.edge_currents.mode = GS_EDGES_NONE; /* PO references: no edge currents */
+    job.threads = 1;
+    job.mesh = m;
+    job.machine = mach ? mach : &def;
+    if (gs_sweep_parse(theta, "--theta", &job.theta_deg, &err) || gs_sweep_parse(phi, "--phi", &job.phi_deg, &err)) {
+        printf("sweep: %s\n", err.msg);
+        return 0;
+    }
+    job.freq_hz.start = job.freq_hz.stop = freq_hz;
+    job.freq_hz.n = 1;
+    job.req.ppw = 16;
+    job.req.max_res = 4096;
+    job.req.margin_px = 2;
+    job.terms.po.quad = GS_QUAD_SINC;
+    job.terms.silhouette.on = 1;
+    job.terms.subpixel_edges.on = 1;
+    if (gs_rcs_run(&job, &rows, &n, NULL, &err) || n > cap) {
+        printf("rcs failed: %s\n", n > cap ? "too many rows" : err.msg);
+        free(rows);
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        double complex a = rows[i].S.s[GS_POL_VV], b = rows[i].S.s[GS_POL_HH];
+        vv[i] = creal(a) * creal(a) + cimag(a) * cimag(a);
+        hh[i] = creal(b) * creal(b) + cimag(b) * cimag(b);
+    }
+    free(rows);
+    return n;
+}

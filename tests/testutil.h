@@ -84,5 +84,12 @@ int gt_box_mesh(gs_mesh *m, double w, double l);
 /* Edges, by vertex position, not used exactly twice in opposite directions (0: the mesh is
  * closed and consistently oriented; (size_t)-1 if out of memory). */
 size_t gt_open_edges(const gs_mesh *m);
+/* |S|^2 (m^2) of VV and HH at every aspect of the sweeps theta x phi (START:STOP:STEP, degrees,
+ * theta-major) at one frequency: plain PO (no edge currents) with the silhouette and sub-pixel edge
+ * terms, 16 pixels per wavelength, one thread, on mach (NULL: the default machine).  Returns the
+ * row count, 0 on failure (printed) or when more than cap. */
+struct gs_machine;
+size_t gt_rcs_po(const gs_mesh *m, const struct gs_machine *mach, double freq_hz, const char *theta, const char *phi,
+                 double *vv, double *hh, size_t cap);
 
 #endif

@@ -264,22 +264,6 @@ fail:
     return st;
 }
 
-static void boxes(const gs_nurbs_surface *s, gs_vec3 *lo, gs_vec3 *hi)
-{
-    int i;
-    *lo = gs_v3(INFINITY, INFINITY, INFINITY);
-    *hi = gs_v3(-INFINITY, -INFINITY, -INFINITY);
-    for (i = 0; i < s->ncp_u * s->ncp_v; i++) {
-        gs_vec3 p = gs_nurbs_surface_get_point(s, i % s->ncp_u, i / s->ncp_u, NULL);
-        lo->x = fmin(lo->x, p.x);
-        lo->y = fmin(lo->y, p.y);
-        lo->z = fmin(lo->z, p.z);
-        hi->x = fmax(hi->x, p.x);
-        hi->y = fmax(hi->y, p.y);
-        hi->z = fmax(hi->z, p.z);
-    }
-}
-
 gs_status gs_csg(const gs_nurbs_model *a, const gs_nurbs_model *b, gs_csg_op op, double eps_m, gs_nurbs_model *out,
                  gs_csg_report *rep, gs_err *err)
 {
@@ -331,12 +315,12 @@ gs_status gs_csg(const gs_nurbs_model *a, const gs_nurbs_model *b, gs_csg_op op,
             gs_ssi_opts o;
             gs_ssi_result res_ssi;
             size_t c;
-            boxes(&a->faces[i].surf, &la, &ha);
-            boxes(&b->faces[j].surf, &lb, &hb);
-            if (la.x > hb.x || lb.x > ha.x || la.y > hb.y || lb.y > ha.y || la.z > hb.z || lb.z > ha.z)
-                continue;
             if ((st = gs_surface_nurbs(&sa, &a->faces[i].surf, err)) || (st = gs_surface_nurbs(&sb, &b->faces[j].surf, err)))
                 break;
+            gs_surface_bbox(&sa, &la, &ha);
+            gs_surface_bbox(&sb, &lb, &hb);
+            if (la.x > hb.x || lb.x > ha.x || la.y > hb.y || lb.y > ha.y || la.z > hb.z || lb.z > ha.z)
+                continue;
             memset(&o, 0, sizeof o);
             o.eps_m = eps_m;
             o.method = GS_SSI_ADAPTIVE_LINEAR;

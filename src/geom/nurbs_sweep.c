@@ -575,6 +575,16 @@ fail:
 
 /* ------------------------------------------------------------- box, transform ---- */
 
+/* Append the face holding *surf (taken over) with material mat; on failure the face is released. */
+static gs_status append_surface(gs_nurbs_model *md, gs_nurbs_face *f, int mat, gs_err *err)
+{
+    gs_status st;
+    f->material = mat;
+    if ((st = gs_nurbs_model_add_face(md, f, err)))
+        gs_nurbs_face_release(f);
+    return st;
+}
+
 gs_status gs_nurbs_model_add_box(gs_nurbs_model *md, double a, double b, double c, int mat,
                                  gs_err *err)
 {
@@ -597,13 +607,9 @@ gs_status gs_nurbs_model_add_box(gs_nurbs_model *md, double a, double b, double 
         if ((st = gs_nurbs_surface_bilinear(&f.surf, gs_v3(q[k][0][0], q[k][0][1], q[k][0][2]),
                                             gs_v3(q[k][1][0], q[k][1][1], q[k][1][2]),
                                             gs_v3(q[k][2][0], q[k][2][1], q[k][2][2]),
-                                            gs_v3(q[k][3][0], q[k][3][1], q[k][3][2]), err)))
+                                            gs_v3(q[k][3][0], q[k][3][1], q[k][3][2]), err)) ||
+            (st = append_surface(md, &f, mat, err)))
             return st;
-        f.material = mat;
-        if ((st = gs_nurbs_model_add_face(md, &f, err))) {
-            gs_nurbs_face_release(&f);
-            return st;
-        }
     }
     return GS_OK;
 }
@@ -616,13 +622,9 @@ gs_status gs_nurbs_model_add_revolved(gs_nurbs_model *md, int n, const gs_nurbs_
     for (k = 0; k < n; k++) {
         gs_nurbs_face f;
         gs_nurbs_face_init(&f);
-        if ((st = gs_nurbs_surface_revolve(&f.surf, &profile[k], axis_point, axis_dir, 2 * GS_PI, err)))
+        if ((st = gs_nurbs_surface_revolve(&f.surf, &profile[k], axis_point, axis_dir, 2 * GS_PI, err)) ||
+            (st = append_surface(md, &f, mat, err)))
             return st;
-        f.material = mat;
-        if ((st = gs_nurbs_model_add_face(md, &f, err))) {
-            gs_nurbs_face_release(&f);
-            return st;
-        }
     }
     return GS_OK;
 }
