@@ -20,7 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define CSG_CLASSIFY_CHORD 2e-4   /* tessellation for classification, relative to the size */
+#define CSG_CLASSIFY_CHORD 2e-3   /* tessellation for classification, relative to the size: the
+                                     pieces are classified at points far from the other surface */
 #define CSG_NEWTON_TOL 1e-13      /* parameter step ending the inversion, relative to the domain */
 #define CSG_MAX_JUMP 0.2          /* parameter step between loop points that means a seam crossing */
 #define CSG_EDGE_MARGIN 1e-6      /* a loop point this close (relative) to a domain side is refused */
