@@ -63,6 +63,13 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
  * decoded on this thread. */
 gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, int threads,
                                 gs_err *err);
+/* gs_po_frame_decode_mt with a per-pixel map (width * height bytes, or NULL): pixels with
+ * GS_PIX_FACET are left out (the facet term integrates their faces exactly), pixels with
+ * GS_PIX_FLAT are never tapered by the window (their face is flat in the model). */
+#define GS_PIX_FLAT 1u
+#define GS_PIX_FACET 2u
+gs_status gs_po_frame_decode_map_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window,
+                                    const unsigned char *map, int threads, gs_err *err);
 
 /* The PO integral I (m^2) at each of nfreq frequencies. */
 void gs_po_integral(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,
@@ -143,6 +150,12 @@ double complex gs_edgefix_term(const gs_edgefix *ef, double freq_hz, size_t i);
  * gs_po_integral sums: D^2 e^{j 2 k h} times the quadrature and window weights). */
 double complex gs_po_pixel_term(const gs_po_frame *pf, gs_quad quad, double freq_hz, size_t i);
 
+/* The terms of entries i0 .. i0 + n - 1 of pf (n <= GS_PO_BLOCK) at wavenumber k (rad/m), over
+ * D^2: t[j] = w cos(2 k h), u[j] = w sin(2 k h), w the quadrature and window weights; the sines
+ * and cosines by gs_sincos_n.  What gs_po_integral, gs_po_pixel_term and the material sum add. */
+#define GS_PO_BLOCK 256
+void gs_po_block(const gs_po_frame *pf, gs_quad quad, double k, size_t i0, size_t n, double *t, double *u);
+
 /* Scattering matrix of a PEC target from its PO integral at frequency f. */
 void gs_po_smatrix_pec(double complex i_po, double freq_hz, gs_smatrix *S);
 
@@ -217,6 +230,11 @@ gs_status gs_po_mat_aspect(gs_po_mat *pm, const gs_view *v, const gs_frame *fb, 
 /* The class of each face (mesh->nfaces entries, into *face_class when not NULL) for the ID pass,
  * and the number of classes (returned; 1: no ID pass needed). */
 int gs_po_mat_face_classes(const gs_po_mat *pm, const uint16_t **face_class);
+/* Faces (skip[f] != 0, mesh->nfaces entries, kept by the caller) that the facet term integrates
+ * exactly: their material-seam corrections are left out of gs_po_mat_aspect; NULL: none. */
+void gs_po_mat_skip_faces(gs_po_mat *pm, const unsigned char *skip);
+/* The weights W (VV, HH, HV) of face's material for screen normal n toward the radar. */
+void gs_po_mat_face_weight(const gs_po_mat *pm, size_t face, const double n[3], double complex W[3]);
 /* Gauss-Laguerre rule for the weight t e^{-t} on [0, inf): n nodes t[] and weights w[] (sum 1). */
 void gs_po_mat_laguerre(int n, double *t, double *w);
 #define GS_PO_MAT_LAGUERRE 8

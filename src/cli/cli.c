@@ -9,6 +9,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "grecosim/data.h"
+#include "grecosim/load.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/osmesa.h"
 #include "grecosim/render.h"
@@ -57,9 +59,9 @@ void cli_help(const cli_cmd *cmd)
     for (o = cmd->opts; o->name; o++) {
         char left[64];
         snprintf(left, sizeof left, "--%s%s%s", o->name, o->arg ? " " : "", o->arg ? o->arg : "");
-        printf("  %-24s %s\n", left, o->help);
+        printf("  %-23s  %s\n", left, o->help); /* two spaces: tools/gen-man.sh splits there */
     }
-    printf("  %-24s %s\n", "--help", "show this help");
+    printf("  %-23s  %s\n", "--help", "show this help");
 }
 
 /* ---- repeatable flags: a metavariable ending in "..." (cli.h); the values of every occurrence,
@@ -189,8 +191,9 @@ int cli_double(const cli_cmd *cmd, const char *name, double def, int positive, d
         *out = def;
         return 0;
     }
-    if (gs_parse_double(v, out))
-        return cli_usage_error("--%s: '%s' is not a finite number", name, v);
+    if (strcmp(name, "freq") == 0 ? gs_parse_freq(v, out) : gs_parse_double(v, out))
+        return cli_usage_error("--%s: '%s' is not a finite %s", name, v,
+                               strcmp(name, "freq") == 0 ? "frequency (Hz, or with kHz, MHz, GHz)" : "number");
     if (positive && !(*out > 0))
         return cli_usage_error("--%s: %s must be positive", name, v);
     return 0;
@@ -210,35 +213,48 @@ int cli_long(const cli_cmd *cmd, const char *name, long def, long lo, long hi, l
     return 0;
 }
 
+/* --unit / --scale as metres = x * mul / div: the metric units divide (x / 1000 for mm is the
+ * double nearest the metre value whenever x is exact, so a file in millimetres gives the same
+ * mesh as its metre copy), inch and foot multiply by their exact definitions. */
+gs_status cli_model_unit(const cli_cmd *cmd, double *mul, double *div, gs_err *err)
+{
+    const char *u = cli_get(cmd, "unit"), *sc = cli_get(cmd, "scale");
+    *mul = *div = 1;
+    if (u && sc)
+        return gs_err_set(err, GS_ERR_ARG, "%s: give --unit or --scale, not both", cmd->name);
+    if (sc && (gs_parse_double(sc, mul) || !(*mul > 0)))
+        return gs_err_set(err, GS_ERR_ARG, "--scale: '%s' must be a positive number", sc);
+    if (u && gs_load_unit(u, mul, div))
+        return gs_err_set(err, GS_ERR_ARG, "--unit: '%s' must be m, cm, mm, in or ft", u);
+    return GS_OK;
+}
+
+
 gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err *err)
 {
     const char *spec = cli_get(cmd, "target"), *model = cli_get(cmd, "model"), *cs = cli_get(cmd, "chord");
-    double chord = 0;
+    double chord = 0, mul = 1, div = 1;
     gs_status st;
     if (!spec == !model)
         return gs_err_set(err, GS_ERR_ARG, "%s: give exactly one of --target SPEC or --model FILE", cmd->name);
     if (cs && (gs_parse_double(cs, &chord) || !(chord > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--chord: '%s' must be a positive length in metres", cs);
-    if (model && gs_is_nurbs_path(model)) /* IGES or a model file (.gsm) */
-        return cli_load_iges(model, chord, fmax_hz, m, NULL, NULL, err);
-    if (model)
-        return gs_model_load(model, m, err);
-    if (chord <= 0 && fmax_hz > 0)
-        chord = GS_C0 / fmax_hz * GS_DEFAULT_CHORD_WAVELENGTHS;
-    if (chord <= 0) {
-        /* No frequency: a coarse build gives the size, then 1/2000 of its diagonal. */
+    if (model && gs_is_nurbs_path(model) && (cli_get(cmd, "unit") || cli_get(cmd, "scale")))
+        return gs_err_set(err, GS_ERR_ARG, "%s: an IGES or model file carries its own unit: give no --unit or --scale",
+                          model);
+    if ((st = cli_model_unit(cmd, &mul, &div, err)) ||
+        (st = gs_load_target(spec, model, fmax_hz, chord, mul, div, cli_iges_warn, NULL, m, err)))
+        return st;
+    if (model && !gs_is_nurbs_path(model) && !cli_get(cmd, "unit") && !cli_get(cmd, "scale")) {
         gs_vec3 lo, hi;
-        st = gs_target_build(spec, 1e9, m, err);
-        if (st)
-            return st;
+        double size;
         gs_mesh_bounds(m, &lo, &hi);
-        chord = gs_v3_norm(gs_v3_sub(hi, lo)) / 2000.0;
-        gs_mesh_release(m);
-        gs_mesh_init(m);
-        if (!(chord > 0))
-            chord = 1e-3;
+        size = gs_v3_norm(gs_v3_sub(hi, lo));
+        if (size > CLI_MM_WARN_M)
+            cli_warn("%s is %.4g m across: if its unit is millimetres, give --unit mm (or --unit cm, in, ft, --scale S)",
+                     model, size);
     }
-    return gs_target_build(spec, chord, m, err);
+    return GS_OK;
 }
 
 /* ---- IGES models (--model FILE.igs) ---- */
@@ -249,39 +265,22 @@ void cli_iges_warn(const char *msg, void *ud)
     cli_warn("%s", msg);
 }
 
-double cli_nurbs_chord(const gs_nurbs_model *md, double chord_m, double fmax_hz)
-{
-    double size;
-    if (chord_m > 0)
-        return chord_m;
-    if (fmax_hz > 0)
-        return GS_C0 / fmax_hz * GS_DEFAULT_CHORD_WAVELENGTHS;
-    size = gs_nurbs_model_size(md);
-    return size > 0 ? size / 2000.0 : 1e-3;
-}
-
 gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh *m, gs_nurbs_model *keep,
                         gs_tess_report *rep, gs_err *err)
 {
-    gs_nurbs_model md;
-    gs_status st;
-    gs_nurbs_model_init(&md);
-    if ((st = gs_nurbs_file_read(path, &md, cli_iges_warn, NULL, err)))
-        return st;
-    st = gs_nurbs_model_tessellate(&md, cli_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
-    if (!st && keep)
-        *keep = md;
-    else
-        gs_nurbs_model_release(&md);
-    return st;
+    return gs_load_iges(path, chord_m, fmax_hz, m, keep, rep, cli_iges_warn, NULL, err);
 }
 
 gs_status cli_load_machine(const cli_cmd *cmd, gs_machine *m, gs_err *err)
 {
-    const char *path = cli_get(cmd, "machine");
+    const char *name = cli_get(cmd, "machine");
+    char path[4096];
+    gs_status st;
     gs_machine_default(m);
-    if (!path)
+    if (!name)
         return GS_OK;
+    if ((st = gs_data_machine(name, path, sizeof path, err)))
+        return st;
     return gs_machine_load(m, path, err);
 }
 
@@ -313,7 +312,7 @@ gs_status cli_view_req(const cli_cmd *cmd, int default_res, gs_view_req *req, do
         return gs_err_set(err, GS_ERR_ARG, "--theta: '%s' is not a finite number", s);
     if ((s = cli_get(cmd, "phi")) && gs_parse_double(s, &ph))
         return gs_err_set(err, GS_ERR_ARG, "--phi: '%s' is not a finite number", s);
-    if ((s = cli_get(cmd, "freq")) && (gs_parse_double(s, &freq) || !(freq > 0)))
+    if ((s = cli_get(cmd, "freq")) && (gs_parse_freq(s, &freq) || !(freq > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--freq: '%s' must be a positive frequency in Hz", s);
     if ((s = cli_get(cmd, "ppw")) && (gs_parse_double(s, &ppw) || !(ppw > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--ppw: '%s' must be positive", s);
@@ -362,8 +361,16 @@ static int on_off(const cli_cmd *cmd, const char *name, int *on)
 
 int cli_terms(const cli_cmd *cmd, gs_aspect_opts *o)
 {
-    const char *qs = cli_get(cmd, "quad"), *es = cli_get(cmd, "edges");
+    const char *qs = cli_get(cmd, "quad"), *es = cli_get(cmd, "edges"), *fs = cli_get(cmd, "facets");
     int rc;
+    if (!fs || strcmp(fs, "auto") == 0)
+        o->facets.mode = GS_FACETS_AUTO;
+    else if (strcmp(fs, "exact") == 0)
+        o->facets.mode = GS_FACETS_EXACT;
+    else if (strcmp(fs, "pixels") == 0)
+        o->facets.mode = GS_FACETS_PIXELS;
+    else
+        return cli_usage_error("--facets: '%s' must be auto, exact or pixels", fs);
     if (!qs || strcmp(qs, "sinc") == 0)
         o->po.quad = GS_QUAD_SINC;
     else if (strcmp(qs, "plain") == 0)

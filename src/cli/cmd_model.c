@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "grecosim/csg.h"
 #include "grecosim/file.h"
+#include "grecosim/load.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/targets.h"
 
@@ -152,7 +153,7 @@ int cmd_model(cli_cmd *cmd)
             printf("wrote %s: IGES 5.3 in metres, %d faces, %d materials\n", out, md.nfaces, md.nmats);
         goto done;
     }
-    chord = cli_nurbs_chord(&md, chord, freq);
+    chord = gs_load_nurbs_chord(&md, chord, freq);
     if ((st = gs_nurbs_model_tessellate(&md, chord, &mesh, &rep, &err)))
         goto done;
     if (build) {
