@@ -86,7 +86,7 @@ check(msg is not None and "0x10" in msg, "rcs(freq='0x10') raises: %r" % msg)
 
 # targets
 rc, out, _ = cli("targets")
-names = [l for l in out.splitlines() if l.isalnum()]
+names = [l for l in out.splitlines() if l and l.replace("-", "").isalnum()]  # names may hold a hyphen
 check(list(grecosim.targets()) == names, "targets() = %s (grecosim targets: %s)" % (list(grecosim.targets()), names))
 
 # render: the frame of 'grecosim render --colour x.ppm' (row 0 at the bottom here, at the top in the PPM)
