@@ -165,5 +165,6 @@ extern cli_cmd cli_cmd_model;
 extern cli_cmd cli_cmd_mesh;
 int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_ssi;
+extern cli_cmd cli_cmd_isar, cli_cmd_hrrp; /* src/cli/cmd_isar.c */
 
 #endif
