@@ -257,12 +257,13 @@ gs_status cli_load_target(const cli_cmd *cmd, double fmax_hz, gs_mesh *m, gs_err
         return gs_err_set(err, GS_ERR_ARG, "%s: give exactly one of --target SPEC or --model FILE", cmd->name);
     if (cs && (gs_parse_double(cs, &chord) || !(chord > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--chord: '%s' must be a positive length in metres", cs);
-    if (model && gs_is_iges_path(model) && (cli_get(cmd, "unit") || cli_get(cmd, "scale")))
-        return gs_err_set(err, GS_ERR_ARG, "%s: an IGES file carries its own unit: give no --unit or --scale", model);
+    if (model && gs_is_nurbs_path(model) && (cli_get(cmd, "unit") || cli_get(cmd, "scale")))
+        return gs_err_set(err, GS_ERR_ARG, "%s: an IGES or model file carries its own unit: give no --unit or --scale",
+                          model);
     if ((st = cli_model_unit(cmd, &mul, &div, err)) ||
         (st = gs_load_target(spec, model, fmax_hz, chord, mul, div, cli_iges_warn, NULL, m, err)))
         return st;
-    if (model && !gs_is_iges_path(model) && !cli_get(cmd, "unit") && !cli_get(cmd, "scale")) {
+    if (model && !gs_is_nurbs_path(model) && !cli_get(cmd, "unit") && !cli_get(cmd, "scale")) {
         gs_vec3 lo, hi;
         double size;
         gs_mesh_bounds(m, &lo, &hi);

@@ -41,7 +41,7 @@ gs_status gs_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh
     gs_nurbs_model md;
     gs_status st;
     gs_nurbs_model_init(&md);
-    if ((st = gs_iges_read(path, &md, NULL, warn, ud, err)))
+    if ((st = gs_nurbs_file_read(path, &md, warn, ud, err))) /* IGES or a model file (.gsm) */
         return st;
     st = gs_nurbs_model_tessellate(&md, gs_load_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
     if (!st && keep)
@@ -58,9 +58,10 @@ gs_status gs_load_target(const char *spec, const char *model, double fmax_hz, do
     gs_status st;
     if (!spec == !model)
         return gs_err_set(err, GS_ERR_ARG, "give exactly one of a built-in target or a model file");
-    if (model && gs_is_iges_path(model)) {
+    if (model && gs_is_nurbs_path(model)) {
         if (mul != 1 || div != 1)
-            return gs_err_set(err, GS_ERR_ARG, "%s: an IGES file carries its own unit: give no --unit or --scale", model);
+            return gs_err_set(err, GS_ERR_ARG, "%s: an IGES or model file carries its own unit: give no --unit or --scale",
+                              model);
         return gs_load_iges(model, chord_m, fmax_hz, m, NULL, NULL, warn, ud, err);
     }
     if (model) {
