@@ -93,8 +93,8 @@ static void mesh_case(const char *spec, double chord, double vol_ref, double are
     gs_mesh_init(&m);
     if (!gt_check(gs_target_build(spec, chord, &m, &err) == GS_OK, "build %s", spec))
         return;
-    v = gs_mesh_volume(&m);
-    a = gs_mesh_area(&m);
+    v = gs_measure_mesh_volume(&m);
+    a = gs_measure_mesh_area(&m);
     e = gs_mesh_extent(&m, 0);
     gt_check(fabs(v.value - vol_ref) <= v.bound, "mesh %s chord %g: volume %.8g vs %.8g (diff %.2e, bound %.2e)", spec,
              chord, v.value, vol_ref, fabs(v.value - vol_ref), v.bound);

@@ -34,8 +34,9 @@ typedef struct gs_measure {
     double bound; /* stated absolute error bound, same unit */
 } gs_measure;
 
-gs_measure gs_mesh_volume(const gs_mesh *m);
-gs_measure gs_mesh_area(const gs_mesh *m);
+/* gs_mesh_volume and gs_mesh_area (mesh.h) with their bounds */
+gs_measure gs_measure_mesh_volume(const gs_mesh *m);
+gs_measure gs_measure_mesh_area(const gs_mesh *m);
 /* axis 0, 1, 2 = x, y, z. */
 gs_measure gs_mesh_extent(const gs_mesh *m, int axis);
 gs_measure gs_mesh_point_depth(const gs_mesh *m, gs_vec3 p);

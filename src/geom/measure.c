@@ -18,29 +18,13 @@ static void tri_pts(const gs_mesh *m, size_t f, gs_vec3 *a, gs_vec3 *b, gs_vec3 
     *c = m->pos[m->tri[f][2]];
 }
 
-static double raw_area(const gs_mesh *m)
-{
-    double s = 0;
-    size_t f;
-    for (f = 0; f < m->nfaces; f++) {
-        gs_vec3 a, b, c;
-        tri_pts(m, f, &a, &b, &c);
-        s += 0.5 * gs_v3_norm(gs_v3_cross(gs_v3_sub(b, a), gs_v3_sub(c, a)));
-    }
-    return s;
-}
+/* the mesh's own area and volume sums (src/geom/mesh.c), here with their bounds */
+static double raw_area(const gs_mesh *m) { return gs_mesh_area(m); }
 
-gs_measure gs_mesh_volume(const gs_mesh *m)
+gs_measure gs_measure_mesh_volume(const gs_mesh *m)
 {
     gs_measure r;
-    double s = 0;
-    size_t f;
-    for (f = 0; f < m->nfaces; f++) {
-        gs_vec3 a, b, c;
-        tri_pts(m, f, &a, &b, &c);
-        s += gs_v3_dot(a, gs_v3_cross(b, c)); /* 6 x the signed tetrahedron (origin, a, b, c) */
-    }
-    r.value = s / 6.0;
+    r.value = gs_mesh_volume(m);
     r.bound = raw_area(m) * m->chord_m;
     return r;
 }
@@ -68,7 +52,7 @@ static double kmax_estimate(const gs_mesh *m)
     return k;
 }
 
-gs_measure gs_mesh_area(const gs_mesh *m)
+gs_measure gs_measure_mesh_area(const gs_mesh *m)
 {
     gs_measure r;
     r.value = raw_area(m);

@@ -783,10 +783,10 @@ static gs_status measure_model(const gs_optp *P, const gs_mesh *mesh, const gs_m
             return st;
         switch (r.kind) {
         case M_VOLUME:
-            m = nurbs_ok ? nv : gs_mesh_volume(mesh);
+            m = nurbs_ok ? nv : gs_measure_mesh_volume(mesh);
             break;
         case M_AREA:
-            m = nurbs_ok ? na : gs_mesh_area(mesh);
+            m = nurbs_ok ? na : gs_measure_mesh_area(mesh);
             break;
         case M_LENGTH:
             m = gs_mesh_extent(mesh, r.axis);
