@@ -127,6 +127,9 @@ static const mkey machine_keys[] = {
     MK_SUB("video", video, refresh_cycles_per_line, 0, 1000000, 2, "cycles",
            "memory cycles every displayed line takes from each image engine (0: no refresh)"),
 
+    MK_SUB("perspective", perspective, cycles_per_vertex, 0, 1000000, 24, "cycles",
+           "extra engine cycles per vertex in the perspective mode (w row, reciprocal, divide)"),
+
     MK_SUB("readback", readback, bus_bytes, 1, 1024, 4, "bytes", "bytes per readback transfer"),
     MK_DBL("readback", readback.bus_clock_hz, "bus_clock_hz", 0, 1e10, 10e6, "Hz",
            "readback transfers per second (0: readback takes no time)"),

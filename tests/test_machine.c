@@ -29,6 +29,7 @@ static int machines_equal(const gs_machine *a, const gs_machine *b)
            EQ(geometry.engines) && EQ(geometry.mode) && EQ(geometry.cycles_per_vertex) &&
            EQ(geometry.cycles_per_light) && EQ(geometry.cycles_per_state) && EQ(geometry.cycles_clip_test) &&
            EQ(geometry.cycles_clipped) && EQ(geometry.fifo_depth) && EQ(geometry.latency) &&
+           EQ(perspective.cycles_per_vertex) &&
            EQ(setup.cycles_per_triangle) && EQ(setup.cycles_per_line) && EQ(setup.fifo_depth) && EQ(setup.latency) &&
            EQ(edge.cycles_per_triangle) && EQ(edge.cycles_per_span) && EQ(edge.fifo_depth) && EQ(edge.latency) &&
            EQ(span.processors) && EQ(span.cycles_per_span) && EQ(span.cycles_per_pixel) && EQ(span.fifo_depth) &&
@@ -108,6 +109,7 @@ static const struct {
     {"video", "v_total", "1085"},
     {"video", "v_active", "1000"},
     {"video", "refresh_cycles_per_line", "0"},
+    {"perspective", "cycles_per_vertex", "40"},
     {"readback", "bus_bytes", "8"},
     {"readback", "bus_clock_hz", "0"},
     {"colourtable", "entries", "256"},

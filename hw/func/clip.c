@@ -61,7 +61,59 @@ static void intersect(const gs_hw_cvert *in, const gs_hw_cvert *out, float din, 
         r->win[k] = in->win[k] + t * (out->win[k] - in->win[k]);
         r->col[k] = in->col[k] + t * (out->col[k] - in->col[k]);
     }
+    r->w = 1.0f;
     plane_pin(r, p);
+}
+
+/* ---- the perspective mode: the same planes in homogeneous window coordinates ----
+ * Vertices carry X = x w, Y = y w, Z = z w and w (gs_hw_transform_light); the planes are
+ * 0 <= Z (the near plane: w = near), Z <= w (far), -G w <= X <= G w, -G w <= Y <= G w.  A vertex
+ * behind the eye (w <= 0) is outside the near plane, so clipping it there before the divide is
+ * what keeps the divide finite and the triangle right side out.  Intersections interpolate X, Y,
+ * Z, w and the colours linearly in homogeneous space (the perspective-correct point on the
+ * edge), inside -> outside, and the pinned coordinate is set exactly onto the plane (Z = 0,
+ * Z = w, X = +-G w, ...). */
+static float plane_dist_h(const gs_hw_cvert *v, int p)
+{
+    const float g = (float)GS_HW_GUARD_PX;
+    switch (p) {
+    case 0: return v->win[2];
+    case 1: return v->w - v->win[2];
+    case 2: return v->win[0] + g * v->w;
+    case 3: return g * v->w - v->win[0];
+    case 4: return v->win[1] + g * v->w;
+    default: return g * v->w - v->win[1];
+    }
+}
+
+static void intersect_h(const gs_hw_cvert *in, const gs_hw_cvert *out, float din, float dout, int p, gs_hw_cvert *r)
+{
+    static const int axis[CLIP_PLANES] = {2, 2, 0, 0, 1, 1};
+    static const float sign[CLIP_PLANES] = {0, 1, -1, 1, -1, 1};
+    const float g = (float)GS_HW_GUARD_PX;
+    float t = din / (din - dout);
+    int k;
+    for (k = 0; k < 3; k++) {
+        r->win[k] = in->win[k] + t * (out->win[k] - in->win[k]);
+        r->col[k] = in->col[k] + t * (out->col[k] - in->col[k]);
+    }
+    r->w = in->w + t * (out->w - in->w);
+    r->win[axis[p]] = p < 2 ? sign[p] * r->w : sign[p] * g * r->w;
+}
+
+/* The divide: homogeneous -> window coordinates (w > 0 inside the near plane). */
+static void divide(gs_hw_cvert *v)
+{
+    float inv = 1.0f / v->w;
+    v->win[0] *= inv;
+    v->win[1] *= inv;
+    v->win[2] *= inv;
+    v->w = 1.0f;
+}
+
+static float dist_mode(int persp, const gs_hw_cvert *v, int p)
+{
+    return persp ? plane_dist_h(v, p) : plane_dist(v, p);
 }
 
 static int finite_vert(const gs_hw_cvert *v)
@@ -84,24 +136,35 @@ static int finite_vert(const gs_hw_cvert *v)
  */
 int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cvert out[9])
 {
+    int cut;
+    return gs_hw_clip_triangle_cut(st, v, out, &cut);
+}
+
+int gs_hw_clip_triangle_cut(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cvert out[9], int *cut)
+{
     gs_hw_cvert buf[2][CLIP_BUF];
     unsigned code[3] = {0, 0, 0};
+    const int persp = st->perspective;
     int i, p, n, cur;
 
-    (void)st;
+    *cut = 0;
     for (i = 0; i < 3; i++) {
-        if (!finite_vert(&v[i]))
+        if (!finite_vert(&v[i]) || (persp && !isfinite(v[i].w)))
             return 0;
         for (p = 0; p < CLIP_PLANES; p++)
-            if (!(plane_dist(&v[i], p) >= 0.0f))
+            if (!(dist_mode(persp, &v[i], p) >= 0.0f))
                 code[i] |= 1u << p;
     }
     if ((code[0] | code[1] | code[2]) == 0) {
         memcpy(out, v, 3 * sizeof *v);
+        if (persp)
+            for (i = 0; i < 3; i++)
+                divide(&out[i]);
         return 3;
     }
     if (code[0] & code[1] & code[2])
         return 0;
+    *cut = 1;
 
     memcpy(buf[0], v, 3 * sizeof *v);
     n = 3;
@@ -115,7 +178,7 @@ int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cve
          * (Testing the current vertices, not the original ones, keeps a shared edge's clipping
          * a function of that edge alone, even when rounding puts a clip vertex an ulp out.) */
         for (i = 0; i < n; i++) {
-            d[i] = plane_dist(&src[i], p);
+            d[i] = dist_mode(persp, &src[i], p);
             nout += !(d[i] >= 0.0f);
         }
         if (nout == 0)
@@ -130,9 +193,9 @@ int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cve
             if (ain)
                 dst[m++] = *a;
             if (ain && !bin)
-                intersect(a, b, da, db, p, &dst[m++]);
+                (persp ? intersect_h : intersect)(a, b, da, db, p, &dst[m++]);
             else if (!ain && bin)
-                intersect(b, a, db, da, p, &dst[m++]);
+                (persp ? intersect_h : intersect)(b, a, db, da, p, &dst[m++]);
         }
         n = m;
         cur ^= 1;
@@ -140,6 +203,9 @@ int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cve
     if (n < 3 || n > CLIP_MAX)
         return 0;
     memcpy(out, buf[cur], (size_t)n * sizeof *out);
+    if (persp)
+        for (i = 0; i < n; i++)
+            divide(&out[i]);
     return n;
 }
 
@@ -179,6 +245,7 @@ static void line_intersect(const gs_hw_cvert *in, gs_hw_cvert *out, float din, f
         r.win[k] = in->win[k] + t * (out->win[k] - in->win[k]);
         r.col[k] = in->col[k] + t * (out->col[k] - in->col[k]);
     }
+    r.w = 1.0f;
     r.win[axis[p]] = pin[p];
     *out = r;
 }
@@ -204,5 +271,40 @@ int gs_hw_clip_line(gs_hw_cvert v[2])
         else
             line_intersect(&v[1], &v[0], d1, d0, p);
     }
+    return 1;
+}
+
+/* The perspective mode's line clipper: the homogeneous planes, inside -> outside, then the
+ * divide. */
+int gs_hw_clip_line_persp(gs_hw_cvert v[2], int *cut)
+{
+    int p, k, e;
+    *cut = 0;
+    for (e = 0; e < 2; e++) {
+        if (!isfinite(v[e].w))
+            return 0;
+        for (k = 0; k < 3; k++)
+            if (!isfinite(v[e].win[k]) || !isfinite(v[e].col[k]))
+                return 0;
+    }
+    for (p = 0; p < 6; p++) {
+        float d0 = plane_dist_h(&v[0], p), d1 = plane_dist_h(&v[1], p);
+        int in0 = d0 >= 0.0f, in1 = d1 >= 0.0f;
+        gs_hw_cvert r;
+        if (in0 && in1)
+            continue;
+        if (!in0 && !in1)
+            return 0;
+        *cut = 1;
+        if (in0) {
+            intersect_h(&v[0], &v[1], d0, d1, p, &r);
+            v[1] = r;
+        } else {
+            intersect_h(&v[1], &v[0], d1, d0, p, &r);
+            v[0] = r;
+        }
+    }
+    divide(&v[0]);
+    divide(&v[1]);
     return 1;
 }

@@ -10,7 +10,7 @@
 
 /* Lights the lighting unit may be told to run (VGX: up to 8, REFERENCES section 5): cmd.h. */
 #define CMD_MAX_LIGHTS GS_MAX_LIGHTS
-#define CMD_MODE_BITS (GS_MODE_TWO_SIDED | GS_MODE_DEPTH_TEST | GS_MODE_LIGHTING)
+#define CMD_MODE_BITS (GS_MODE_TWO_SIDED | GS_MODE_DEPTH_TEST | GS_MODE_LIGHTING | GS_MODE_PERSPECTIVE)
 
 /* ---- checking ---- */
 
@@ -132,15 +132,15 @@ static void triangle(gs_cmdproc *p, const gs_hw_cvert *a, const gs_hw_cvert *b, 
 {
     gs_hw_cvert tri[3], poly[9];
     gs_hw_wvert w[9], fan[3];
-    int np, i;
+    int np, i, cut;
     tri[0] = *a;
     tri[1] = *b;
     tri[2] = *d;
     p->tris_in++;
-    np = gs_hw_clip_triangle(&p->st, tri, poly);
+    np = gs_hw_clip_triangle_cut(&p->st, tri, poly, &cut);
     if (np < 3)
         return;
-    if (np != 3 || memcmp(poly, tri, sizeof tri) != 0)
+    if (p->st.perspective ? cut : (np != 3 || memcmp(poly, tri, sizeof tri) != 0))
         p->clipped++;
     for (i = 0; i < np; i++)
         gs_hw_snap(p->m, &poly[i], &w[i]);
@@ -160,10 +160,17 @@ static void line(gs_cmdproc *p, const gs_hw_cvert *a, const gs_hw_cvert *b)
     seg[0] = orig[0] = *a;
     seg[1] = orig[1] = *b;
     p->lines++;
-    if (!gs_hw_clip_line(seg))
-        return;
-    if (memcmp(seg, orig, sizeof seg) != 0)
-        p->clipped++;
+    if (p->st.perspective) {
+        int cut;
+        if (!gs_hw_clip_line_persp(seg, &cut))
+            return;
+        p->clipped += (uint64_t)cut;
+    } else {
+        if (!gs_hw_clip_line(seg))
+            return;
+        if (memcmp(seg, orig, sizeof seg) != 0)
+            p->clipped++;
+    }
     gs_hw_snap(p->m, &seg[0], &w[0]);
     gs_hw_snap(p->m, &seg[1], &w[1]);
     p->emit.line(p->ctx, w);
@@ -274,6 +281,7 @@ int gs_cmdproc_apply(gs_cmdproc *p, const gs_cmd *c)
         p->mode = (unsigned)c->i[0];
         p->lights = c->i[1];
         p->st.two_sided = (p->mode & GS_MODE_TWO_SIDED) != 0;
+        p->st.perspective = (p->mode & GS_MODE_PERSPECTIVE) != 0;
         return 0;
     case GS_CMD_BEGIN:
         p->prim = c->i[0];

@@ -20,6 +20,40 @@ static float clamp01(float c)
 }
 
 /*
+ * PURPOSE  The position part of the geometry engine (both lighting modes).
+ * INPUT    st: xform, vp_scale, vp_off, perspective; pos: object position, metres.
+ * OUTPUT   out->win, out->w.
+ * METHOD   screen s = xform * (pos, 1).  Orthographic: win = vp_scale * s + vp_off per axis,
+ *          w = 1.  Perspective (the eye at the screen origin looking along -z): w = -s_z, the
+ *          eye distance along the axis; the homogeneous window coordinates are
+ *          X = vp_scale[0] s_x + vp_off[0] w, Y likewise, Z = vp_scale[2] s_z + vp_off[2], so
+ *          that after the clipper's divide window x = vp_scale[0] s_x / w + vp_off[0] and the
+ *          window depth is vp_off[2] / w - vp_scale[2]: an affine function of 1/w (exactly planar
+ *          over a flat triangle in window space, as the span processor interpolates it).  The
+ *          host chooses vp_scale[2] = -far / (far - near) and vp_off[2] = -near far / (far - near)
+ *          for depth 0 at w = near and 1 at w = far (src/render/view.c).
+ */
+static void transform_pos(const gs_hw_state *st, const float pos[3], gs_hw_cvert *out)
+{
+    float s[3];
+    int r;
+
+    for (r = 0; r < 3; r++) {
+        s[r] = st->xform[r][0] * pos[0] + st->xform[r][1] * pos[1] + st->xform[r][2] * pos[2] + st->xform[r][3];
+        if (!st->perspective)
+            out->win[r] = st->vp_scale[r] * s[r] + st->vp_off[r];
+    }
+    if (!st->perspective) {
+        out->w = 1.0f;
+        return;
+    }
+    out->w = -s[2];
+    out->win[0] = st->vp_scale[0] * s[0] + st->vp_off[0] * out->w;
+    out->win[1] = st->vp_scale[1] * s[1] + st->vp_off[1] * out->w;
+    out->win[2] = st->vp_scale[2] * s[2] + st->vp_off[2];
+}
+
+/*
  * PURPOSE  Transform one host vertex to window coordinates and encode its normal as a colour.
  * INPUT    st: register state (xform, nxform, vp_scale, vp_off); pos: object position, metres;
  *          nrm: object normal (any length; renormalised after the transform).
@@ -35,11 +69,7 @@ void gs_hw_transform_light(const gs_hw_state *st, const float pos[3], const floa
     float n[3], len2;
     int r;
 
-    for (r = 0; r < 3; r++) {
-        float s = st->xform[r][0] * pos[0] + st->xform[r][1] * pos[1] + st->xform[r][2] * pos[2] +
-                  st->xform[r][3];
-        out->win[r] = st->vp_scale[r] * s + st->vp_off[r];
-    }
+    transform_pos(st, pos, out);
     for (r = 0; r < 3; r++)
         n[r] = st->nxform[r][0] * nrm[0] + st->nxform[r][1] * nrm[1] + st->nxform[r][2] * nrm[2];
     len2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
@@ -67,11 +97,7 @@ void gs_hw_transform_colour(const gs_hw_state *st, const float pos[3], const flo
 {
     int r;
 
-    for (r = 0; r < 3; r++) {
-        float s = st->xform[r][0] * pos[0] + st->xform[r][1] * pos[1] + st->xform[r][2] * pos[2] +
-                  st->xform[r][3];
-        out->win[r] = st->vp_scale[r] * s + st->vp_off[r];
-    }
+    transform_pos(st, pos, out);
     for (r = 0; r < 3; r++)
         out->col[r] = clamp01(col[r]);
 }

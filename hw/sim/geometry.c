@@ -4,7 +4,8 @@
  *
  * Units.  A state command is one unit (cycles_per_state); vertices gather into the unit that
  * completes a primitive (a triangle of TRIANGLES / TRISTRIP, the two of a QUADS quad, a line),
- * costing cycles_per_vertex (+ lights x cycles_per_light with lighting on) per vertex and per
+ * costing cycles_per_vertex (+ lights x cycles_per_light with lighting on, + [perspective]
+ * cycles_per_vertex in the perspective mode) per vertex and per
  * primitive cycles_clip_test (+ cycles_clipped when the clipper actually cuts it).  The unit's
  * arithmetic is done when it is formed, in stream order, by the command processor that
  * gs_hw_execute uses too (hw/func/cmdproc.c): gs_hw_transform_light / gs_hw_transform_colour,
@@ -74,6 +75,8 @@ static int receive(sim *s, geo_box *g, size_t idx)
         g->unit.cost += (uint64_t)m->geometry.cycles_per_vertex;
         if (p->mode & GS_MODE_LIGHTING)
             g->unit.cost += (uint64_t)p->lights * (uint64_t)m->geometry.cycles_per_light;
+        if (p->mode & GS_MODE_PERSPECTIVE)
+            g->unit.cost += (uint64_t)m->perspective.cycles_per_vertex;
         drew = gs_cmdproc_apply(p, c);
         g->unit.cost += (p->tris_in + p->lines - tests0) * (uint64_t)m->geometry.cycles_clip_test +
                         (p->clipped - clipped0) * (uint64_t)m->geometry.cycles_clipped;

@@ -66,6 +66,9 @@ typedef enum gs_cmd_op {
 #define GS_MODE_TWO_SIDED 1u  /* back-facing triangles show the negated normal */
 #define GS_MODE_DEPTH_TEST 2u /* z test LESS and z write; off: colour written unconditionally */
 #define GS_MODE_LIGHTING 4u   /* vertices carry normals, encoded by the lighting unit */
+/* Perspective projection (gs_hw_state.perspective): the geometry engine forms homogeneous
+ * coordinates with w = -screen z, the clipper clips them (near plane included) and divides. */
+#define GS_MODE_PERSPECTIVE 0x100u
 /* The GRECO frame: two-sided, depth-tested, normal-encoding lighting with one signed light per
  * axis (3 lights). */
 #define GS_MODE_GRECO (GS_MODE_TWO_SIDED | GS_MODE_DEPTH_TEST | GS_MODE_LIGHTING)

@@ -38,11 +38,18 @@ typedef struct gs_hw_state {
     float vp_scale[3];       /* screen metres -> window: x,y in pixels, z in window depth */
     float vp_off[3];         /*   win = vp_scale * screen + vp_off, per axis */
     int two_sided;           /* 1: back-facing triangles show the negated normal */
+    int perspective;         /* 1: perspective projection (MODE GS_MODE_PERSPECTIVE): the eye at
+                                the screen origin looking along screen -z, w = -screen z; window
+                                x,y = (vp_scale * screen + vp_off * w) / w, window depth =
+                                (vp_scale[2] * screen z + vp_off[2]) / w (see gs_hw_transform_light) */
 } gs_hw_state;
 
-/* Vertex after transform and lighting, in window coordinates (orthographic: w = 1). */
+/* Vertex after transform and lighting, in window coordinates (orthographic: w = 1).  In the
+ * perspective mode the geometry engine's output is homogeneous: win holds window x, y, depth
+ * times w until the clipper divides (its output is window coordinates again, w = 1). */
 typedef struct gs_hw_cvert {
-    float win[3];            /* x, y pixels; z window depth (0 near .. 1 far) */
+    float win[3];            /* x, y pixels; z window depth (0 near .. 1 far); times w before the divide */
+    float w;                 /* homogeneous w: 1 orthographic; the eye distance along -z (m) in perspective */
     float col[3];            /* encoded normal colour, each channel in [0,1] */
 } gs_hw_cvert;
 
@@ -91,13 +98,20 @@ void gs_hw_transform_light(const gs_hw_state *st, const float pos[3], const floa
 void gs_hw_transform_colour(const gs_hw_state *st, const float pos[3], const float col[3], gs_hw_cvert *out);
 
 /* Clipper: clip triangle v[0..2] to the window guard band and depth [0,1]; writes a convex
- * polygon of 0..9 vertices into out (fan order), returns the count. */
+ * polygon of 0..9 vertices into out (fan order), returns the count.  With st->perspective the
+ * planes are homogeneous (0 <= Z <= w, the near plane being Z = 0, |X|,|Y| <= G w), and every
+ * output vertex is divided by its w: window coordinates, w = 1. */
 int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cvert out[9]);
+/* The same, and *cut = 1 when a plane actually cut the triangle (not trivially accepted). */
+int gs_hw_clip_triangle_cut(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cvert out[9], int *cut);
 
 /* Line clipper: clip segment v[0] -> v[1] in place to depth 0..1, then to the x/y guard band, each
  * cut from the inside end towards the outside one with the cut coordinate set exactly onto the
  * plane; returns 0 if nothing is left or a coordinate is not finite. */
 int gs_hw_clip_line(gs_hw_cvert v[2]);
+/* The line clipper in the homogeneous planes of the perspective mode, then the divide (window
+ * coordinates out, w = 1); the same rules otherwise; *cut = 1 when a plane cut the line. */
+int gs_hw_clip_line_persp(gs_hw_cvert v[2], int *cut);
 
 /* Viewport snap: float window vertex to fixed point (round to nearest). */
 void gs_hw_snap(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);

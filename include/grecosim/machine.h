@@ -57,6 +57,10 @@ typedef struct gs_machine {
         int latency;           /* its latency, cycles */
     } geometry;
     struct {
+        int cycles_per_vertex; /* extra geometry-engine cycles per vertex in the perspective mode: the
+                                  w row, the reciprocal of w and the three multiplies of the divide */
+    } perspective;
+    struct {
         int cycles_per_triangle; /* polygon setup of one triangle (kept or rejected) */
         int cycles_per_line;     /* setup of one line */
         int fifo_depth;          /* setup -> edge FIFO, primitives */

@@ -18,7 +18,17 @@ typedef struct gs_view {
     int width, height;           /* image size, pixels */
     double x0_m, y0_m;           /* screen x,y of the window's lower-left corner (window 0,0), m */
     double hmin_m, hmax_m;       /* depth range: window depth 0 at hmax (nearest), 1 at hmin */
+    /* Perspective (gs_view_fit_persp; 0 from gs_view_fit): the eye at eye_m looking along -ez;
+     * pixel_m, x0_m, y0_m are then in tangent units (screen x / eye distance), and the window
+     * depth is hyperbolic, 0 at eye distance near_m and 1 at far_m; theta/phi_rad give ez's
+     * direction, for reports. */
+    int perspective;
+    gs_vec3 eye_m;
+    double near_m, far_m;
 } gs_view;
+
+/* Widest half-angle from the axis a perspective view may span (tangent-plane projection). */
+#define GS_VIEW_MAX_HALF_ANGLE_DEG 85.0
 
 /* How to size the image. */
 typedef struct gs_view_req {
@@ -36,7 +46,19 @@ typedef struct gs_view_req {
 gs_status gs_view_fit(gs_view *v, const gs_mesh *m, double theta_rad, double phi_rad,
                       const gs_view_req *req, int *capped, gs_err *err);
 
-/* Register state for the accelerator from the view. */
+/* The perspective view of m from eye looking along aim (see view.c); ortho fields unused. */
+gs_status gs_view_fit_persp(gs_view *v, const gs_mesh *m, gs_vec3 eye, gs_vec3 aim, const gs_view_req *req,
+                            int *capped, gs_err *err);
+
+/* Perspective decoding.  Pixel (i,j)'s ray from the eye: unit direction *dir, and *sec =
+ * sqrt(1 + tx^2 + ty^2) (distance along the ray per unit eye depth).  A depth code's eye depth w
+ * (m, along -ez): the point is eye + w sec dir.  The pixel's solid angle, sr:
+ * pixel^2 / (1 + tx^2 + ty^2)^(3/2). */
+void gs_view_pixel_ray(const gs_view *v, int i, int j, gs_vec3 *dir, double *sec);
+double gs_view_eye_depth(const gs_view *v, const gs_frame *fb, uint32_t code);
+double gs_view_pixel_solid_angle(const gs_view *v, int i, int j);
+
+/* Register state for the accelerator from the view (orthographic or perspective). */
 void gs_view_state(const gs_view *v, gs_hw_state *st);
 
 /* Height toward the radar (m) of a depth code / screen x,y (m) of a pixel centre. */

@@ -91,7 +91,8 @@ gs_status gs_driver_encode(const gs_mesh *mesh, const struct gs_view *v, gs_cmdb
             c.f[3 * r + k] = st.nxform[r][k];
     if ((rc = push(b, &c, err)) != GS_OK)
         goto fail;
-    if ((rc = push_op(b, GS_CMD_MODE, (int32_t)GS_MODE_GRECO, GS_GRECO_LIGHTS, err)) != GS_OK ||
+    if ((rc = push_op(b, GS_CMD_MODE, (int32_t)(GS_MODE_GRECO | (st.perspective ? GS_MODE_PERSPECTIVE : 0u)),
+                         GS_GRECO_LIGHTS, err)) != GS_OK ||
         (rc = push_op(b, GS_CMD_CLEAR, 0, 0, err)) != GS_OK ||
         (rc = push_op(b, GS_CMD_BEGIN, GS_PRIM_TRIANGLES, 0, err)) != GS_OK)
         goto fail;
