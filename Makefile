@@ -135,7 +135,7 @@ LDLIBS     += $(shell $(PKG_CONFIG) --libs nlopt 2>/dev/null || echo -lnlopt)
 endif
 FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE) fftw=$(HAVE_FFTW) hdf5=$(HAVE_HDF5) nlopt=$(HAVE_NLOPT)
 
-LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/run/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
+LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/run/*.c src/antenna/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 BENCH_SRC:= $(sort $(wildcard tools/bench*.c))
