@@ -175,4 +175,10 @@ void gs_ant_ludwig3(const double complex e[3], double theta_rad, double phi_rad,
  * over the lit unblocked pixels, J the transverse current per projected area). */
 double gs_antenna_eps_pol(const gs_antenna *a);
 
+/* Figures of a cut (theta ascending, gain in dB): the half-power beamwidth about the cut's peak
+ * (linear interpolation in dB; NAN if a side never drops 3 dB) and the first sidelobe level
+ * relative to the peak: on each side, the first local maximum past the first local minimum, the
+ * higher of the two (NAN if none inside the cut). */
+void gs_ant_cut_figures(const double *theta_deg, const double *g_db, size_t n, double *hpbw_deg, double *sll_db);
+
 #endif

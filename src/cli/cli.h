@@ -128,5 +128,7 @@ extern cli_cmd cli_cmd_rcs, cli_cmd_render, cli_cmd_targets, cli_cmd_profile, cl
 extern cli_cmd cli_cmd_convert;
 int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_ssi;
+int cmd_antenna(cli_cmd *cmd);
+extern cli_cmd cli_cmd_antenna;
 
 #endif

@@ -8,7 +8,7 @@
 
 static cli_cmd *commands[] = {&cli_cmd_rcs,     &cli_cmd_render, &cli_cmd_targets, &cli_cmd_profile,
                               &cli_cmd_trace,   &cli_cmd_hwbench, &cli_cmd_compare, &cli_cmd_preview,
-                              &cli_cmd_info,    &cli_cmd_convert, &cli_cmd_ssi};
+                              &cli_cmd_info,    &cli_cmd_convert, &cli_cmd_ssi,     &cli_cmd_antenna};
 #define NCMD (sizeof commands / sizeof *commands)
 
 static void usage(FILE *f)

@@ -424,6 +424,8 @@ done:
 gs_status gs_render_osmesa(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
                            gs_render_stats *stats, gs_err *err)
 {
+    if (v->perspective)
+        return gs_err_set(err, GS_ERR_ARG, "osmesa: the reference renderer draws orthographic views only");
     return osm_render(m, mesh, v, fb, stats, err, 1);
 }
 
