@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define ANT_BLOCK 256 /* pixels per block of the radiation sum (the arrays are padded to whole blocks) */
 #define ANT_FRONT_MIN 0.5 /* the feed must see the reflector's front (n_z > 0) over this share of its area */
 
 void gs_antenna_release(gs_antenna *a)
@@ -49,19 +50,20 @@ void gs_antenna_release(gs_antenna *a)
 static gs_status px_alloc(gs_ant_pixels *p, size_t n, gs_err *err)
 {
     int k, ok = 1;
-    size_t m = n ? n : 1;
-    p->x = malloc(m * sizeof *p->x);
-    p->y = malloc(m * sizeof *p->y);
-    p->z = malloc(m * sizeof *p->z);
+    /* padded to whole blocks of zeros (no current, weight 0), for the fixed-length loops below */
+    size_t m = (n / ANT_BLOCK + 1) * ANT_BLOCK;
+    p->x = calloc(m, sizeof *p->x);
+    p->y = calloc(m, sizeof *p->y);
+    p->z = calloc(m, sizeof *p->z);
     for (k = 0; k < 3; k++) {
-        p->ar[k] = malloc(m * sizeof *p->ar[k]);
-        p->ai[k] = malloc(m * sizeof *p->ai[k]);
+        p->ar[k] = calloc(m, sizeof *p->ar[k]);
+        p->ai[k] = calloc(m, sizeof *p->ai[k]);
         ok = ok && p->ar[k] && p->ai[k];
     }
-    p->kr = malloc(m * sizeof *p->kr);
-    p->da_m2 = malloc(m * sizeof *p->da_m2);
-    p->nz = malloc(m * sizeof *p->nz);
-    p->g_domega = malloc(m * sizeof *p->g_domega);
+    p->kr = calloc(m, sizeof *p->kr);
+    p->da_m2 = calloc(m, sizeof *p->da_m2);
+    p->nz = calloc(m, sizeof *p->nz);
+    p->g_domega = calloc(m, sizeof *p->g_domega);
     p->blk_feed = calloc(m, 1);
     p->blk_out = calloc(m, 1);
     if (!ok || !p->x || !p->y || !p->z || !p->kr || !p->da_m2 || !p->nz || !p->g_domega || !p->blk_feed ||
@@ -269,53 +271,51 @@ typedef struct field_job {
     double complex *out;
 } field_job;
 
-#define ANT_LANES 4
 
-/* N for directions [d0, d1): per direction, the pixels in ANT_LANES independent lanes. */
+/* N for directions [d0, d1): per direction, the pixels in blocks; each block's phases, then
+ * their sines and cosines (plain array loops the compiler vectorises), then the six sums in two
+ * interleaved lanes. */
 static void *field_run(void *arg)
 {
     field_job *j = arg;
     const gs_ant_pixels *p = &j->a->px;
     const double k = j->a->feed->k;
+    double ph[ANT_BLOCK], sn[ANT_BLOCK], cs[ANT_BLOCK];
     size_t d;
     for (d = j->d0; d < j->d1; d++) {
         const double kx = k * j->dir[d].x, ky = k * j->dir[d].y, kz = k * j->dir[d].z;
-        double sr[3][ANT_LANES], si[3][ANT_LANES];
-        size_t i, n4 = p->n / ANT_LANES * ANT_LANES;
-        int c, l;
-        memset(sr, 0, sizeof sr);
-        memset(si, 0, sizeof si);
-        for (i = 0; i < n4; i += ANT_LANES) {
-            for (l = 0; l < ANT_LANES; l++) {
-                size_t q = i + (size_t)l;
-                double ph = kx * p->x[q] + ky * p->y[q] + kz * p->z[q] - p->kr[q], s, co;
-                ant_sincos(ph, &s, &co);
-                s *= j->wt[q];
-                co *= j->wt[q];
-                for (c = 0; c < 3; c++) {
-                    sr[c][l] += p->ar[c][q] * co - p->ai[c][q] * s;
-                    si[c][l] += p->ar[c][q] * s + p->ai[c][q] * co;
-                }
+        double acc[12];
+        size_t i0, i;
+        int c;
+        memset(acc, 0, sizeof acc);
+        for (i0 = 0; i0 < p->n; i0 += ANT_BLOCK) {
+            enum { nb = ANT_BLOCK };
+            const double *x = p->x + i0, *y = p->y + i0, *z = p->z + i0, *kr = p->kr + i0, *wt = j->wt + i0;
+            for (i = 0; i < nb; i++)
+                ph[i] = kx * x[i] + ky * y[i] + kz * z[i] - kr[i];
+            for (i = 0; i < nb; i++) {
+                double s, co;
+                ant_sincos(ph[i], &s, &co);
+                sn[i] = s * wt[i];
+                cs[i] = co * wt[i];
             }
-        }
-        for (; i < p->n; i++) {
-            double ph = kx * p->x[i] + ky * p->y[i] + kz * p->z[i] - p->kr[i], s, co;
-            ant_sincos(ph, &s, &co);
-            s *= j->wt[i];
-            co *= j->wt[i];
             for (c = 0; c < 3; c++) {
-                sr[c][0] += p->ar[c][i] * co - p->ai[c][i] * s;
-                si[c][0] += p->ar[c][i] * s + p->ai[c][i] * co;
+                const double *ar = p->ar[c] + i0, *ai = p->ai[c] + i0;
+                double r0 = 0, r1 = 0, m0 = 0, m1 = 0;
+                for (i = 0; i < nb; i += 2) {
+                    r0 += ar[i] * cs[i] - ai[i] * sn[i];
+                    m0 += ar[i] * sn[i] + ai[i] * cs[i];
+                    r1 += ar[i + 1] * cs[i + 1] - ai[i + 1] * sn[i + 1];
+                    m1 += ar[i + 1] * sn[i + 1] + ai[i + 1] * cs[i + 1];
+                }
+                acc[4 * c] += r0;
+                acc[4 * c + 1] += r1;
+                acc[4 * c + 2] += m0;
+                acc[4 * c + 3] += m1;
             }
         }
-        for (c = 0; c < 3; c++) {
-            double re = 0, im = 0;
-            for (l = 0; l < ANT_LANES; l++) {
-                re += sr[c][l];
-                im += si[c][l];
-            }
-            j->out[3 * d + (size_t)c] = re + I * im;
-        }
+        for (c = 0; c < 3; c++)
+            j->out[3 * d + (size_t)c] = (acc[4 * c] + acc[4 * c + 1]) + I * (acc[4 * c + 2] + acc[4 * c + 3]);
     }
     return NULL;
 }
@@ -330,7 +330,7 @@ gs_status gs_antenna_field(const gs_antenna *a, const gs_vec3 *dir, size_t ndir,
     size_t i;
     gs_status st = GS_OK;
     const double k = a->feed->k;
-    wt = malloc((a->px.n ? a->px.n : 1) * sizeof *wt);
+    wt = calloc((a->px.n / ANT_BLOCK + 1) * ANT_BLOCK, sizeof *wt);
     if (!wt)
         return gs_err_set(err, GS_ERR_NOMEM, "antenna: out of memory");
     for (i = 0; i < a->px.n; i++)
