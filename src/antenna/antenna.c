@@ -147,7 +147,7 @@ gs_status gs_antenna_prepare(gs_antenna *a, const gs_ant_setup *set, const gs_me
     req.max_res = set->max_res > 0 ? set->max_res : GS_HW_MAX_VIEWPORT;
     req.margin_px = 1;
     if ((st = gs_view_fit_persp(v, refl, feed->pos_m, feed->ez, &req, &a->capped, err)))
-        return gs_err_set(err, st, "antenna: the feed's view: %s", err ? err->msg : "");
+        return st;
     if (has_block) {
         /* the near plane in front of the nearest blocker, so that it shadows what it covers */
         for (i = 0; i < block->nverts; i++) {
