@@ -19,11 +19,14 @@ RULES='
 hw/            src/            src/util/
 src/util/      *               src/util/
 src/greco/     src/render/fast.o,src/render/sim_render.o,src/render/osmesa.o,src/render/idpass.o,src/render/driver.o,src/render/workload.o,src/run/,src/cli/   -
+src/antenna/   src/run/,src/cli/   -
 '
 # (src/greco: the GRECO aspect pipeline is given its frames; it calls no renderer (the fast, the
 # cycle-level and the OSMesa ones, the ID pass, the host driver) and nothing of the run layer or
 # the CLI above it.  It does use src/render/view.o, the radar's view: depth code -> height and
 # pixel -> screen position, the geometry the frames are decoded with.)
+# (src/antenna: beside src/run/, above the renderers and src/greco/: it renders the feed's view
+# itself; it uses neither the run layer nor the CLI.)
 
 here=$(cd "$(dirname "$0")" && pwd)
 if [ -n "$1" ]; then

@@ -51,6 +51,15 @@ gs_status gs_po_integral_cl(gs_cl *ctx, const gs_po_frame *pf, gs_quad quad, con
 gs_status gs_po_integral_sweep_cl(gs_cl *ctx, const gs_po_frame *pf, gs_quad quad, double f0_hz, double df_hz,
                                   size_t nfreq, double complex *I_out, gs_err *err);
 
+/* The radiation sum of PO currents over n pixels (n a multiple of 8) toward ndir directions:
+ * out[6 d + 2 c + {0,1}] = re, im of sum_p w_p a_cp e^{j (kdir_d . r_p - kr_p)}, c = 0, 1, 2, with
+ * kdir_d = k times the unit direction (3 ndir values) and arrays[] = x, y, z (m), kr (rad), w,
+ * re a_0, im a_0, re a_1, im a_1, re a_2, im a_2 (each n values).  Each work-item takes one
+ * direction and its pixels in a fixed order (bit-identical repeats); within rounding of the C sum
+ * of src/antenna (different sin/cos and order).  Double devices only (GS_ERR_ARG otherwise). */
+gs_status gs_po_radiate_cl(gs_cl *ctx, const double *const arrays[11], size_t n, const double *kdir, size_t ndir,
+                           double *out, gs_err *err);
+
 /* The kernels' sin and cos (gs_sincos8 in po.cl) on the device, for validation: s[i], c[i] for
  * x[i], i < n.  GS_ERR_ARG on a float device. */
 gs_status gs_cl_trig_check(gs_cl *ctx, const double *x, size_t n, double *s, double *c, gs_err *err);

@@ -95,6 +95,39 @@ static vd gs_sinc8(vd u)
     return select(s / u, 1.0 - u * u / 6.0, fabs(u) < 1e-4);
 }
 
+/*
+ * The radiation sum of PO currents (gs_po_radiate_cl, po_cl.h), double only: work-item d takes
+ * direction d (k times the unit vector in kdir[3 d..]) and sums, 8 pixels at a time in order,
+ * N_c = sum_p w_p a_cp e^{j (k d . r_p - kr_p)} for c = 0, 1, 2; out[6 d ..] = (re, im) x 3.
+ * p[] holds the arrays x, y, z, kr, w, ar0, ai0, ar1, ai1, ar2, ai2, each n long (n a multiple
+ * of 8), one after the other.
+ */
+__kernel void gs_po_radiate(__global const double *p, ulong n, __global const double *kdir, __global double *out)
+{
+    size_t d = get_global_id(0), g;
+    double kx = kdir[3 * d], ky = kdir[3 * d + 1], kz = kdir[3 * d + 2];
+    vd sr0 = 0, si0 = 0, sr1 = 0, si1 = 0, sr2 = 0, si2 = 0;
+    for (g = 0; g < n / 8; g++) {
+        vd x = vload8(g, p), y = vload8(g, p + n), z = vload8(g, p + 2 * n), kr = vload8(g, p + 3 * n);
+        vd w = vload8(g, p + 4 * n), c, s, ar, ai;
+        s = gs_sincos8(kx * x + ky * y + kz * z - kr, &c);
+        s *= w;
+        c *= w;
+        ar = vload8(g, p + 5 * n), ai = vload8(g, p + 6 * n);
+        sr0 += ar * c - ai * s, si0 += ar * s + ai * c;
+        ar = vload8(g, p + 7 * n), ai = vload8(g, p + 8 * n);
+        sr1 += ar * c - ai * s, si1 += ar * s + ai * c;
+        ar = vload8(g, p + 9 * n), ai = vload8(g, p + 10 * n);
+        sr2 += ar * c - ai * s, si2 += ar * s + ai * c;
+    }
+    out[6 * d] = (((sr0.s0 + sr0.s1) + (sr0.s2 + sr0.s3)) + ((sr0.s4 + sr0.s5) + (sr0.s6 + sr0.s7)));
+    out[6 * d + 1] = (((si0.s0 + si0.s1) + (si0.s2 + si0.s3)) + ((si0.s4 + si0.s5) + (si0.s6 + si0.s7)));
+    out[6 * d + 2] = (((sr1.s0 + sr1.s1) + (sr1.s2 + sr1.s3)) + ((sr1.s4 + sr1.s5) + (sr1.s6 + sr1.s7)));
+    out[6 * d + 3] = (((si1.s0 + si1.s1) + (si1.s2 + si1.s3)) + ((si1.s4 + si1.s5) + (si1.s6 + si1.s7)));
+    out[6 * d + 4] = (((sr2.s0 + sr2.s1) + (sr2.s2 + sr2.s3)) + ((sr2.s4 + sr2.s5) + (sr2.s6 + sr2.s7)));
+    out[6 * d + 5] = (((si2.s0 + si2.s1) + (si2.s2 + si2.s3)) + ((si2.s4 + si2.s5) + (si2.s6 + si2.s7)));
+}
+
 /* Test hook: s[i], c[i] = gs_sincos8 of x[i], 8 per work-item (n a multiple of 8). */
 __kernel void gs_trig_check(__global const double *x, __global double *s, __global double *c)
 {

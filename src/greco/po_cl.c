@@ -47,6 +47,13 @@ gs_status gs_po_integral_sweep_cl(gs_cl *ctx, const gs_po_frame *pf, gs_quad qua
     return gs_err_set(err, GS_ERR_ARG, GS_CL_NONE);
 }
 
+gs_status gs_po_radiate_cl(gs_cl *ctx, const double *const arrays[11], size_t n, const double *kdir, size_t ndir,
+                           double *out, gs_err *err)
+{
+    (void)ctx, (void)arrays, (void)n, (void)kdir, (void)ndir, (void)out;
+    return gs_err_set(err, GS_ERR_ARG, GS_CL_NONE);
+}
+
 gs_status gs_cl_trig_check(gs_cl *ctx, const double *x, size_t n, double *s, double *c, gs_err *err)
 {
     (void)ctx, (void)x, (void)n, (void)s, (void)c;
@@ -99,6 +106,7 @@ struct gs_cl {
     cl_kernel kernel;
     cl_kernel ksweep;        /* gs_po_sweep (double devices only) */
     cl_kernel ktrig;         /* gs_trig_check (double devices only) */
+    cl_kernel krad;          /* gs_po_radiate (double devices only) */
     int fp64;
     int cpu;                 /* CL_DEVICE_TYPE_CPU: the sweep kernel's CPU partition */
     size_t real_size;        /* sizeof(double) or sizeof(float) on the device */
@@ -302,6 +310,8 @@ built:
         c->ksweep = clCreateKernel(c->program, "gs_po_sweep", &rc);
     if (rc == CL_SUCCESS && c->fp64)
         c->ktrig = clCreateKernel(c->program, "gs_trig_check", &rc);
+    if (rc == CL_SUCCESS && c->fp64)
+        c->krad = clCreateKernel(c->program, "gs_po_radiate", &rc);
     st = rc == CL_SUCCESS ? GS_OK : cl_fail(err, "clCreateKernel", rc);
 out:
     free(bin);
@@ -410,6 +420,8 @@ void gs_cl_close(gs_cl *c)
         clReleaseKernel(c->kernel);
     if (c->ktrig)
         clReleaseKernel(c->ktrig);
+    if (c->krad)
+        clReleaseKernel(c->krad);
     if (c->ksweep)
         clReleaseKernel(c->ksweep);
     if (c->program)
@@ -780,6 +792,54 @@ gs_status gs_cl_trig_check(gs_cl *c, const double *x, size_t n, double *s, doubl
     if (bc)
         clReleaseMemObject(bc);
     free(tmp);
+    return st;
+}
+
+gs_status gs_po_radiate_cl(gs_cl *c, const double *const arrays[11], size_t n, const double *kdir, size_t ndir,
+                           double *out, gs_err *err)
+{
+    cl_mem bp = NULL, bd = NULL, bo = NULL;
+    cl_ulong nn = n;
+    cl_int rc = CL_SUCCESS;
+    gs_status st = GS_OK;
+    int a;
+    if (!c || n % 8 != 0)
+        return gs_err_set(err, GS_ERR_ARG, "OpenCL: radiate: missing context, or %zu pixels not a multiple of 8", n);
+    if (!c->krad)
+        return gs_err_set(err, GS_ERR_ARG, "OpenCL: the radiation sum needs a double device (cl_khr_fp64)");
+    if (ndir == 0)
+        return GS_OK;
+    bp = clCreateBuffer(c->context, CL_MEM_READ_ONLY, 11 * (n ? n : 8) * sizeof(double), NULL, &rc);
+    for (a = 0; a < 11 && rc == CL_SUCCESS && n; a++)
+        rc = clEnqueueWriteBuffer(c->queue, bp, CL_TRUE, (size_t)a * n * sizeof(double), n * sizeof(double), arrays[a],
+                                  0, NULL, NULL);
+    if (rc == CL_SUCCESS)
+        bd = clCreateBuffer(c->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, 3 * ndir * sizeof(double),
+                            (void *)kdir, &rc);
+    if (rc == CL_SUCCESS)
+        bo = clCreateBuffer(c->context, CL_MEM_WRITE_ONLY, 6 * ndir * sizeof(double), NULL, &rc);
+    if (rc == CL_SUCCESS) {
+        rc = clSetKernelArg(c->krad, 0, sizeof(cl_mem), &bp);
+        rc |= clSetKernelArg(c->krad, 1, sizeof nn, &nn);
+        rc |= clSetKernelArg(c->krad, 2, sizeof(cl_mem), &bd);
+        rc |= clSetKernelArg(c->krad, 3, sizeof(cl_mem), &bo);
+    }
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueNDRangeKernel(c->queue, c->krad, 1, NULL, &ndir, NULL, 0, NULL, NULL);
+    if (rc == CL_SUCCESS)
+        rc = clEnqueueReadBuffer(c->queue, bo, CL_TRUE, 0, 6 * ndir * sizeof(double), out, 0, NULL, NULL);
+    if (rc != CL_SUCCESS) {
+        clFinish(c->queue);
+        st = rc == CL_MEM_OBJECT_ALLOCATION_FAILURE || rc == CL_OUT_OF_RESOURCES
+                 ? gs_err_set(err, GS_ERR_NOMEM, "OpenCL: radiate: out of device memory (error %d)", (int)rc)
+                 : cl_fail(err, "radiate", rc);
+    }
+    if (bp)
+        clReleaseMemObject(bp);
+    if (bd)
+        clReleaseMemObject(bd);
+    if (bo)
+        clReleaseMemObject(bo);
     return st;
 }
 
