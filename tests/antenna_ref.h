@@ -43,7 +43,7 @@ typedef struct ref_refl {
     double a, yc; /* aperture radius and centre's y */
 } ref_refl;
 
-static void ref_surface(const ref_refl *s, double x, double y, double *z, double *zx, double *zy)
+static inline void ref_surface(const ref_refl *s, double x, double y, double *z, double *zx, double *zy)
 {
     switch (s->kind) {
     case REF_PARABOLOID:
@@ -70,7 +70,7 @@ typedef struct ref_feed {
     ref_v F, ex, ey, ez; /* position and frame */
 } ref_feed;
 
-static void ref_feed_frame(ref_feed *fd, ref_v F, ref_v aim_at)
+static inline void ref_feed_frame(ref_feed *fd, ref_v F, ref_v aim_at)
 {
     ref_v x = rv(1, 0, 0);
     fd->F = F;
@@ -80,7 +80,7 @@ static void ref_feed_frame(ref_feed *fd, ref_v F, ref_v aim_at)
 }
 
 /* The feed's e(s) (V), 1 W radiated. */
-static void ref_feed_e(const ref_feed *fd, ref_v s, double complex e[3])
+static inline void ref_feed_e(const ref_feed *fd, ref_v s, double complex e[3])
 {
     double cx = rdot(s, fd->ex), cy = rdot(s, fd->ey), cz = rdot(s, fd->ez);
     ref_v v;
@@ -116,7 +116,7 @@ static void ref_feed_e(const ref_feed *fd, ref_v s, double complex e[3])
 }
 
 /* Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n). */
-static void ref_gauss(int n, double *x, double *w)
+static inline void ref_gauss(int n, double *x, double *w)
 {
     int i, it, j;
     for (i = 0; i < n; i++) {
@@ -149,14 +149,14 @@ typedef struct ref_pts {
     double complex *a; /* 3 n */
 } ref_pts;
 
-static void ref_pts_free(ref_pts *p)
+static inline void ref_pts_free(ref_pts *p)
 {
     free(p->x), free(p->y), free(p->z), free(p->kr), free(p->a);
     memset(p, 0, sizeof *p);
 }
 
 /* nr Gauss points in the radius, na in the angle. */
-static int ref_pts_build(const ref_refl *s, const ref_feed *fd, double k, int nr, int na, ref_pts *p)
+static inline int ref_pts_build(const ref_refl *s, const ref_feed *fd, double k, int nr, int na, ref_pts *p)
 {
     double *gx = malloc((size_t)nr * sizeof *gx), *gw = malloc((size_t)nr * sizeof *gw);
     size_t m = (size_t)nr * (size_t)na, q = 0;
@@ -202,7 +202,7 @@ static int ref_pts_build(const ref_refl *s, const ref_feed *fd, double k, int nr
 }
 
 /* rE toward unit r (with the feed's direct field when direct). */
-static void ref_field(const ref_pts *p, const ref_feed *fd, double k, ref_v r, int direct, double complex E[3])
+static inline void ref_field(const ref_pts *p, const ref_feed *fd, double k, ref_v r, int direct, double complex E[3])
 {
     double complex N[3] = {0, 0, 0}, rn;
     size_t q;
@@ -225,7 +225,7 @@ static void ref_field(const ref_pts *p, const ref_feed *fd, double k, ref_v r, i
 }
 
 /* Ludwig 3 co and cross gains (linear) of rE at (t, p). */
-static void ref_ludwig(const double complex E[3], double t, double p, double *gco, double *gcx)
+static inline void ref_ludwig(const double complex E[3], double t, double p, double *gco, double *gcx)
 {
     ref_v th = rv(cos(t) * cos(p), cos(t) * sin(p), -sin(t)), ph = rv(-sin(p), cos(p), 0);
     double complex et = th.x * E[0] + th.y * E[1] + th.z * E[2], ep = ph.x * E[0] + ph.y * E[1] + ph.z * E[2];
