@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "grecosim/antenna.h"
 
@@ -42,6 +43,7 @@ int main(void)
     gs_err err;
     double t[REPS], t0, cpat = 0, gpk = 0;
     int i, c, rep;
+    clock_t c0;
 
     gs_machine_default(&mach);
     gs_mesh_init(&mesh);
@@ -82,15 +84,19 @@ int main(void)
             continue;
         }
         m = median(t, REPS);
+        (void)0;
         printf("bench_antenna backend=%s threads=2 pixels=%zu directions=%d rate_pd_per_s=%.3g%s\n", c ? "opencl" : "c",
                ant.px.n, NPT, (double)ant.px.n * NPT / m, c ? " (with the context's open and the upload)" : "");
         t0 = now_s();
+        c0 = clock();
         if (gs_antenna_field(&ant, dirs, 3 * NPT, 1, 1, be, 2, E, &err))
             fail(&err);
         t0 = now_s() - t0;
         if (!c)
             cpat = t0;
-        printf("bench_antenna backend=%s pattern_s=%.3f (3 cuts x %d points)\n", c ? "opencl" : "c", t0, NPT);
+        printf("bench_antenna backend=%s pattern_s=%.3f cpu_s=%.3f (3 cuts x %d points; cpu: this process, all "
+               "threads)\n",
+               c ? "opencl" : "c", t0, (double)(clock() - c0) / CLOCKS_PER_SEC, NPT);
     }
     for (i = 0; i < 3 * NPT; i++)
         gpk = fmax(gpk, gs_ant_gain(E + 3 * i));
@@ -106,14 +112,15 @@ int main(void)
         rf.dipole = 0, rf.n = 4;
         ref_feed_frame(&rf, rv(0, 0, f), rv(0, 0, 0));
         t0 = now_s();
+        c0 = clock();
         if (ref_pts_build(&rs, &rf, k, (int)ceil(3 * rs.a) + 16, (int)ceil(8 * GS_PI * rs.a) + 32, &rp))
             return 1;
         for (i = 0; i < 3 * NPT; i++)
             ref_field(&rp, &rf, k, rv(dirs[i].x, dirs[i].y, dirs[i].z), 1, Er);
         t0 = now_s() - t0;
-        printf("bench_antenna quadrature_s=%.3f points=%zu ratio=%.2f (C pattern / quadrature; the quadrature on 1 "
-               "thread, the C pattern on 2)\n",
-               t0, rp.n, cpat / t0);
+        printf("bench_antenna quadrature_s=%.3f cpu_s=%.3f points=%zu ratio=%.2f (C pattern / quadrature, wall; the "
+               "quadrature on 1 thread, the C pattern on 2)\n",
+               t0, (double)(clock() - c0) / CLOCKS_PER_SEC, rp.n, cpat / t0);
         ref_pts_free(&rp);
         for (i = 0; i <= 2000; i++) {
             double tt = i * h;

@@ -275,6 +275,10 @@ typedef struct field_job {
 /* N for directions [d0, d1): per direction, the pixels in blocks; each block's phases, then
  * their sines and cosines (plain array loops the compiler vectorises), then the six sums in two
  * interleaved lanes. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && !defined(GS_NO_CLONES)
+/* an AVX2 + FMA clone beside the baseline one, chosen at load time (GCC function multi-versioning) */
+__attribute__((target_clones("avx2,fma", "default")))
+#endif
 static void *field_run(void *arg)
 {
     field_job *j = arg;
