@@ -58,6 +58,12 @@ void gs_nurbs_model_release(gs_nurbs_model *md);
 /* Append a face: the model takes over f's arrays (f is re-init'ed) on success; on failure f is
  * unchanged.  The face's material must be < nmats. */
 gs_status gs_nurbs_model_add_face(gs_nurbs_model *md, gs_nurbs_face *f, gs_err *err);
+/* Append surface *s as an untrimmed face of material "default" (the model takes over *s, re-init'ed,
+ * on success; *s is released on failure), or the bilinear patch p00, p10, p01, p11 (normal
+ * unit((p10 - p00) x (p01 - p00)) at p00) as such a face. */
+gs_status gs_nurbs_model_add_surface(gs_nurbs_model *md, gs_nurbs_surface *s, gs_err *err);
+gs_status gs_nurbs_model_add_bilinear(gs_nurbs_model *md, gs_vec3 p00, gs_vec3 p10, gs_vec3 p01, gs_vec3 p11,
+                                      gs_err *err);
 /* Register a material name; its id in *id (existing id if already present). */
 gs_status gs_nurbs_model_material(gs_nurbs_model *md, const char *name, int *id, gs_err *err);
 /* Check every face: its surface (gs_nurbs_surface_check), its loops closed (to GS_TRIM_GAP_TOL)

@@ -103,54 +103,39 @@ gs_status gs_reflector_parse(const char *spec, gs_reflector *r, gs_err *err)
     return ant_spec_done(W, spec, &s, err);
 }
 
-/* Append surface *s as an untrimmed (nloops 0) or trimmed (loop given) face of material 0. */
-static gs_status add_face(gs_nurbs_model *md, gs_nurbs_surface *s, gs_nurbs_curve *loop, gs_err *err)
+/* Append surface *s as a face trimmed by the closed curve *loop (untrimmed faces go through
+ * gs_nurbs_model_add_surface); the model takes over both on success, both are released on failure. */
+static gs_status add_trimmed(gs_nurbs_model *md, gs_nurbs_surface *s, gs_nurbs_curve *loop, gs_err *err)
 {
     gs_nurbs_face f;
     gs_status st;
     int mat;
     if ((st = gs_nurbs_model_material(md, "default", &mat, err))) {
         gs_nurbs_surface_release(s);
-        if (loop)
-            gs_nurbs_curve_release(loop);
+        gs_nurbs_curve_release(loop);
         return st;
     }
     gs_nurbs_face_init(&f);
     f.surf = *s;
     gs_nurbs_surface_init(s);
     f.material = mat;
-    if (loop) {
-        f.loops = calloc(1, sizeof *f.loops);
-        if (!f.loops) {
-            gs_nurbs_face_release(&f);
-            gs_nurbs_curve_release(loop);
-            return gs_err_set(err, GS_ERR_NOMEM, "reflector: out of memory");
-        }
+    f.loops = calloc(1, sizeof *f.loops);
+    if (f.loops) {
         f.nloops = 1;
         gs_trim_loop_init(&f.loops[0]);
         f.loops[0].curves = malloc(sizeof *f.loops[0].curves);
-        if (!f.loops[0].curves) {
-            gs_nurbs_face_release(&f);
-            gs_nurbs_curve_release(loop);
-            return gs_err_set(err, GS_ERR_NOMEM, "reflector: out of memory");
-        }
-        f.loops[0].ncurves = 1;
-        f.loops[0].curves[0] = *loop;
-        gs_nurbs_curve_init(loop);
     }
+    if (!f.loops || !f.loops[0].curves) {
+        gs_nurbs_face_release(&f);
+        gs_nurbs_curve_release(loop);
+        return gs_err_set(err, GS_ERR_NOMEM, "reflector: out of memory");
+    }
+    f.loops[0].ncurves = 1;
+    f.loops[0].curves[0] = *loop;
+    gs_nurbs_curve_init(loop);
     if ((st = gs_nurbs_model_add_face(md, &f, err)))
         gs_nurbs_face_release(&f);
     return st;
-}
-
-static gs_status add_bilinear(gs_nurbs_model *md, gs_vec3 p00, gs_vec3 p10, gs_vec3 p01, gs_vec3 p11, gs_err *err)
-{
-    gs_nurbs_surface s;
-    gs_status st;
-    gs_nurbs_surface_init(&s);
-    if ((st = gs_nurbs_surface_bilinear(&s, p00, p10, p01, p11, err)))
-        return st;
-    return add_face(md, &s, NULL, err);
 }
 
 /* profile revolved about the axis through c along dir, a full turn. */
@@ -163,7 +148,7 @@ static gs_status add_revolved(gs_nurbs_model *md, gs_nurbs_curve *profile, gs_ve
     gs_nurbs_curve_release(profile);
     if (st)
         return st;
-    return add_face(md, &s, NULL, err);
+    return gs_nurbs_model_add_surface(md, &s, err);
 }
 
 static gs_status add_disc(gs_nurbs_model *md, gs_vec3 centre, double radius, gs_err *err)
@@ -207,7 +192,7 @@ static gs_status offset_paraboloid(const gs_reflector *r, gs_nurbs_model *md, gs
         gs_nurbs_surface_release(&srf);
         return st;
     }
-    return add_face(md, &srf, &circ, err);
+    return add_trimmed(md, &srf, &circ, err);
 }
 
 gs_status gs_reflector_nurbs(const gs_reflector *r, gs_nurbs_model *md, gs_err *err)
@@ -219,16 +204,16 @@ gs_status gs_reflector_nurbs(const gs_reflector *r, gs_nurbs_model *md, gs_err *
     switch (r->kind) {
     case GS_REFL_PLANE: {
         double a = 0.5 * r->a_m, b = 0.5 * r->b_m;
-        return add_bilinear(md, gs_v3(-a, -b, 0), gs_v3(a, -b, 0), gs_v3(-a, b, 0), gs_v3(a, b, 0), err);
+        return gs_nurbs_model_add_bilinear(md, gs_v3(-a, -b, 0), gs_v3(a, -b, 0), gs_v3(-a, b, 0), gs_v3(a, b, 0), err);
     }
     case GS_REFL_DISC:
         return add_disc(md, gs_v3(0, 0, 0), 0.5 * r->d_m, err);
     case GS_REFL_CORNER: {
         /* plates from the fold (the y axis) out to +-a at half the opening angle from +z */
         double sx = r->a_m * sin(0.5 * r->angle_rad), sz = r->a_m * cos(0.5 * r->angle_rad), b = 0.5 * r->b_m;
-        if ((st = add_bilinear(md, gs_v3(0, -b, 0), gs_v3(sx, -b, sz), gs_v3(0, b, 0), gs_v3(sx, b, sz), err)))
+        if ((st = gs_nurbs_model_add_bilinear(md, gs_v3(0, -b, 0), gs_v3(sx, -b, sz), gs_v3(0, b, 0), gs_v3(sx, b, sz), err)))
             return st;
-        return add_bilinear(md, gs_v3(0, -b, 0), gs_v3(0, b, 0), gs_v3(-sx, -b, sz), gs_v3(-sx, b, sz), err);
+        return gs_nurbs_model_add_bilinear(md, gs_v3(0, -b, 0), gs_v3(0, b, 0), gs_v3(-sx, -b, sz), gs_v3(-sx, b, sz), err);
     }
     case GS_REFL_PARCYL: {
         double X[3], w = 0.5 * r->w_m, l = 0.5 * r->l_m;
@@ -241,7 +226,7 @@ gs_status gs_reflector_nurbs(const gs_reflector *r, gs_nurbs_model *md, gs_err *
             gs_nurbs_surface_set_point(&srf, i, 0, gs_v3(-w + w * i, -l, X[i]), 1.0);
             gs_nurbs_surface_set_point(&srf, i, 1, gs_v3(-w + w * i, l, X[i]), 1.0);
         }
-        return add_face(md, &srf, NULL, err);
+        return gs_nurbs_model_add_surface(md, &srf, err);
     }
     case GS_REFL_PARABOLOID: {
         double a = 0.5 * r->d_m;
@@ -312,7 +297,7 @@ gs_status gs_strut_add(const char *spec, gs_nurbs_model *md, gs_err *err)
     gs_nurbs_surface_init(&srf);
     if ((st = gs_nurbs_surface_cylinder(&srf, a, gs_v3_sub(b, a), 0.5 * w, err)))
         return st;
-    return add_face(md, &srf, NULL, err);
+    return gs_nurbs_model_add_surface(md, &srf, err);
 }
 
 gs_status gs_reflector_build(const gs_reflector *r, double chord_m, gs_mesh *out, gs_err *err)

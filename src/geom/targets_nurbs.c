@@ -47,7 +47,7 @@ int gs_target_has_nurbs(const char *name)
  * PURPOSE  Append surface *s to the model as an untrimmed face of material 0.
  * OUTPUT   The model takes over *s (re-init'ed) on success; on failure *s is released.
  */
-static gs_status add_surface(gs_nurbs_model *md, gs_nurbs_surface *s, gs_err *err)
+gs_status gs_nurbs_model_add_surface(gs_nurbs_model *md, gs_nurbs_surface *s, gs_err *err)
 {
     gs_nurbs_face f;
     gs_status st;
@@ -67,21 +67,21 @@ static gs_status add_surface(gs_nurbs_model *md, gs_nurbs_surface *s, gs_err *er
 }
 
 /* A bilinear patch as a face (normal unit((p10 - p00) x (p01 - p00)) at the corner p00). */
-static gs_status add_bilinear(gs_nurbs_model *md, gs_vec3 p00, gs_vec3 p10, gs_vec3 p01, gs_vec3 p11, gs_err *err)
+gs_status gs_nurbs_model_add_bilinear(gs_nurbs_model *md, gs_vec3 p00, gs_vec3 p10, gs_vec3 p01, gs_vec3 p11, gs_err *err)
 {
     gs_nurbs_surface s;
     gs_status st;
     gs_nurbs_surface_init(&s);
     if ((st = gs_nurbs_surface_bilinear(&s, p00, p10, p01, p11, err)))
         return st;
-    return add_surface(md, &s, err);
+    return gs_nurbs_model_add_surface(md, &s, err);
 }
 
 /* The triangle (o, p, q) as a bilinear patch collapsed at o: S(u, v) = o + u ((1-v)(p-o) + v(q-o)),
  * normal unit((p - o) x (q - o)), degenerate along u = 0. */
 static gs_status add_triangle(gs_nurbs_model *md, gs_vec3 o, gs_vec3 p, gs_vec3 q, gs_err *err)
 {
-    return add_bilinear(md, o, p, o, q, err);
+    return gs_nurbs_model_add_bilinear(md, o, p, o, q, err);
 }
 
 /*
@@ -104,7 +104,7 @@ static gs_status add_disc(gs_nurbs_model *md, double r, double z0, double nz, gs
     gs_nurbs_curve_release(&line);
     if (st)
         return st;
-    return add_surface(md, &s, err);
+    return gs_nurbs_model_add_surface(md, &s, err);
 }
 
 static gs_status n_sphere(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
@@ -114,7 +114,7 @@ static gs_status n_sphere(const gs_target_spec *p, gs_nurbs_model *md, gs_err *e
     gs_nurbs_surface_init(&s);
     if ((st = gs_nurbs_surface_sphere(&s, gs_v3(0, 0, 0), gs_v3(0, 0, 1), p->val[0], err)))
         return st;
-    return add_surface(md, &s, err);
+    return gs_nurbs_model_add_surface(md, &s, err);
 }
 
 /* The unit sphere's net scaled by diag(a, b, c): the homogeneous points (w x, w y, w z, w) map
@@ -133,13 +133,13 @@ static gs_status n_ellipsoid(const gs_target_spec *p, gs_nurbs_model *md, gs_err
         s.cpw[4 * k + 1] *= p->val[1];
         s.cpw[4 * k + 2] *= p->val[2];
     }
-    return add_surface(md, &s, err);
+    return gs_nurbs_model_add_surface(md, &s, err);
 }
 
 static gs_status n_plate(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
 {
     double a = 0.5 * p->val[0], b = 0.5 * p->val[1];
-    return add_bilinear(md, gs_v3(-a, -b, 0), gs_v3(a, -b, 0), gs_v3(-a, b, 0), gs_v3(a, b, 0), err);
+    return gs_nurbs_model_add_bilinear(md, gs_v3(-a, -b, 0), gs_v3(a, -b, 0), gs_v3(-a, b, 0), gs_v3(a, b, 0), err);
 }
 
 static gs_status n_disc(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err)
@@ -154,7 +154,7 @@ static gs_status n_cylinder(const gs_target_spec *p, gs_nurbs_model *md, gs_err 
     gs_status st;
     gs_nurbs_surface_init(&s);
     if ((st = gs_nurbs_surface_cylinder(&s, gs_v3(0, 0, -h), gs_v3(0, 0, 2 * h), r, err)) ||
-        (st = add_surface(md, &s, err)))
+        (st = gs_nurbs_model_add_surface(md, &s, err)))
         return st;
     if ((st = add_disc(md, r, h, 1, err)))
         return st;
@@ -167,10 +167,10 @@ static gs_status n_dihedral(const gs_target_spec *p, gs_nurbs_model *md, gs_err 
     double b = p->val[1], h = 0.5 * p->val[0];
     gs_status st;
     /* u along z, v along x: z x x = +y */
-    if ((st = add_bilinear(md, gs_v3(0, 0, -h), gs_v3(0, 0, h), gs_v3(b, 0, -h), gs_v3(b, 0, h), err)))
+    if ((st = gs_nurbs_model_add_bilinear(md, gs_v3(0, 0, -h), gs_v3(0, 0, h), gs_v3(b, 0, -h), gs_v3(b, 0, h), err)))
         return st;
     /* u along y, v along z: y x z = +x */
-    return add_bilinear(md, gs_v3(0, 0, -h), gs_v3(0, b, -h), gs_v3(0, 0, h), gs_v3(0, b, h), err);
+    return gs_nurbs_model_add_bilinear(md, gs_v3(0, 0, -h), gs_v3(0, b, -h), gs_v3(0, 0, h), gs_v3(0, b, h), err);
 }
 
 /* Faces in z = 0 (normal +z), x = 0 (+x), y = 0 (+y) in the octant x, y, z >= 0. */
@@ -180,10 +180,10 @@ static gs_status n_trihedral(const gs_target_spec *p, gs_nurbs_model *md, gs_err
     gs_vec3 o = gs_v3(0, 0, 0), X = gs_v3(a, 0, 0), Y = gs_v3(0, a, 0), Z = gs_v3(0, 0, a);
     gs_status st;
     if (strcmp(p->txt[1], "square") == 0) {
-        if ((st = add_bilinear(md, o, X, Y, gs_v3(a, a, 0), err)) ||
-            (st = add_bilinear(md, o, Y, Z, gs_v3(0, a, a), err)))
+        if ((st = gs_nurbs_model_add_bilinear(md, o, X, Y, gs_v3(a, a, 0), err)) ||
+            (st = gs_nurbs_model_add_bilinear(md, o, Y, Z, gs_v3(0, a, a), err)))
             return st;
-        return add_bilinear(md, o, Z, X, gs_v3(a, 0, a), err);
+        return gs_nurbs_model_add_bilinear(md, o, Z, X, gs_v3(a, 0, a), err);
     }
     if ((st = add_triangle(md, o, X, Y, err)) || (st = add_triangle(md, o, Y, Z, err)))
         return st;
@@ -223,7 +223,7 @@ static gs_status n_ogive(const gs_target_spec *p, gs_nurbs_model *md, gs_err *er
     gs_nurbs_curve_release(&arc);
     if (st)
         return st;
-    return add_surface(md, &s, err);
+    return gs_nurbs_model_add_surface(md, &s, err);
 }
 
 typedef gs_status (*nurbs_builder)(const gs_target_spec *p, gs_nurbs_model *md, gs_err *err);

@@ -170,24 +170,34 @@ gs_status gs_view_fit_persp(gs_view *v, const gs_mesh *m, gs_vec3 eye, gs_vec3 a
     return GS_OK;
 }
 
+/* The transform rows: object -> screen axes ax, translated by -off; the normal rows the same axes. */
+static void view_rows(gs_hw_state *st, const gs_vec3 *const ax[3], const double off[3])
+{
+    int r;
+    for (r = 0; r < 3; r++) {
+        st->xform[r][0] = (float)ax[r]->x;
+        st->xform[r][1] = (float)ax[r]->y;
+        st->xform[r][2] = (float)ax[r]->z;
+        st->xform[r][3] = (float)(-off[r]);
+        st->nxform[r][0] = (float)ax[r]->x;
+        st->nxform[r][1] = (float)ax[r]->y;
+        st->nxform[r][2] = (float)ax[r]->z;
+    }
+}
+
 /* The perspective registers: object -> eye frame (translation -axis . eye), window x =
  * (tangent x - x0) / pixel, depth 0 at w = near, 1 at w = far (hw/func/geometry.c). */
 static void view_state_persp(const gs_view *v, gs_hw_state *st)
 {
     const gs_vec3 *ax[3] = {&v->ex, &v->ey, &v->ez};
     const double n = v->near_m, f = v->far_m;
+    double off[3];
     int r;
     st->width = v->width;
     st->height = v->height;
-    for (r = 0; r < 3; r++) {
-        st->xform[r][0] = (float)ax[r]->x;
-        st->xform[r][1] = (float)ax[r]->y;
-        st->xform[r][2] = (float)ax[r]->z;
-        st->xform[r][3] = (float)(-gs_v3_dot(*ax[r], v->eye_m));
-        st->nxform[r][0] = (float)ax[r]->x;
-        st->nxform[r][1] = (float)ax[r]->y;
-        st->nxform[r][2] = (float)ax[r]->z;
-    }
+    for (r = 0; r < 3; r++)
+        off[r] = gs_v3_dot(*ax[r], v->eye_m);
+    view_rows(st, ax, off);
     st->vp_scale[0] = (float)(1.0 / v->pixel_m);
     st->vp_off[0] = (float)(-v->x0_m / v->pixel_m);
     st->vp_scale[1] = (float)(1.0 / v->pixel_m);
@@ -208,7 +218,6 @@ void gs_view_state(const gs_view *v, gs_hw_state *st)
     double range = v->hmax_m - v->hmin_m;
     const gs_vec3 *ax[3] = {&v->ex, &v->ey, &v->ez};
     double off[3] = {cx, cy, hc};
-    int r;
     if (v->perspective) {
         view_state_persp(v, st);
         return;
@@ -216,15 +225,7 @@ void gs_view_state(const gs_view *v, gs_hw_state *st)
     st->perspective = 0;
     st->width = v->width;
     st->height = v->height;
-    for (r = 0; r < 3; r++) {
-        st->xform[r][0] = (float)ax[r]->x;
-        st->xform[r][1] = (float)ax[r]->y;
-        st->xform[r][2] = (float)ax[r]->z;
-        st->xform[r][3] = (float)(-off[r]);
-        st->nxform[r][0] = (float)ax[r]->x;
-        st->nxform[r][1] = (float)ax[r]->y;
-        st->nxform[r][2] = (float)ax[r]->z;
-    }
+    view_rows(st, ax, off);
     st->vp_scale[0] = (float)(1.0 / v->pixel_m);
     st->vp_off[0] = (float)(0.5 * v->width);
     st->vp_scale[1] = (float)(1.0 / v->pixel_m);
