@@ -7,7 +7,9 @@
  *  - boresight directivity against eps_ap (pi D / lambda)^2 with eps_ap from the aperture-
  *    efficiency integral cot^2(theta_0/2) |int_0^theta_0 sqrt(G_f) tan(theta'/2) dtheta'|^2,
  *    computed here by Simpson's rule.
- * D = 30 and 60 lambda, f/D = 0.3, 0.4, 0.5, n = 2, 4, 6, 8.
+ * D = 30 and 60 lambda, f/D = 0.3, 0.4, 0.5, n = 2, 4, 6, 8; and the deep dishes f/D = 0.25 and 0.2
+ * (rim at 90 and 102.7 deg from the axis: the feed's view is a cube map, src/antenna/antenna.c),
+ * where the forward-hemisphere feed's integrals stop at 90 deg.
  */
 #include "grecosim/antenna.h"
 #include "testutil.h"
@@ -20,7 +22,7 @@
 static double eps_ap_integral(double n, double theta0)
 {
     const int N = 2000;
-    double sum = 0, h = theta0 / N, c;
+    double sum = 0, h = fmin(theta0, 0.5 * GS_PI) / N, c; /* G_f = 0 beyond 90 deg */
     int i;
     for (i = 0; i <= N; i++) {
         double t = i * h, g = 2 * (n + 1) * pow(cos(t), n);
@@ -34,7 +36,7 @@ static double eps_ap_integral(double n, double theta0)
 int main(void)
 {
     const double lambda = 1.0, freq = GS_C0 / lambda, Ds[] = {30, 60};
-    const double fds[] = {0.3, 0.4, 0.5};
+    const double fds[] = {0.3, 0.4, 0.5, 0.25, 0.2};
     const double ns[] = {2, 4, 6, 8};
     gs_machine m;
     int a, b, di;
@@ -42,7 +44,7 @@ int main(void)
 
     gs_machine_default(&m);
     for (di = 0; di < 2; di++)
-    for (a = 0; a < 3; a++) {
+    for (a = 0; a < 5; a++) {
         const double D = Ds[di] * lambda;
         const double f = fds[a] * D, theta0 = 2 * atan(D / (4 * f));
         const double area_exact = 8 * GS_PI * f * f / 3 * (pow(1 + (D / (4 * f)) * (D / (4 * f)), 1.5) - 1);
@@ -78,19 +80,19 @@ int main(void)
             }
             dmeas = 10 * log10(gs_ant_gain(e));
             dref = 10 * log10(eps_ap_integral(ns[b], theta0) * (GS_PI * D / lambda) * (GS_PI * D / lambda));
-            es_ref = 1 - pow(cos(theta0), ns[b] + 1);
+            es_ref = 1 - pow(fmax(0.0, cos(theta0)), ns[b] + 1);
             if (b == 0) {
                 gt_check(fabs(ant.area_m2 / area_exact - 1) < 0.003,
-                         "D %g f/D %.1f: pixel area sum %.3f m^2, exact paraboloid %.3f m^2: %+.3f%% (tol 0.3%%; view "
-                         "%dx%d, %zu pixels)",
+                         "D %g f/D %.2f: pixel area sum %.3f m^2, exact paraboloid %.3f m^2: %+.3f%% (tol 0.3%%; view "
+                         "%dx%d, %d view%s, %zu pixels)",
                          D, fds[a], ant.area_m2, area_exact, 100 * (ant.area_m2 / area_exact - 1), ant.view.width,
-                         ant.view.height, ant.px.n);
+                         ant.view.height, ant.nviews, ant.nviews > 1 ? "s of a cube map" : "", ant.px.n);
                 worst_area = fmax(worst_area, fabs(ant.area_m2 / area_exact - 1));
             }
-            gt_check(fabs(ant.eps_s - es_ref) < 0.01, "D %g f/D %.1f n %g: spillover eff %.4f, closed form %.4f (tol 0.01)",
+            gt_check(fabs(ant.eps_s - es_ref) < 0.01, "D %g f/D %.2f n %g: spillover eff %.4f, closed form %.4f (tol 0.01)",
                      D, fds[a], ns[b], ant.eps_s, es_ref);
             gt_check(fabs(dmeas - dref) < 0.25,
-                     "D %g f/D %.1f n %g: directivity %.3f dBi, eps_ap (pi D/lambda)^2 = %.3f dBi (eps_ap %.4f): %+.3f dB "
+                     "D %g f/D %.2f n %g: directivity %.3f dBi, eps_ap (pi D/lambda)^2 = %.3f dBi (eps_ap %.4f): %+.3f dB "
                      "(tol 0.25)",
                      D, fds[a], ns[b], dmeas, dref, eps_ap_integral(ns[b], theta0), dmeas - dref);
             worst_d = fmax(worst_d, fabs(dmeas - dref));

@@ -135,13 +135,21 @@ typedef struct gs_ant_setup {
     int max_res;                /* cap (0: GS_HW_MAX_VIEWPORT) */
 } gs_ant_setup;
 
+#define GS_ANT_MAX_VIEWS 6
+
 typedef struct gs_antenna {
     gs_ant_setup set;
     const gs_mesh *refl;        /* the reflector, not owned */
     const gs_mesh *block;       /* blockers (may be NULL or empty), not owned */
     const gs_feed *feed;        /* placed, not owned */
-    gs_view view;               /* the feed's view */
+    gs_view view;               /* the feed's view (the first face of a cube map, see nviews) */
     gs_frame fr_refl, fr_block; /* its frames: the reflector, the blockers (owned) */
+    int nviews;                 /* 1: one view fitted to the reflector; 2..6: the reflector spans
+                                   more than GS_VIEW_MAX_HALF_ANGLE_DEG from the aim, and the faces of
+                                   a cube map about the feed that see it are used, each pixel ray
+                                   counted in the one face whose window [-1, 1)^2 holds it */
+    gs_view xview[GS_ANT_MAX_VIEWS - 1];  /* the other faces */
+    gs_frame xrefl[GS_ANT_MAX_VIEWS - 1], xblock[GS_ANT_MAX_VIEWS - 1];
     gs_render_stats st_refl;
     gs_ant_pixels px;           /* owned */
     double eps_s;               /* spillover efficiency: the feed's power on the reflector */

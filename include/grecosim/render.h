@@ -50,6 +50,14 @@ gs_status gs_view_fit(gs_view *v, const gs_mesh *m, double theta_rad, double phi
 gs_status gs_view_fit_persp(gs_view *v, const gs_mesh *m, gs_vec3 eye, gs_vec3 aim, const gs_view_req *req,
                             int *capped, gs_err *err);
 
+/* One face of a cube map about eye: a perspective view along axis with x along xdir (made normal
+ * to the axis), the tangent window [-1, 1]^2 (90 deg a side) plus req's margin, an even number of
+ * pixels a side (no pixel centre on the face's axes), pixels per
+ * wavelength counted on the farthest vertex's plane (req->res ignored; max_res caps), near/far
+ * fitted to the vertices in front.  GS_ERR_ARG when no vertex is in front of the eye. */
+gs_status gs_view_persp_face(gs_view *v, const gs_mesh *m, gs_vec3 eye, gs_vec3 axis, gs_vec3 xdir,
+                             const gs_view_req *req, gs_err *err);
+
 /* Perspective decoding.  Pixel (i,j)'s ray from the eye: unit direction *dir, and *sec =
  * sqrt(1 + tx^2 + ty^2) (distance along the ray per unit eye depth).  A depth code's eye depth w
  * (m, along -ez): the point is eye + w sec dir.  The pixel's solid angle, sr:

@@ -31,6 +31,10 @@ void gs_antenna_release(gs_antenna *a)
     int k;
     gs_frame_release(&a->fr_refl);
     gs_frame_release(&a->fr_block);
+    for (k = 0; k < GS_ANT_MAX_VIEWS - 1; k++) {
+        gs_frame_release(&a->xrefl[k]);
+        gs_frame_release(&a->xblock[k]);
+    }
     free(a->px.x);
     free(a->px.y);
     free(a->px.z);
@@ -122,16 +126,76 @@ static gs_status mask_outgoing(gs_antenna *a, gs_err *err)
     return GS_OK;
 }
 
+/* View k of the feed (0: a->view) and its frames. */
+static gs_view *view_k(gs_antenna *a, int k) { return k ? &a->xview[k - 1] : &a->view; }
+static gs_frame *refl_k(gs_antenna *a, int k) { return k ? &a->xrefl[k - 1] : &a->fr_refl; }
+static gs_frame *block_k(gs_antenna *a, int k) { return k ? &a->xblock[k - 1] : &a->fr_block; }
+
+/* 1 if pixel (x, y) of view k is one the analysis counts: every pixel of a single view; in a cube
+ * map those whose centre ray lies in the face's window -1 <= t < 1. */
+static int counted(const gs_antenna *a, const gs_view *v, int x, int y)
+{
+    double tx, ty;
+    if (a->nviews == 1)
+        return 1;
+    gs_view_pixel_xy(v, x, y, &tx, &ty);
+    return tx >= -1 && tx < 1 && ty >= -1 && ty < 1;
+}
+
+/*
+ * PURPOSE  The feed's views: one perspective view fitted to the reflector, or, when the reflector
+ *          spans more than GS_VIEW_MAX_HALF_ANGLE_DEG from the feed's aim, the faces of a cube map
+ *          about the feed (its aim, the opposite and four sides) that have the reflector in front.
+ *          The near plane of each is moved in front of the nearest blocker.
+ */
+static gs_status feed_views(gs_antenna *a, const gs_view_req *req, gs_err *err)
+{
+    const gs_feed *feed = a->feed;
+    gs_status st;
+    gs_err e2;
+    int k;
+    a->nviews = 1;
+    st = gs_view_fit_persp(&a->view, a->refl, feed->pos_m, feed->ez, req, &a->capped, &e2);
+    if (st && !strstr(e2.msg, "deg from the eye's axis")) {
+        if (err)
+            *err = e2;
+        return st;
+    }
+    if (st) {
+        const gs_vec3 ax[6] = {feed->ez, gs_v3_scale(feed->ez, -1), feed->ex, gs_v3_scale(feed->ex, -1), feed->ey,
+                               gs_v3_scale(feed->ey, -1)};
+        const gs_vec3 xd[6] = {feed->ex, feed->ex, feed->ez, feed->ez, feed->ex, feed->ex};
+        a->nviews = 0;
+        for (k = 0; k < 6; k++) {
+            gs_view *v = view_k(a, a->nviews);
+            if (gs_view_persp_face(v, a->refl, feed->pos_m, ax[k], xd[k], req, &e2) == GS_OK)
+                a->nviews++;
+        }
+        if (a->nviews == 0)
+            return gs_err_set(err, GS_ERR_ARG, "antenna: the feed sees nothing of the reflector");
+    }
+    if (a->block)
+        for (k = 0; k < a->nviews; k++) {
+            gs_view *v = view_k(a, k);
+            size_t i;
+            for (i = 0; i < a->block->nverts; i++) {
+                double w = -gs_v3_dot(gs_v3_sub(a->block->pos[i], v->eye_m), v->ez);
+                if (w > 0 && w < v->near_m)
+                    v->near_m = fmax(w * (1 - 1.0 / 1024), v->far_m / 4096.0);
+            }
+        }
+    return GS_OK;
+}
+
 gs_status gs_antenna_prepare(gs_antenna *a, const gs_ant_setup *set, const gs_mesh *refl, const gs_mesh *block,
                              const gs_feed *feed, gs_err *err)
 {
     gs_view_req req;
     gs_status st;
-    gs_view *v = &a->view;
     const int has_block = block && block->nfaces > 0;
     double front = 0, total = 0;
-    size_t i, np, n;
-    int x, y;
+    size_t i, n;
+    int x, y, k;
 
     memset(a, 0, sizeof *a);
     a->set = *set;
@@ -146,24 +210,25 @@ gs_status gs_antenna_prepare(gs_antenna *a, const gs_ant_setup *set, const gs_me
     req.res = set->res;
     req.max_res = set->max_res > 0 ? set->max_res : GS_HW_MAX_VIEWPORT;
     req.margin_px = 1;
-    if ((st = gs_view_fit_persp(v, refl, feed->pos_m, feed->ez, &req, &a->capped, err)))
+    if ((st = feed_views(a, &req, err)))
         return st;
-    if (has_block) {
-        /* the near plane in front of the nearest blocker, so that it shadows what it covers */
-        for (i = 0; i < block->nverts; i++) {
-            double w = -gs_v3_dot(gs_v3_sub(block->pos[i], v->eye_m), v->ez);
-            if (w > 0 && w < v->near_m)
-                v->near_m = fmax(w * (1 - 1.0 / 1024), v->far_m / 4096.0);
-        }
+    for (k = 0, n = 0; k < a->nviews; k++) {
+        gs_view *v = view_k(a, k);
+        gs_render_stats rs;
+        if ((st = set->render(set->m, refl, v, refl_k(a, k), &rs, err)))
+            goto fail;
+        a->st_refl.tris_in += rs.tris_in;
+        a->st_refl.tris_setup += rs.tris_setup;
+        a->st_refl.fragments += rs.fragments;
+        a->st_refl.writes += rs.writes;
+        a->st_refl.sim_cycles += rs.sim_cycles;
+        a->st_refl.sim_frame_s += rs.sim_frame_s;
+        if (has_block && (st = set->render(set->m, block, v, block_k(a, k), NULL, err)))
+            goto fail;
+        for (y = 0; y < v->height; y++)
+            for (x = 0; x < v->width; x++)
+                n += gs_frame_covered(refl_k(a, k), (size_t)y * (size_t)v->width + (size_t)x) && counted(a, v, x, y);
     }
-    if ((st = set->render(set->m, refl, v, &a->fr_refl, &a->st_refl, err)))
-        goto fail;
-    if (has_block && (st = set->render(set->m, block, v, &a->fr_block, NULL, err)))
-        goto fail;
-
-    np = (size_t)v->width * (size_t)v->height;
-    for (i = 0, n = 0; i < np; i++)
-        n += gs_frame_covered(&a->fr_refl, i);
     if (n == 0) {
         st = gs_err_set(err, GS_ERR_ARG, "antenna: the feed at (%g, %g, %g) sees nothing of the reflector",
                         feed->pos_m.x, feed->pos_m.y, feed->pos_m.z);
@@ -172,20 +237,24 @@ gs_status gs_antenna_prepare(gs_antenna *a, const gs_ant_setup *set, const gs_me
     if ((st = px_alloc(&a->px, n, err)))
         goto fail;
 
-    for (y = 0, n = 0; y < v->height; y++)
+    n = 0;
+    for (k = 0; k < a->nviews; k++) {
+    const gs_view *v = view_k(a, k);
+    const gs_frame *fr = refl_k(a, k), *fbk = block_k(a, k);
+    for (y = 0; y < v->height; y++)
         for (x = 0; x < v->width; x++) {
             size_t q = (size_t)y * (size_t)v->width + (size_t)x;
             double sec, w, rho, dom, cosi, ns[3], g;
             double complex e[3], h[3], jv[3];
             gs_vec3 s, nn, r;
-            int k;
-            if (!gs_frame_covered(&a->fr_refl, q))
+            int c;
+            if (!gs_frame_covered(fr, q) || !counted(a, v, x, y))
                 continue;
             gs_view_pixel_ray(v, x, y, &s, &sec);
-            w = gs_view_eye_depth(v, &a->fr_refl, a->fr_refl.z[q]);
+            w = gs_view_eye_depth(v, fr, fr->z[q]);
             rho = w * sec;
             r = gs_v3_add(v->eye_m, gs_v3_scale(s, rho));
-            gs_hw_decode_normal(&a->fr_refl, q, ns);
+            gs_hw_decode_normal(fr, q, ns);
             nn = gs_v3_unit(gs_v3_add(gs_v3_add(gs_v3_scale(v->ex, ns[0]), gs_v3_scale(v->ey, ns[1])),
                                       gs_v3_scale(v->ez, ns[2])));
             cosi = -gs_v3_dot(nn, s);
@@ -203,23 +272,24 @@ gs_status gs_antenna_prepare(gs_antenna *a, const gs_ant_setup *set, const gs_me
             a->px.x[n] = r.x;
             a->px.y[n] = r.y;
             a->px.z[n] = r.z;
-            for (k = 0; k < 3; k++) {
-                double complex ak = jv[k] * rho * dom / cosi;
-                a->px.ar[k][n] = creal(ak);
-                a->px.ai[k][n] = cimag(ak);
+            for (c = 0; c < 3; c++) {
+                double complex ak = jv[c] * rho * dom / cosi;
+                a->px.ar[c][n] = creal(ak);
+                a->px.ai[c][n] = cimag(ak);
             }
             a->px.kr[n] = feed->k * rho;
             a->px.da_m2[n] = rho * rho * dom / cosi;
             a->px.nz[n] = nn.z;
             g = 2 * GS_PI * creal(e[0] * conj(e[0]) + e[1] * conj(e[1]) + e[2] * conj(e[2])) / GS_ETA0;
             a->px.g_domega[n] = g * dom;
-            if (has_block && gs_frame_covered(&a->fr_block, q) && a->fr_block.z[q] < a->fr_refl.z[q])
+            if (has_block && gs_frame_covered(fbk, q) && fbk->z[q] < fr->z[q])
                 a->px.blk_feed[n] = 1;
             total += a->px.da_m2[n];
             if (nn.z > 0)
                 front += a->px.da_m2[n];
             n++;
         }
+    }
     a->px.n = n;
     if (front < ANT_FRONT_MIN * total) {
         st = gs_err_set(err, GS_ERR_ARG,

@@ -42,7 +42,8 @@ static cli_opt antenna_opts[] = {
     {"plot", "FILE.svg", "co and cross (dBi) against theta, one curve per phi", NULL, NULL},
     {"map", "FILE", "the co-polar u-v map with a dB colour bar (.png, or .ppm); needs --uv", NULL, NULL},
     {"json", "FILE", "the summary as JSON", NULL, NULL},
-    {"trace", "FILE", "write the feed's-view command stream (for grecosim profile --trace FILE)", NULL, NULL},
+    {"trace", "FILE", "write the feed's-view command stream (for grecosim profile --trace FILE; a cube map's first face)",
+     NULL, NULL},
     {"ppw", "P", "pixels per wavelength on the feed's view's farthest plane (default 8)", NULL, NULL},
     {"res", "N", "pixels across the feed's view instead of --ppw", NULL, NULL},
     {"max-res", "N", "largest feed's-view width or height (default 8192)", NULL, NULL},
@@ -520,8 +521,13 @@ int cmd_antenna(cli_cmd *cmd)
             double xdb = db10(xpk) - db10(creal(pts[pk].co * conj(pts[pk].co)));
             printf("antenna: %s, feed %s at (%g, %g, %g), %g Hz (lambda %g m)\n", rs ? rs : ms, fs, at.x, at.y, at.z,
                    freq, lambda);
-            printf("feed's view: %dx%d pixels, %zu on the reflector, %llu triangles set up\n", ant.view.width,
-                   ant.view.height, ant.px.n, (unsigned long long)ant.st_refl.tris_setup);
+            if (ant.nviews > 1)
+                printf("feed's view: a cube map, %d faces of %dx%d pixels, %zu on the reflector, %llu triangles set "
+                       "up\n",
+                       ant.nviews, ant.view.width, ant.view.height, ant.px.n, (unsigned long long)ant.st_refl.tris_setup);
+            else
+                printf("feed's view: %dx%d pixels, %zu on the reflector, %llu triangles set up\n", ant.view.width,
+                       ant.view.height, ant.px.n, (unsigned long long)ant.st_refl.tris_setup);
             printf("directivity     %.3f dBi\n", db10(gpk));
             printf("gain            %.3f dBi\n", db10(gpk));
             printf("efficiencies    spillover %.4f  taper %.4f  polarisation %.4f  blockage %.4f  aperture %.4f\n",

@@ -208,6 +208,44 @@ static void view_state_persp(const gs_view *v, gs_hw_state *st)
     st->perspective = 1;
 }
 
+gs_status gs_view_persp_face(gs_view *v, const gs_mesh *m, gs_vec3 eye, gs_vec3 axis, gs_vec3 xdir,
+                             const gs_view_req *req, gs_err *err)
+{
+    double wlo = INFINITY, whi = 0;
+    size_t i;
+    memset(v, 0, sizeof *v);
+    v->perspective = 1;
+    v->eye_m = eye;
+    v->ez = gs_v3_scale(gs_v3_unit(axis), -1.0);
+    v->ex = gs_v3_unit(gs_v3_sub(xdir, gs_v3_scale(v->ez, gs_v3_dot(xdir, v->ez))));
+    v->ey = gs_v3_cross(v->ez, v->ex);
+    for (i = 0; m && i < m->nverts; i++) {
+        double w = -gs_v3_dot(gs_v3_sub(m->pos[i], eye), v->ez);
+        if (w > 0)
+            wlo = fmin(wlo, w), whi = fmax(whi, w);
+    }
+    if (!(whi > 0))
+        return gs_err_set(err, GS_ERR_ARG, "view: nothing of the scene is in front of the eye");
+    {
+        gs_view_req r = *req;
+        gs_status st;
+        r.res = 0;
+        if ((st = view_size(v, -1, 1, -1, 1, whi, &r, NULL, err)) != GS_OK)
+            return st;
+        /* an even size puts no pixel centre on the face's axes tx = 0, ty = 0: a plane through the
+         * eye (a reflector's rim at 90 deg from the aim) then falls between rows, not on one */
+        v->width += v->width & 1;
+        v->height += v->height & 1;
+        v->x0_m = -0.5 * v->width * v->pixel_m;
+        v->y0_m = -0.5 * v->height * v->pixel_m;
+    }
+    v->far_m = whi * (1.0 + GS_VIEW_DEPTH_GUARD);
+    v->near_m = fmax(wlo * (1.0 - GS_VIEW_DEPTH_GUARD), v->far_m / 4096.0);
+    v->theta_rad = acos(fmax(-1.0, fmin(1.0, v->ez.z)));
+    v->phi_rad = atan2(v->ez.y, v->ez.x);
+    return GS_OK;
+}
+
 void gs_view_state(const gs_view *v, gs_hw_state *st)
 {
     /* Object -> screen metres relative to the view centre (keeps the float values small), then
