@@ -12,7 +12,8 @@
 
 static cli_opt render_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl (ASCII or binary) or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"trace", "FILE", "replay a recorded command stream instead (grecosim trace record)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
@@ -21,7 +22,7 @@ static cli_opt render_opts[] = {
     {"res", "N", "pixels across the larger projected extent (default 512 without --freq)", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets and IGES models, m (default wavelength/300, or size/2000)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"renderer", "R", "fast (the functional path, default), sim (the cycle-level model) or osmesa (Mesa OpenGL)", NULL, NULL},
     {"colour", "FILE", "colour buffer (encoded normals): .ppm, or .png with libpng", NULL, NULL},
     {"depth", "FILE", "z-buffer as 16-bit grey (near bright): .pgm, or .png with libpng", NULL, NULL},
