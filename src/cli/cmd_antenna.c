@@ -103,21 +103,19 @@ static int boxes_meet(gs_vec3 alo, gs_vec3 ahi, gs_vec3 blo, gs_vec3 bhi)
 
 static double db10(double g) { return g > 0 ? 10 * log10(g) : -INFINITY; }
 
+/* A value that does not exist (NaN, the dB of a zero gain) is null in JSON and an empty field in
+ * the CSV (docs/conventions.md, CSV). */
 static void put_num(FILE *f, double v)
 {
-    if (isnan(v))
+    if (!isfinite(v))
         fputs("null", f);
-    else if (isinf(v))
-        fputs(v < 0 ? "\"-inf\"" : "\"inf\"", f);
     else
         fprintf(f, "%.6g", v);
 }
 
 static void put_csv(FILE *f, double v)
 {
-    if (isinf(v))
-        fputs(v < 0 ? "-inf" : "inf", f);
-    else
+    if (isfinite(v))
         fprintf(f, "%.6f", v);
 }
 
