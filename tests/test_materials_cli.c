@@ -78,11 +78,15 @@ int main(void)
     {
         /* S_HV = S_VH on every row, and VV differs from HH off normal incidence (TM vs TE) */
         double th, ph, f, sig, re, im, hv[2] = {0, 0};
-        char pol[8], db[32];
+        char pol[8];
         const char *p = strchr(first, '\n');
         int rows = 0, recip = 1, split = 0;
         double vv = 0;
-        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,%31[^,],%lf,%lf", &th, &ph, &f, pol, &sig, db, &re, &im) == 8) {
+        /* the dBsm field is empty for a zero cross-section (docs/conventions.md): skip it by its comma */
+        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2[A-Z],%lf,", &th, &ph, &f, pol, &sig) == 5 &&
+               (sscanf(strchr(strchr(strchr(strchr(strchr(strchr(p + 1, ',') + 1, ',') + 1, ',') + 1, ',') + 1,
+                                                ',') + 1, ',') + 1,
+                                  "%lf,%lf", &re, &im) == 2)) {
             rows++;
             if (strcmp(pol, "VV") == 0)
                 vv = sig;
