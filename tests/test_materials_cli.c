@@ -80,13 +80,13 @@ int main(void)
         double th, ph, f, sig, re, im, hv[2] = {0, 0};
         char pol[8];
         const char *p = strchr(first, '\n');
-        int rows = 0, recip = 1, split = 0;
+        int rows = 0, recip = 1, split = 0, n = 0;
         double vv = 0;
-        /* the dBsm field is empty for a zero cross-section (docs/conventions.md): skip it by its comma */
-        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2[A-Z],%lf,", &th, &ph, &f, pol, &sig) == 5 &&
-               (sscanf(strchr(strchr(strchr(strchr(strchr(strchr(p + 1, ',') + 1, ',') + 1, ',') + 1, ',') + 1,
-                                                ',') + 1, ',') + 1,
-                                  "%lf,%lf", &re, &im) == 2)) {
+        /* the dBsm field is empty where sigma is exactly 0 (docs/conventions.md): skipped by strchr */
+        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,%n", &th, &ph, &f, pol, &sig, &n) == 5 && n > 0) {
+            const char *q = strchr(p + 1 + n, ',');
+            if (!q || sscanf(q + 1, "%lf,%lf", &re, &im) != 2)
+                break;
             rows++;
             if (strcmp(pol, "VV") == 0)
                 vv = sig;
