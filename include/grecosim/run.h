@@ -50,7 +50,8 @@ typedef struct gs_rcs_job {
     void (*progress)(size_t done, size_t total, void *ud);
     void *progress_ud;
     /* ---- which aspects, and their rows as they finish (resume, ranks: gs_rcs_run_ranks) ----
-     * Aspect index a = itheta * phi_deg.n + iphi.  The run evaluates the aspects a >= aspect_first
+     * Aspect index a = itheta * phi_deg.n + iphi (bistatic: ((itheta * phi_deg.n + iphi) *
+     * rx_theta_deg.n + irx_theta) * rx_phi_deg.n + irx_phi).  The run evaluates the aspects a >= aspect_first
      * whose chunk (a - aspect_first) / part_chunk equals part_index modulo part_count
      * (gs_rcs_job_init: every aspect; 0, part 0 of 1, chunk 1). */
     size_t aspect_first;
@@ -62,6 +63,13 @@ typedef struct gs_rcs_job {
      * GS_OK stops the run with that status and err.  May be NULL (default). */
     gs_status (*emit)(size_t aspect, const gs_rcs_row *rows, size_t nrows, void *ud, gs_err *err);
     void *emit_ud;
+    /* ---- bistatic (include/grecosim/bistatic.h): theta_deg, phi_deg are the transmitter's ---- */
+    int bistatic;              /* 1: a receiver apart from the transmitter, its frame rendered beside the
+                                  transmitter's; the rows run theta, phi, rx_theta, rx_phi, then frequency;
+                                  the terms must hold bistatically (gs_aspect_opts_bistatic) */
+    int rx_ref;                /* GS_RX_ABSOLUTE (default), GS_RX_SPECULAR, GS_RX_FORWARD: what the rx
+                                  sweeps are relative to (gs_bi_rx_direction) */
+    gs_sweep rx_theta_deg, rx_phi_deg; /* the receiver's sweeps, degrees (default 0, 0) */
 } gs_rcs_job;
 #define GS_RCS_JOB_MAGIC 0x6a6f6231u
 
@@ -86,9 +94,9 @@ typedef struct gs_rcs_times {
 /* The number of cores, at most GS_MAX_THREADS. */
 int gs_default_threads(void);
 
-/* Run the job; *rows (malloc'd, caller frees) receives theta-major, then phi, then frequency
- * rows of the aspects evaluated (all of them unless aspect_first or part_* say otherwise), *nrows
- * their count. */
+/* Run the job; *rows (malloc'd, caller frees) receives theta-major, then phi, (bistatic: then
+ * rx_theta, then rx_phi,) then frequency rows of the aspects evaluated (all of them unless
+ * aspect_first or part_* say otherwise), *nrows their count. */
 gs_status gs_rcs_run(const gs_rcs_job *job, gs_rcs_row **rows, size_t *nrows, gs_rcs_times *times,
                      gs_err *err);
 /* Add the times and measures of t into into (the times of several runs or ranks as one). */
@@ -120,7 +128,8 @@ void gs_ranks_finish(void);                    /* MPI_Finalize where gs_ranks_in
  *
  * gs_eval renders and evaluates one aspect as gs_rcs_run does (the same view fit, frames,
  * re-render and chain), on the calling thread, so its rows equal gs_rcs_run's, bit for bit.
- * The job's theta and phi sweeps are not used; its frequencies are. */
+ * The job's theta and phi sweeps are not used; its frequencies are (and for a bistatic job its
+ * receiver: the first value of each rx sweep, relative as job->rx_ref says). */
 typedef struct gs_eval gs_eval;
 gs_status gs_eval_open(gs_eval **e, const gs_rcs_job *job, gs_err *err);
 void gs_eval_close(gs_eval *e);
