@@ -153,7 +153,7 @@ endif
 # ---- end Open MPI ----
 FEATURES := png=$(HAVE_PNG) osmesa=$(HAVE_OSMESA) openexr=$(HAVE_OPENEXR) glfw=$(HAVE_GLFW) opencl=$(HAVE_OPENCL) embree=$(HAVE_EMBREE) fftw=$(HAVE_FFTW) hdf5=$(HAVE_HDF5) nlopt=$(HAVE_NLOPT) mpi=$(HAVE_MPI)
 
-LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/run/*.c src/radar/*.c src/optim/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
+LIB_SRC  := $(sort $(wildcard src/geom/*.c src/io/*.c src/render/*.c src/greco/*.c src/run/*.c src/antenna/*.c src/radar/*.c src/optim/*.c src/util/*.c hw/func/*.c hw/sim/*.c hw/*.c))
 ifneq ($(HAVE_MPI),yes)
 LIB_SRC  := $(filter-out src/run/mpi.c,$(LIB_SRC))
 endif

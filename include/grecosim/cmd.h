@@ -68,6 +68,9 @@ typedef enum gs_cmd_op {
 #define GS_MODE_TWO_SIDED 1u  /* back-facing triangles show the negated normal */
 #define GS_MODE_DEPTH_TEST 2u /* z test LESS and z write; off: colour written unconditionally */
 #define GS_MODE_LIGHTING 4u   /* vertices carry normals, encoded by the lighting unit */
+/* Perspective projection (gs_hw_state.perspective): the geometry engine forms homogeneous
+ * coordinates with w = -screen z, the clipper clips them (near plane included) and divides. */
+#define GS_MODE_PERSPECTIVE 0x100u
 /* Colour-index mode: a vertex carries an integer index in f[3] (0 .. 2^24 - 1, exact in float);
  * triangles are drawn flat in their first vertex's index, packed into the colour planes low bits
  * first (gs_hw_snap_index), with no lighting and no two-sided complement.  Not with LIGHTING.

@@ -165,6 +165,8 @@ extern cli_cmd cli_cmd_model;
 extern cli_cmd cli_cmd_mesh;
 int cmd_ssi(cli_cmd *cmd);
 extern cli_cmd cli_cmd_ssi;
+int cmd_antenna(cli_cmd *cmd);
+extern cli_cmd cli_cmd_antenna;
 extern cli_cmd cli_cmd_isar, cli_cmd_hrrp; /* src/cli/cmd_isar.c */
 int cmd_optimise(cli_cmd *cmd);
 extern cli_cmd cli_cmd_optimise;

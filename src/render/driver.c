@@ -94,7 +94,9 @@ static gs_status encode(const gs_mesh *mesh, const struct gs_view *v, int faces,
     if (faces && mesh->nfaces > GS_FACE_ID_MAX)
         return gs_err_set(err, GS_ERR_RANGE, "driver: %zu faces, but a colour index names at most %lu", mesh->nfaces,
                           (unsigned long)GS_FACE_ID_MAX);
-    if ((rc = push_op(b, GS_CMD_MODE, faces ? (int32_t)(GS_MODE_COLOUR_INDEX | GS_MODE_DEPTH_TEST) : (int32_t)GS_MODE_GRECO,
+    if ((rc = push_op(b, GS_CMD_MODE,
+                      (int32_t)((faces ? (GS_MODE_COLOUR_INDEX | GS_MODE_DEPTH_TEST) : GS_MODE_GRECO) |
+                                (st.perspective ? GS_MODE_PERSPECTIVE : 0u)),
                       faces ? 0 : GS_GRECO_LIGHTS, err)) != GS_OK ||
         (rc = push_op(b, GS_CMD_CLEAR, 0, 0, err)) != GS_OK ||
         (rc = push_op(b, GS_CMD_BEGIN, GS_PRIM_TRIANGLES, 0, err)) != GS_OK)
