@@ -11,14 +11,22 @@
 
 #include "grecosim/common.h"
 
+/* Output files are created 0666 & ~umask.  A path that is a symbolic link is written through:
+ * its target is replaced (atomically) and the link kept.  While a temporary is open, SIGINT,
+ * SIGTERM and SIGHUP (where they have their default action) remove it before the process ends. */
 typedef struct gs_outfile {
-    char path[4096]; /* final name */
+    char path[4096]; /* final name (a symbolic link's target) */
     char tmp[4096];  /* temporary name while writing */
     FILE *f;         /* open stream, write to it */
 } gs_outfile;
 
 /* Open a temporary file beside path.  On failure nothing is left behind. */
 gs_status gs_outfile_open(gs_outfile *o, const char *path, gs_err *err);
+/* Check that path can be written now (a temporary is made beside it and removed), so a command
+ * can refuse a bad output before its work starts.  Leaves nothing behind. */
+gs_status gs_outfile_check(const char *path, gs_err *err);
+/* Remove every temporary now open (async-signal-safe: for a program's own signal handler). */
+void gs_outfile_remove_temps(void);
 /* Flush, close and rename onto the final name; on any error the temporary is removed. */
 gs_status gs_outfile_commit(gs_outfile *o, gs_err *err);
 /* Close and remove the temporary (safe to call on a committed or never-opened outfile). */

@@ -1,4 +1,5 @@
 /* Argument parsing, error reporting, target/machine loading and progress for the CLI. */
+#include "grecosim/file.h"
 #include "grecosim/run.h"
 #include "cli.h"
 
@@ -48,6 +49,18 @@ int cli_fail(gs_status st, const gs_err *err)
     default:
         return CLI_EXIT_FAIL;
     }
+}
+
+int cli_check_outputs(const char *const *paths, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        gs_err err = {{0}};
+        gs_status st;
+        if (paths[i] && (st = gs_outfile_check(paths[i], &err)))
+            return cli_fail(st, &err);
+    }
+    return 0;
 }
 
 void cli_help(const cli_cmd *cmd)

@@ -43,6 +43,9 @@ int cli_get_all(const cli_cmd *cmd, const char *name, const char **out, int max)
 
 /* Print "grecosim: msg" and return the exit code for the status. */
 int cli_fail(gs_status st, const gs_err *err);
+/* Check that each named output (NULL entries skipped) can be written now, before the work starts:
+ * 0, or the one-line error's exit code (nothing is left behind). */
+int cli_check_outputs(const char *const *paths, size_t n);
 int cli_usage_error(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))

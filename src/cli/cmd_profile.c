@@ -116,12 +116,18 @@ int cmd_profile(cli_cmd *cmd)
     gs_outfile vcd, csv;
     const char *vcdp = cli_get(cmd, "vcd"), *json = cli_get(cmd, "json"), *every = cli_get(cmd, "csv-every");
     long n = 0;
-    int have_vcd = 0, have_csv = 0, wrote_json = 0;
+    int have_vcd = 0, have_csv = 0, rc;
 
     if (!cli_get(cmd, "machine"))
         return cli_usage_error("profile: --machine FILE is required");
     if (every && (gs_parse_int(every, &n) || n < 1))
         return cli_usage_error("--csv-every: '%s' must be a whole number of cycles >= 1", every);
+    {
+        const char *outs[3];
+        outs[0] = vcdp, outs[1] = json, outs[2] = every ? cli_get2(cmd, "csv-every") : NULL;
+        if ((rc = cli_check_outputs(outs, 3)))
+            return rc;
+    }
     if ((st = cli_load_machine(cmd, &mach, &err)))
         return cli_fail(st, &err);
     gs_cmdbuf_init(&b);
@@ -145,7 +151,6 @@ int cmd_profile(cli_cmd *cmd)
     if (json) {
         if ((st = gs_sim_write_json(json, &ss, &err)))
             goto fail;
-        wrote_json = 1;
     }
     if (have_vcd && (st = gs_outfile_commit(&vcd, &err))) {
         have_vcd = 0;
@@ -172,8 +177,6 @@ fail:
         gs_outfile_abort(&vcd);
     if (have_csv)
         gs_outfile_abort(&csv);
-    if (wrote_json)
-        remove(json);
     gs_cmdbuf_release(&b);
     gs_frame_release(&fb);
     return cli_fail(st, &err);

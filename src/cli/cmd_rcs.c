@@ -360,7 +360,6 @@ int cmd_rcs(cli_cmd *cmd)
     double ppw;
     const char *out = cli_get(cmd, "out"), *plot = cli_get(cmd, "plot");
     const char *exr = cli_get(cmd, "exr");
-    int wrote_exr = 0;
     cli_progress prog;
     gs_outfile of;
     gs_material *mats = NULL;
@@ -398,6 +397,12 @@ int cmd_rcs(cli_cmd *cmd)
     if (exr && job.theta_deg.n * job.phi_deg.n != 1)
         return cli_usage_error("--exr: writes the frame of one aspect, but the sweep has %zu (%zu theta x %zu phi)",
                                job.theta_deg.n * job.phi_deg.n, job.theta_deg.n, job.phi_deg.n);
+    {
+        const char *outs[3];
+        outs[0] = out, outs[1] = plot, outs[2] = exr;
+        if ((rc = cli_check_outputs(outs, 3)))
+            return rc;
+    }
     if ((st = cli_load_machine(cmd, &mach, &err)))
         return cli_fail(st, &err);
     if ((st = cli_load_target(cmd, gs_sweep_max(&job.freq_hz), &mesh, &err)))
@@ -501,23 +506,18 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        wrote_exr = 1;
     }
     if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &err))) {
         rc = cli_fail(st, &err);
         goto done;
     }
     if (out) {
-        if ((st = gs_outfile_open(&of, out, &err))) {
-            if (plot)
-                remove(plot);
+        if ((st = gs_outfile_open(&of, out, &err))) { /* the plot and exr written stay */
             rc = cli_fail(st, &err);
             goto done;
         }
         write_csv(of.f, rows, nrows, sel, job.terms.go_check.on);
         if ((st = gs_outfile_commit(&of, &err))) {
-            if (plot)
-                remove(plot);
             rc = cli_fail(st, &err);
             goto done;
         }
@@ -545,8 +545,6 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_usage_error("standard output: write failed");
     }
 done:
-    if (rc != CLI_EXIT_OK && wrote_exr)
-        remove(exr);
     free(rows);
     free(mats);
     gs_mesh_release(&mesh);

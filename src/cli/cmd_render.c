@@ -93,6 +93,12 @@ int cmd_render(cli_cmd *cmd)
         return cli_usage_error("render: this build has no PNG support (libpng missing); use .ppm/.pgm");
     if (trace && (cli_get(cmd, "target") || cli_get(cmd, "model")))
         return cli_usage_error("render: --trace replays a recorded frame: give no --target or --model");
+    {
+        const char *outs[3];
+        outs[0] = col, outs[1] = dep, outs[2] = exr;
+        if ((rc = cli_check_outputs(outs, 3)))
+            return rc;
+    }
     if ((st = cli_load_machine(cmd, &mach, &err)))
         return cli_fail(st, &err);
     gs_mesh_init(&mesh);
@@ -116,18 +122,12 @@ int cmd_render(cli_cmd *cmd)
         rc = cli_fail(st, &err);
         goto done;
     }
-    if (dep && (st = gs_image_write_depth(dep, &fb, &err))) {
-        if (col)
-            remove(col);
+    if (dep && (st = gs_image_write_depth(dep, &fb, &err))) { /* files written stay */
         rc = cli_fail(st, &err);
         goto done;
     }
     /* a replayed trace has no view: N and A only */
     if (exr && (st = gs_exr_write_frame(exr, &fb, trace ? NULL : &v, NULL, &err))) {
-        if (col)
-            remove(col);
-        if (dep)
-            remove(dep);
         rc = cli_fail(st, &err);
         goto done;
     }

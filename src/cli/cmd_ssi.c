@@ -254,6 +254,12 @@ int cmd_ssi(cli_cmd *cmd)
         return cli_usage_error("--out: '%s' must end in .csv", out);
     if (plot && !gs_path_has_ext(plot, ".svg"))
         return cli_usage_error("--plot: '%s' must end in .svg", plot);
+    {
+        const char *outs[2];
+        outs[0] = out, outs[1] = plot;
+        if ((rc = cli_check_outputs(outs, 2)))
+            return rc;
+    }
     if ((st = load_surface(sa, &a, &ma, &err)) != GS_OK || (st = load_surface(sb, &b, &mb, &err)) != GS_OK ||
         (st = gs_ssi(&a, &b, &o, &r, &err)) != GS_OK) {
         gs_nurbs_model_release(&ma);
