@@ -62,19 +62,27 @@ const char *gt_tmpdir(void)
     return dir;
 }
 
-int gt_run(const char *cmd, char *buf, size_t cap)
+int gt_run2(const char *cmd, char *out, size_t outcap, char *errbuf, size_t errcap)
 {
-    char full[8192];
-    FILE *p;
+    char full[8192], errpath[4200];
+    FILE *p, *e;
     size_t n = 0;
     int st;
-    snprintf(full, sizeof full, "%s 2>&1", cmd);
+    {
+        const char *t = getenv("TMPDIR");
+        int fd;
+        snprintf(errpath, sizeof errpath, "%s/gt-stderr-XXXXXX", t && *t ? t : "/tmp");
+        if ((fd = mkstemp(errpath)) < 0)
+            return -1;
+        close(fd);
+    }
+    snprintf(full, sizeof full, "{ %s\n} 2>'%s'", cmd, errpath);
     p = popen(full, "r");
     if (!p)
         return -1;
-    if (buf && cap) {
-        n = fread(buf, 1, cap - 1, p);
-        buf[n] = 0;
+    if (out && outcap) {
+        n = fread(out, 1, outcap - 1, p);
+        out[n] = 0;
     }
     {
         char sink[4096];
@@ -82,9 +90,34 @@ int gt_run(const char *cmd, char *buf, size_t cap)
             ;
     }
     st = pclose(p);
+    if (errbuf && errcap) {
+        errbuf[0] = 0;
+        if ((e = fopen(errpath, "rb"))) {
+            size_t k = fread(errbuf, 1, errcap - 1, e);
+            errbuf[k] = 0;
+            fclose(e);
+        }
+    }
+    remove(errpath);
     if (st == -1 || !WIFEXITED(st))
         return -1;
     return WEXITSTATUS(st);
+}
+
+int gt_run(const char *cmd, char *buf, size_t cap)
+{
+    char *err;
+    int rc;
+    size_t n;
+    if (!buf || !cap)
+        return gt_run2(cmd, NULL, 0, NULL, 0);
+    if (!(err = malloc(cap)))
+        return -1;
+    rc = gt_run2(cmd, buf, cap, err, cap);
+    n = strlen(buf); /* then what it said on stderr: after the data, never inside it */
+    snprintf(buf + n, cap - n, "%s", err);
+    free(err);
+    return rc;
 }
 
 long gt_file_size(const char *path)

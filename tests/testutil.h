@@ -29,9 +29,13 @@ int gt_skip(const char *reason);
 const char *gt_build_path(const char *rel);
 /* A fresh temporary directory (under $TMPDIR or /tmp), created once per process. */
 const char *gt_tmpdir(void);
-/* Run a shell command, capturing stdout+stderr into buf (NUL-terminated, truncated to cap);
- * returns the exit status (or -1). */
+/* Run a shell command: its stdout into buf, then what it wrote on stderr appended after all of
+ * stdout (never interleaved with the data: a library's or a compiler's message on stderr cannot
+ * land inside a CSV), NUL-terminated, truncated to cap; returns the exit status (or -1). */
 int gt_run(const char *cmd, char *buf, size_t cap);
+/* Run a shell command, stdout into out and stderr into err (each NUL-terminated and truncated to
+ * its cap; either may be NULL); returns the exit status (or -1). */
+int gt_run2(const char *cmd, char *out, size_t outcap, char *err, size_t errcap);
 /* Size of a file in bytes, -1 if it cannot be opened. */
 long gt_file_size(const char *path);
 /* Entries of a directory other than those starting with '.' (-1 if it cannot be opened). */

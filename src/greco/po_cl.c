@@ -242,7 +242,9 @@ static gs_status build_program(gs_cl *c, gs_err *err)
 
     if ((st = load_source(&src, &srclen, err)) != GS_OK)
         return st;
-    snprintf(opts, sizeof opts, "-DGS_FP64=%d", c->fp64);
+    /* -w: a compiler warning is not for the user's terminal (test_cl_kernel_warnings keeps po.cl
+     * clean); the build log of a failed build is in the error */
+    snprintf(opts, sizeof opts, "-DGS_FP64=%d -w", c->fp64);
     dev_info_str(c->device, CL_DRIVER_VERSION, drv, sizeof drv);
     dev_info_str(c->device, CL_DEVICE_VERSION, ver, sizeof ver);
     keylen = namelen + strlen(drv) + strlen(ver) + strlen(opts) + srclen + 4;
