@@ -216,6 +216,37 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/obj/tests/testutil.o $(LIB) $(LDLIBS)
 
+# ---- fuzzing (tests/fuzz/, docs/limits.md): optional, needs clang with libFuzzer ----
+# `make fuzz` builds build/fuzz/fuzz_NAME (libFuzzer + ASan/UBSan, the library built by clang
+# in build/fuzz) and runs each for FUZZ_S seconds on build/fuzz/corpus/NAME, seeded by the
+# project's writers (test_fuzz_replay --seeds) and the crash files under tests/data/fuzz/NAME.
+# make test replays the same seeds and crash files with gcc (test_fuzz_replay).
+FUZZ_CC  ?= clang
+FUZZ_S   ?= 60
+FUZZ_DIR := build/fuzz
+FUZZ_SRC := $(sort $(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.c=$(FUZZ_DIR)/%)
+.PHONY: fuzz fuzz-build
+fuzz-build:
+	@command -v $(FUZZ_CC) >/dev/null || { echo "make fuzz: needs $(FUZZ_CC) (libFuzzer)"; exit 1; }
+	@$(MAKE) --no-print-directory NODEPS=1 BUILD=$(FUZZ_DIR) CC=$(FUZZ_CC) DEVELOPER= CI= \
+	    SANITIZE=fuzzer-no-link,address,undefined $(FUZZ_DIR)/libgrecosim.a
+	@$(MAKE) --no-print-directory NODEPS=1 $(BUILD)/tests/test_fuzz_replay
+	@$(MAKE) --no-print-directory NODEPS=1 BUILD=$(FUZZ_DIR) CC=$(FUZZ_CC) DEVELOPER= CI= \
+	    SANITIZE=address,undefined $(FUZZ_BIN)
+$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(FUZZ_DIR)/libgrecosim.a
+	$(CC) $(ALL_CFLAGS) -DGS_LIBFUZZER -fsanitize=fuzzer -o $@ $< $(FUZZ_DIR)/libgrecosim.a $(LDLIBS)
+fuzz: fuzz-build
+	@rm -rf $(FUZZ_DIR)/seeds && $(BUILD)/tests/test_fuzz_replay --seeds $(FUZZ_DIR)/seeds
+	@for f in $(FUZZ_BIN); do n=$${f##*/fuzz_}; mkdir -p $(FUZZ_DIR)/corpus/$$n $(FUZZ_DIR)/crash/$$n; \
+	    echo "== fuzz $$n: $(FUZZ_S) s"; \
+	    $$f -max_total_time=$(FUZZ_S) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	        -artifact_prefix=$(FUZZ_DIR)/crash/$$n/ $(FUZZ_DIR)/corpus/$$n $(FUZZ_DIR)/seeds/$$n \
+	        $$(ls -d tests/data/fuzz/$$n 2>/dev/null) 2>$(FUZZ_DIR)/$$n.log; rc=$$?; \
+	    grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::peak_rss|cov:" $(FUZZ_DIR)/$$n.log | tail -3; \
+	    [ $$rc -eq 0 ] || { echo "fuzz $$n: failed (exit $$rc), see $(FUZZ_DIR)/$$n.log and $(FUZZ_DIR)/crash/$$n"; exit 1; }; \
+	done
+
 # The libraries a program linking build/libgrecosim.a needs (docs/library.md).
 print-libs:
 	@echo $(LDLIBS)

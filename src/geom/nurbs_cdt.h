@@ -34,12 +34,16 @@ typedef struct cdt {
     int *vt;               /* a triangle holding each vertex */
     int last;              /* the triangle a point location starts from */
     double eps;            /* coincidence distance: 1e-12 of the box */
+    long long work;        /* point-location steps, scanned triangles and flips so far */
+    long long work_max;    /* 0: no bound; else cdt_insert and cdt_constrain give GS_ERR_RANGE
+                              once work passes it (a degenerate input made the work quadratic) */
 } cdt;
 
 /* An empty triangulation enclosing the box [x0, x1] x [y0, y1]. */
 gs_status cdt_init(cdt *c, double x0, double y0, double x1, double y1);
 void cdt_free(cdt *c);
-/* Insert (x, y) (inside the box); *id its vertex id.  GS_ERR_NOMEM, GS_ERR_INTERNAL. */
+/* Insert (x, y) (inside the box); *id its vertex id.  GS_ERR_NOMEM, GS_ERR_INTERNAL, GS_ERR_RANGE
+ * (work_max passed). */
 gs_status cdt_insert(cdt *c, double x, double y, int *id);
 /* Force the segment a-b into the triangulation as a constraint.  A vertex lying on the segment
  * splits it.  GS_ERR_ARG if it crosses another constraint (intersecting loops). */

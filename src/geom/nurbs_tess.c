@@ -67,6 +67,16 @@
 #define TESS_SLIVER_SIN 1e-6   /* sine of a pole's angle (in its tangent plane): sliver below */
 #define TESS_BOUNDARY_GRID 1.5 /* boundary segments at most this x the grid cell next to them */
 #define TESS_MATCH_REL 1e-6    /* boundary curves closer than this x model size are shared */
+/* Work budget of one triangulation of a face (docs/limits.md): point-location steps, scanned
+ * triangles and flips, at most TESS_WORK_PER_POINT per point it is given plus TESS_WORK_BASE.
+ * A sound face needs well under 100 per point (largest measured over the test suite: see
+ * docs/limits.md); a degenerate one (a moved control point folding the domain, millions of
+ * collinear boundary samples) goes quadratic and is stopped, with the face named. */
+#define TESS_WORK_PER_POINT 400
+#define TESS_WORK_BASE 2000000LL
+/* Boundary samples of one face at most: each is a constrained vertex; more means a boundary
+ * curve far finer than the chord needs (a degenerate curve or parameterisation). */
+#define TESS_MAX_BOUNDARY 200000
 
 /* ---- growable arrays ------------------------------------------------------------------- */
 
@@ -461,6 +471,8 @@ typedef struct sample_acc {
 static gs_status acc_push(sample_acc *a, double t, gs_vec3 p)
 {
     gs_status st;
+    if (a->n >= TESS_MAX_BOUNDARY)
+        return GS_ERR_ARG; /* a degenerate curve: counted as it grows (boundary_setup names it) */
     if (a->n == a->cap) {
         size_t cap = a->cap ? 2 * a->cap : 64;
         gs_vec3 *q = realloc(a->p, cap * sizeof *q);
@@ -1108,6 +1120,16 @@ static gs_status seg_push(seg_list *l, const double *a, const double *b)
     return GS_OK;
 }
 
+/* The boundary samples of face fp (a collapsed curve counted as its grid lines). */
+static long long boundary_samples(const face_pre *fp, const bcurve *bc)
+{
+    long long n = 0;
+    int ci;
+    for (ci = fp->first_curve; ci < fp->first_curve + fp->ncurves; ci++)
+        n += bc[ci].collapsed ? (long long)fp->us.n + (long long)fp->vs.n : bc[ci].n;
+    return n;
+}
+
 /*
  * PURPOSE: one triangulation of a face from its boundary samples and its current grid.
  * OUTPUT:  c (classified), fm (its vertices).  GS_ERR_ARG (message set) for intersecting loops.
@@ -1124,6 +1146,8 @@ static gs_status build_face(face_pre *fp, bcurve *bc, cdt *c, face_mesh *fm, int
                   1.01 * (fc->u1 - fc->u0) * fp->su, 1.01 * (fc->v1 - fc->v0) * fp->sv);
     if (st != GS_OK)
         return st;
+    c->work_max = TESS_WORK_PER_POINT * ((long long)fp->us.n * (long long)fp->vs.n + boundary_samples(fp, bc)) +
+                  TESS_WORK_BASE;
     for (li = 0, ci = fp->first_curve; ci < fp->first_curve + fp->ncurves; li++) {
         int first_id = -1, prev_id = -1, last_curve;
         nids = 0;
@@ -1228,6 +1252,13 @@ static gs_status tess_face(face_pre *fp, bcurve *bc, uint16_t mat, tess_buf *out
             goto done;
         }
         cdt_free(&c);
+        if (boundary_samples(fp, bc) > TESS_MAX_BOUNDARY) {
+            st = gs_err_set(err, GS_ERR_RANGE,
+                            "nurbs tessellation: face %d: %lld boundary samples at chord %g m (limit %d): "
+                            "a degenerate trimming curve or surface",
+                            face_index, boundary_samples(fp, bc), fc->chord, TESS_MAX_BOUNDARY);
+            goto done;
+        }
         if ((st = build_face(fp, bc, &c, &fm, face_index, err)) != GS_OK) {
             if (st == GS_ERR_ARG)
                 goto done;
@@ -1288,7 +1319,7 @@ static gs_status tess_face(face_pre *fp, bcurve *bc, uint16_t mat, tess_buf *out
             break;
         }
         if (pass >= TESS_STALL_PASS && failed >= fail_hist[(pass - 2) % 3]) {
-            st = gs_err_set(err, GS_ERR_INTERNAL,
+            st = gs_err_set(err, GS_ERR_RANGE,
                             "nurbs tessellation: face %d: refinement does not converge at chord "
                             "%g m (%d triangles still fail after %d passes)", face_index,
                             fc->chord, failed, pass + 1);
@@ -1345,12 +1376,18 @@ static gs_status tess_face(face_pre *fp, bcurve *bc, uint16_t mat, tess_buf *out
     st = GS_OK;
     goto done;
 fail:
+    /* a failure other than memory comes from the face's geometry: bad input, exit 2 */
     if (st == GS_ERR_NOMEM)
         gs_err_set(err, st, "nurbs tessellation: out of memory on face %d", face_index);
+    else if (st == GS_ERR_RANGE && c.work_max && c.work > c.work_max)
+        st = gs_err_set(err, GS_ERR_RANGE,
+                        "nurbs tessellation: face %d: triangulation stopped after %lld steps (budget %lld for "
+                        "its %d points): a degenerate surface or trimming curve",
+                        face_index, c.work, c.work_max, c.nv);
     else if (st == GS_ERR_RANGE)
         gs_err_set(err, st, "nurbs tessellation: face %d: too many vertices", face_index);
     else
-        gs_err_set(err, st, "nurbs tessellation: face %d: triangulation failed", face_index);
+        st = gs_err_set(err, GS_ERR_ARG, "nurbs tessellation: face %d: triangulation failed", face_index);
 done:
     cdt_free(&c);
     free(fm.v);
@@ -1565,7 +1602,7 @@ static void face_pre_free(face_pre *fp)
 static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve **out, int *nout,
                                 double weld_tol, double match_tol, gs_err *err)
 {
-    int nb = 0, fi, li, ci, i, j, k;
+    int nb = 0, fi, li, ci, i, j, k, bad = -1;
     bcurve *bc;
     unsigned char *is_master;
     gs_status st = GS_OK;
@@ -1634,8 +1671,8 @@ static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve 
         }
     }
     for (i = 0; i < nb && st == GS_OK; i++)
-        if (bc[i].master < 0)
-            st = sample_own(&fps[bc[i].face], &bc[i]);
+        if (bc[i].master < 0 && (st = sample_own(&fps[bc[i].face], &bc[i])) != GS_OK)
+            bad = i;
     for (i = 0; i < nb && st == GS_OK; i++)
         if (bc[i].master >= 0 && bc[i].cyclic)
             st = cyclic_start(&fps[bc[bc[i].master].face], &bc[bc[i].master], &bc[i], match_tol);
@@ -1645,10 +1682,16 @@ static gs_status boundary_setup(const gs_nurbs_model *md, face_pre *fps, bcurve 
             if (st == GS_ERR_RANGE) { /* not the same curve after all */
                 bc[i].master = -1;
                 bc[i].cyclic = 0;
-                st = sample_own(&fps[bc[i].face], &bc[i]);
+                if ((st = sample_own(&fps[bc[i].face], &bc[i])) != GS_OK)
+                    bad = i;
             }
         }
     free(is_master);
+    if (st == GS_ERR_ARG && bad >= 0)
+        return gs_err_set(err, st,
+                          "nurbs tessellation: face %d: a boundary curve needs more than %d samples at chord %g m "
+                          "(limit): a degenerate trimming curve or surface",
+                          bc[bad].face, TESS_MAX_BOUNDARY, fps[bc[bad].face].fc.chord);
     if (st != GS_OK)
         return gs_err_set(err, st, "nurbs tessellation: out of memory (boundary samples)");
     return GS_OK;

@@ -269,6 +269,8 @@ static gs_status legalize(cdt *c, int *stack, int n, int cap)
         int t = stack[--n], u = c->t[t].nb[0], q;
         if (++steps > CDT_STEP_LIMIT)
             return GS_ERR_INTERNAL;
+        if (++c->work > c->work_max && c->work_max)
+            return GS_ERR_RANGE;
         if (u < 0 || c->t[t].con[0])
             continue;
         q = opposite_vertex(c, t, u);
@@ -314,8 +316,9 @@ static int locate(cdt *c, const double *p, int *t, int *e)
         }
         if (!moved)
             break;
+        c->work++;
         if (++steps > limit) {
-            /* fall back to a scan */
+            c->work += c->nt; /* fall back to a scan */
             for (cur = 0; cur < c->nt; cur++) {
                 const cdt_tri *S = &c->t[cur];
                 for (k = 0; k < 3; k++)
@@ -352,6 +355,8 @@ gs_status cdt_insert(cdt *c, double x, double y, int *id)
     double p[2] = {x, y};
     int t, e, where, pid, stack_cap = 0, *stack = NULL, n = 0;
     gs_status st;
+    if (c->work_max && c->work > c->work_max)
+        return GS_ERR_RANGE;
     where = locate(c, p, &t, &e);
     if (where == 2) {
         *id = e;
@@ -530,6 +535,8 @@ gs_status cdt_constrain(cdt *c, int a, int b)
     gs_status st = GS_OK;
     if (a == b)
         return GS_OK;
+    if (c->work_max && c->work > c->work_max)
+        return GS_ERR_RANGE;
     if (find_edge(c, a, b, &t, &j)) {
         mark_constraint(c, t, j);
         return GS_OK;
@@ -576,6 +583,7 @@ gs_status cdt_constrain(cdt *c, int a, int b)
                 st = GS_ERR_INTERNAL;
                 goto done;
             }
+            c->work++;
             for (i = 0; i < 3; i++)
                 if (T->v[i] != x && T->v[i] != y)
                     break;
@@ -619,6 +627,10 @@ gs_status cdt_constrain(cdt *c, int a, int b)
         head++;
         if (++steps > CDT_STEP_LIMIT) {
             st = GS_ERR_INTERNAL;
+            goto done;
+        }
+        if (++c->work > c->work_max && c->work_max) {
+            st = GS_ERR_RANGE;
             goto done;
         }
         if (!find_edge(c, ex, ey, &t, &j)) {
