@@ -42,6 +42,14 @@ typedef struct gs_mesh {
 void gs_mesh_init(gs_mesh *m);
 void gs_mesh_release(gs_mesh *m);
 
+/* Coordinates a model may have: |x|, |y|, |z| at most this, m (docs/limits.md: beyond it the
+ * image and edge sample counts leave the integers they are kept in, and no radar target is that
+ * large). */
+#define GS_MESH_MAX_COORD_M 1e5
+/* GS_OK, or GS_ERR_RANGE "WHAT: vertex N at (x, y, z) m is beyond +-1e5 m" for a coordinate
+ * beyond GS_MESH_MAX_COORD_M or not finite; what names the model (its file). */
+gs_status gs_mesh_check_coords(const gs_mesh *m, const char *what, gs_err *err);
+
 /* Reserve capacity / append.  Return GS_OK or GS_ERR_NOMEM. */
 gs_status gs_mesh_reserve(gs_mesh *m, size_t nverts, size_t nfaces, int with_normals);
 /* Append a vertex (nrm ignored if the mesh has no normal array); returns its index through idx. */

@@ -36,6 +36,13 @@ typedef struct gs_view_req {
 gs_status gs_view_fit(gs_view *v, const gs_mesh *m, double theta_rad, double phi_rad,
                       const gs_view_req *req, int *capped, gs_err *err);
 
+/* Images at most GS_VIEW_MAX_PIXELS across before the max_res cap, and coordinates within
+ * GS_MESH_MAX_COORD_M (docs/limits.md). */
+#define GS_VIEW_MAX_PIXELS 1e9
+/* floor(x) as a long, clamped to +-GS_VIEW_MAX_PIXELS (NaN gives -GS_VIEW_MAX_PIXELS): a pixel
+ * index from a position, never undefined behaviour whatever the position. */
+long gs_view_pixel_floor(double x);
+
 /* Register state for the accelerator from the view. */
 void gs_view_state(const gs_view *v, gs_hw_state *st);
 

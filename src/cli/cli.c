@@ -281,7 +281,15 @@ gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mes
     gs_nurbs_model_init(&md);
     if ((st = gs_iges_read(path, &md, NULL, cli_iges_warn, NULL, err)))
         return st;
+    if (!(gs_nurbs_model_size(&md) <= 2 * GS_MESH_MAX_COORD_M)) {
+        st = gs_err_set(err, GS_ERR_RANGE, "%s: the model is %g m across (control points; limit %g m, docs/limits.md)",
+                        path, gs_nurbs_model_size(&md), 2 * GS_MESH_MAX_COORD_M);
+        gs_nurbs_model_release(&md);
+        return st;
+    }
     st = gs_nurbs_model_tessellate(&md, cli_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
+    if (!st && (st = gs_mesh_check_coords(m, path, err)))
+        gs_mesh_release(m);
     if (!st && keep)
         *keep = md;
     else

@@ -40,6 +40,19 @@ void gs_mesh_release(gs_mesh *m)
     gs_mesh_init(m);
 }
 
+gs_status gs_mesh_check_coords(const gs_mesh *m, const char *what, gs_err *err)
+{
+    size_t i;
+    for (i = 0; i < m->nverts; i++) {
+        const gs_vec3 *q = &m->pos[i];
+        if (!(fabs(q->x) <= GS_MESH_MAX_COORD_M && fabs(q->y) <= GS_MESH_MAX_COORD_M &&
+              fabs(q->z) <= GS_MESH_MAX_COORD_M))
+            return gs_err_set(err, GS_ERR_RANGE, "%s: vertex %zu at (%g, %g, %g) m is beyond +-%g m (docs/limits.md)",
+                              what, i + 1, q->x, q->y, q->z, GS_MESH_MAX_COORD_M);
+    }
+    return GS_OK;
+}
+
 /* Power of two >= max(n, MESH_MIN_CAP); 0 on overflow. */
 static size_t cap_for(size_t n)
 {

@@ -219,10 +219,10 @@ gs_status gs_edgefix_extract(gs_edgefix *ef, const gs_mesh *m, const gs_view *v,
         ix1 = fmax(A[0], B[0]);
         iy0 = fmin(A[1], B[1]);
         iy1 = fmax(A[1], B[1]);
-        i0 = (long)floor((ix0 - v->x0_m) / D) - 1;
-        i1 = (long)floor((ix1 - v->x0_m) / D) + 1;
-        j0 = (long)floor((iy0 - v->y0_m) / D) - 1;
-        j1 = (long)floor((iy1 - v->y0_m) / D) + 1;
+        i0 = gs_view_pixel_floor((ix0 - v->x0_m) / D) - 1;
+        i1 = gs_view_pixel_floor((ix1 - v->x0_m) / D) + 1;
+        j0 = gs_view_pixel_floor((iy0 - v->y0_m) / D) - 1;
+        j1 = gs_view_pixel_floor((iy1 - v->y0_m) / D) + 1;
         if (i0 < 0) i0 = 0;
         if (j0 < 0) j0 = 0;
         if (i1 >= fb->width) i1 = fb->width - 1;

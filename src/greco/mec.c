@@ -149,7 +149,7 @@ gs_status gs_mec_push(gs_mec *mec, double h_m, double dh_m, const double w[3], d
 static int sample_visible(const gs_view *v, const gs_frame *fb, gs_vec3 x, double slope, double tolz)
 {
     double D = v->pixel_m, sx = gs_v3_dot(x, v->ex), sy = gs_v3_dot(x, v->ey), h = gs_v3_dot(x, v->ez);
-    long i0 = (long)floor((sx - v->x0_m) / D), j0 = (long)floor((sy - v->y0_m) / D), i, j;
+    long i0 = gs_view_pixel_floor((sx - v->x0_m) / D), j0 = gs_view_pixel_floor((sy - v->y0_m) / D), i, j;
     for (j = j0 - 1; j <= j0 + 1; j++)
         for (i = i0 - 1; i <= i0 + 1; i++) {
             size_t p;
@@ -228,11 +228,10 @@ gs_status gs_mec_extract(gs_mec *mec, const gs_mesh *m, const gs_view *v, const 
             if (s1 > slope)
                 slope = s1;
         }
-        ns = (long)ceil(L / step);
-        if (ns < 1)
-            ns = 1;
-        if (ns > MEC_MAX_SAMPLES)
-            ns = MEC_MAX_SAMPLES;
+        { /* in double first: a huge edge's count does not fit a long */
+            double nsd = ceil(L / step);
+            ns = nsd >= 1 ? (nsd < MEC_MAX_SAMPLES ? (long)nsd : MEC_MAX_SAMPLES) : 1;
+        }
         for (i = 0; i < ns; i++) {
             gs_vec3 x = gs_v3_add(a, gs_v3_scale(t, L * (i + 0.5) / ns));
             int vis = sample_visible(v, fb, x, slope, tolz);

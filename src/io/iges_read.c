@@ -28,6 +28,11 @@
 
 #define IG_MAX_DEPTH 32        /* nesting of composite curves and transformation chains */
 #define IG_MAX_NET 20000000L   /* control points of one surface, at most */
+/* Curves and faces made by expanding references (a composite curve may list the same child any
+ * number of times, a shell the same face), counted as they are made: at most this many per
+ * directory entry of the file, plus IG_EXPAND_BASE (docs/limits.md). */
+#define IG_EXPAND_PER_DE 64L
+#define IG_EXPAND_BASE 10000L
 #define IG_KNOT_FIX_TOL 1e-9   /* knot decreases up to this fraction of the knot range are fixed */
 #define IG_GAP_WARN 1e-4       /* loop gaps above this fraction of the domain are warned about */
 #define IG_PROJ_WARN 1e-3      /* projected curves farther than this fraction of the surface size */
@@ -52,7 +57,19 @@ typedef struct ig_reader {
     int *mat_of;       /* per DE: material id of a 314, -1 not yet */
     int skip;          /* the face being read cannot be rendered (reason in why) */
     char why[256];
+    long expanded;     /* curves and faces made so far (IG_EXPAND_PER_DE) */
 } ig_reader;
+
+/* Count one curve or face made from the file; an error beyond the expansion limit. */
+static gs_status count_expansion(ig_reader *r, int i)
+{
+    long cap = IG_EXPAND_PER_DE * (long)r->f.nde + IG_EXPAND_BASE;
+    if (++r->expanded > cap)
+        return ig_error(&r->f, r->f.de[i].line,
+                        "DE %ld: references expand to more than %ld curves and faces (limit: %ld per entity + %ld)",
+                        ig_seq(i), cap, IG_EXPAND_PER_DE, IG_EXPAND_BASE);
+    return GS_OK;
+}
 
 /* ---------------------------------------------------------------- small helpers ---- */
 
@@ -552,6 +569,8 @@ static gs_status read_curve(ig_reader *r, int i, int param_space, ig_clist *out,
     }
     }
     if (!st)
+        st = count_expansion(r, i);
+    if (!st)
         st = place_curve(r, i, param_space, &c);
     if (!st)
         st = clist_push(r, out, &c);
@@ -940,6 +959,10 @@ static gs_status finish_face(ig_reader *r, int i, gs_nurbs_face *face)
         r->skip = 0;
         gs_nurbs_face_release(face);
         return GS_OK;
+    }
+    if ((st = count_expansion(r, i))) {
+        gs_nurbs_face_release(face);
+        return st;
     }
     one.nfaces = 1;
     one.faces = face;

@@ -38,5 +38,7 @@ gs_status gs_model_load(const char *path, gs_mesh *m, gs_err *err)
         gs_mesh_release(m);
         return gs_err_set(err, GS_ERR_PARSE, "%s: the model has no faces", path);
     }
+    if (!st && (st = gs_mesh_check_coords(m, path, err)))
+        gs_mesh_release(m);
     return st;
 }

@@ -21,6 +21,16 @@ static void view_axes(gs_view *v, double t, double p)
     v->ey = gs_v3_scale(gs_theta_hat(t, p), -1.0);
 }
 
+long gs_view_pixel_floor(double x)
+{
+    x = floor(x);
+    if (!(x > -GS_VIEW_MAX_PIXELS))
+        return -(long)GS_VIEW_MAX_PIXELS;
+    if (x > GS_VIEW_MAX_PIXELS)
+        return (long)GS_VIEW_MAX_PIXELS;
+    return (long)x;
+}
+
 gs_status gs_view_fit(gs_view *v, const gs_mesh *m, double theta_rad, double phi_rad,
                       const gs_view_req *req, int *capped, gs_err *err)
 {
@@ -33,10 +43,15 @@ gs_status gs_view_fit(gs_view *v, const gs_mesh *m, double theta_rad, double phi
     if (capped)
         *capped = 0;
     if (!m || m->nverts == 0)
-        return gs_err_set(err, GS_ERR_ARG, "view: empty mesh");
+        return gs_err_set(err, GS_ERR_ARG, "view: empty mesh (a model with no vertices)");
     if (!isfinite(theta_rad) || !isfinite(phi_rad))
         return gs_err_set(err, GS_ERR_ARG, "view: non-finite angle");
     view_axes(v, theta_rad, phi_rad);
+    {
+        gs_status st = gs_mesh_check_coords(m, "view", err);
+        if (st)
+            return st;
+    }
     for (i = 0; i < m->nverts; i++) {
         double sx = gs_v3_dot(m->pos[i], v->ex), sy = gs_v3_dot(m->pos[i], v->ey);
         double sz = gs_v3_dot(m->pos[i], v->ez);
@@ -55,6 +70,9 @@ gs_status gs_view_fit(gs_view *v, const gs_mesh *m, double theta_rad, double phi
     }
     if (!(d > 0))
         return gs_err_set(err, GS_ERR_ARG, "view: target has no extent seen from this direction");
+    if (!(fmax(wx, wy) / d <= GS_VIEW_MAX_PIXELS))
+        return gs_err_set(err, GS_ERR_RANGE, "view: the image would be %.3g pixels across (limit %g; docs/limits.md)",
+                          fmax(wx, wy) / d, GS_VIEW_MAX_PIXELS);
     w = (long)ceil(wx / d) + 2 * margin;
     h = (long)ceil(wy / d) + 2 * margin;
     if (w < 1 + 2 * margin)
