@@ -445,6 +445,7 @@ typedef struct face_pre {
     double lmax;              /* longest 3D edge of the a priori grid, m */
     gs_nurbs_curve side[4];   /* the domain rectangle's sides (untrimmed faces) */
     int first_curve, ncurves; /* its boundary curves in the model's bcurve array */
+    double est_tris;          /* a priori triangles, weighted by the evaluation cost (face_setup) */
 } face_pre;
 
 static gs_vec3 curve_on_surface(const face_pre *fp, const bcurve *b, double t)
@@ -1532,6 +1533,9 @@ static gs_status face_setup(face_pre *fp, const gs_nurbs_face *f, double chord, 
     free(bu.v);
     free(bv.v);
     bu.v = bv.v = NULL;
+    /* the work of the grid evaluations grows with (p + 1)(q + 1): weighted against bicubic's 16 */
+    est *= fmax(1.0, (fc->s->degree_u + 1) * (fc->s->degree_v + 1) / 16.0);
+    fp->est_tris = est;
     if (est > GS_TESS_MAX_TRIS)
         return gs_err_set(err, GS_ERR_RANGE,
                           "nurbs tessellation: face %d needs about %.3g triangles at chord %g m "
@@ -1746,9 +1750,20 @@ gs_status gs_nurbs_model_tessellate(const gs_nurbs_model *md, double chord_m, gs
             st = gs_err_set(err, GS_ERR_NOMEM, "nurbs tessellation: out of memory (materials)");
             goto done;
         }
-    for (fi = 0; fi < md->nfaces; fi++)
-        if ((st = face_setup(&fps[fi], &md->faces[fi], chord_m, fi, err)) != GS_OK)
-            goto done;
+    {
+        double total = 0; /* every face's estimate before any is triangulated (docs/limits.md) */
+        for (fi = 0; fi < md->nfaces; fi++) {
+            if ((st = face_setup(&fps[fi], &md->faces[fi], chord_m, fi, err)) != GS_OK)
+                goto done;
+            total += fps[fi].est_tris;
+            if (total > GS_TESS_MAX_TRIS) {
+                st = gs_err_set(err, GS_ERR_RANGE,
+                                "nurbs tessellation: faces 0..%d need about %.3g triangles at chord %g m "
+                                "(limit %d in all)", fi, total, chord_m, GS_TESS_MAX_TRIS);
+                goto done;
+            }
+        }
+    }
     if ((st = boundary_setup(md, fps, &bc, &nb, weld_tol, match_tol, err)) != GS_OK)
         goto done;
     for (fi = 0; fi < md->nfaces; fi++) {
@@ -1757,7 +1772,7 @@ gs_status gs_nurbs_model_tessellate(const gs_nurbs_model *md, double chord_m, gs
         if (st != GS_OK)
             goto done;
         max_err = fmax(max_err, fps[fi].fc.max_err);
-        if ((double)buf.ntri > 4.0 * GS_TESS_MAX_TRIS) {
+        if ((double)buf.ntri > 2.0 * GS_TESS_MAX_TRIS) { /* refinement beyond twice the estimate */
             st = gs_err_set(err, GS_ERR_RANGE,
                             "nurbs tessellation: %zu triangles after face %d at chord %g m",
                             buf.ntri, fi, chord_m);
