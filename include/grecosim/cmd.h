@@ -113,6 +113,12 @@ gs_status gs_hw_execute(const gs_machine *m, const gs_cmdbuf *b, gs_frame *fb, g
  * GS_ERR_PARSE "FILE: why (record N)". */
 gs_status gs_trace_write(const char *path, const gs_cmdbuf *b, gs_err *err);
 gs_status gs_trace_read(const char *path, gs_cmdbuf *b, gs_err *err);
+/* Pixel work a stream asks for, counted before it runs: every CLEAR and READBACK its viewport's
+ * pixels, a new frame buffer its pixels, every triangle and line the pixels of its window-space
+ * bounding box within the viewport.  gs_trace_read refuses a trace above GS_TRACE_MAX_WORK
+ * (GS_ERR_RANGE "FILE: ... pixels of work (limit ...)"; docs/limits.md). */
+#define GS_TRACE_MAX_WORK 4e8
+double gs_cmd_pixel_work(const gs_cmdbuf *b);
 
 /* ---- lines (vectors) on the functional path ---- */
 typedef struct gs_hw_line {

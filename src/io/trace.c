@@ -20,6 +20,7 @@
 
 #include "grecosim/file.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -228,6 +229,70 @@ static gs_status parse(const char *path, const unsigned char *d, size_t size, gs
  *          GS_ERR_IO when the file cannot be read, GS_ERR_PARSE "PATH: why (record N)" for a
  *          malformed trace, GS_ERR_NOMEM; on error b is unchanged.
  */
+/* Window-space x, y of a vertex command under the state's transform (geometry.c's formula). */
+static void win_xy(const float xf[3][4], const float sc[3], const float off[3], const float *p, double w[2])
+{
+    int r;
+    for (r = 0; r < 2; r++)
+        w[r] = sc[r] * ((double)xf[r][0] * p[0] + (double)xf[r][1] * p[1] + (double)xf[r][2] * p[2] + xf[r][3]) +
+               off[r];
+}
+
+/* Pixels of the bounding box of n window points within a w x h viewport (+1 for edges). */
+static double box_pixels(const double (*q)[2], int n, double w, double h)
+{
+    double x0 = q[0][0], x1 = q[0][0], y0 = q[0][1], y1 = q[0][1];
+    int k;
+    for (k = 1; k < n; k++) {
+        x0 = fmin(x0, q[k][0]), x1 = fmax(x1, q[k][0]);
+        y0 = fmin(y0, q[k][1]), y1 = fmax(y1, q[k][1]);
+    }
+    x0 = fmax(x0, 0), y0 = fmax(y0, 0), x1 = fmin(x1, w), y1 = fmin(y1, h);
+    if (!(x1 >= x0 && y1 >= y0)) /* outside, or NaN */
+        return isnan(x0 + x1 + y0 + y1) ? w * h : 0;
+    return (x1 - x0 + 1) * (y1 - y0 + 1);
+}
+
+double gs_cmd_pixel_work(const gs_cmdbuf *b)
+{
+    float xf[3][4] = {{0}}, sc[3] = {0}, off[3] = {0};
+    double w = 0, h = 0, work = 0, q[3][2];
+    int prim = -1, nv = 0, k;
+    size_t i;
+    for (i = 0; i < b->n; i++) {
+        const gs_cmd *c = &b->cmd[i];
+        switch (c->op) {
+        case GS_CMD_XFORM:
+            for (k = 0; k < 12; k++)
+                xf[k / 4][k % 4] = c->f[k];
+            break;
+        case GS_CMD_VIEWPORT:
+            if ((double)c->i[0] != w || (double)c->i[1] != h)
+                work += (double)c->i[0] * (double)c->i[1]; /* a new, cleared buffer */
+            w = c->i[0], h = c->i[1];
+            for (k = 0; k < 3; k++)
+                sc[k] = c->f[k], off[k] = c->f[3 + k];
+            break;
+        case GS_CMD_CLEAR:
+        case GS_CMD_READBACK: work += w * h; break;
+        case GS_CMD_BEGIN: prim = c->i[0], nv = 0; break;
+        case GS_CMD_END: prim = -1; break;
+        case GS_CMD_VERTEX: {
+            /* every vertex after the first of a primitive closes at most one triangle or line: its
+             * box with the two before it (a bound for every assembly rule) */
+            int slot = nv % 3;
+            win_xy((const float(*)[4])xf, sc, off, c->f, q[slot]);
+            nv++;
+            if (prim >= 0 && nv >= 2)
+                work += box_pixels((const double(*)[2])q, nv >= 3 ? 3 : 2, w, h);
+            break;
+        }
+        default: break;
+        }
+    }
+    return work;
+}
+
 gs_status gs_trace_read(const char *path, gs_cmdbuf *b, gs_err *err)
 {
     char *data = NULL;
@@ -241,6 +306,10 @@ gs_status gs_trace_read(const char *path, gs_cmdbuf *b, gs_err *err)
     gs_cmdbuf_init(&tmp);
     rc = parse(path, (const unsigned char *)data, size, &tmp, err);
     free(data);
+    if (rc == GS_OK && !(gs_cmd_pixel_work(&tmp) <= GS_TRACE_MAX_WORK))
+        rc = gs_err_set(err, GS_ERR_RANGE, "%s: the trace asks for %.3g pixels of work (clears, read-backs and "
+                        "primitives' boxes; limit %.3g, docs/limits.md)", path, gs_cmd_pixel_work(&tmp),
+                        GS_TRACE_MAX_WORK);
     if (rc != GS_OK) {
         gs_cmdbuf_release(&tmp);
         return rc;
