@@ -304,6 +304,11 @@ exr_fail:
 /* ---- reading ---- */
 
 #define EXR_READ_MAX_PIXELS ((int64_t)1 << 28)
+/* Decoded floats, at most (docs/limits.md): 1 GiB in all, and 1024 times the file's size plus
+ * 64 MiB (no codec packs a real image tighter than that), checked before the decoder allocates. */
+#define EXR_READ_MAX_BYTES ((double)(1 << 30))
+#define EXR_READ_MAX_RATIO 1024.0
+#define EXR_READ_FREE_BYTES ((double)(64 << 20))
 
 gs_status gs_exr_read(const char *path, gs_exr_image *img, gs_err *err)
 {
@@ -376,6 +381,14 @@ gs_status gs_exr_read(const char *path, gs_exr_image *img, gs_err *err)
         BAD("%s: no channels", path);
     if (cl->num_channels > 1024)
         BAD("%s: %d channels is too many", path, cl->num_channels);
+    {
+        double bytes = (double)w64 * (double)h64 * cl->num_channels * sizeof(float);
+        if (bytes > EXR_READ_MAX_BYTES || bytes > EXR_READ_MAX_RATIO * (double)s.size + EXR_READ_FREE_BYTES)
+            BAD("%s: %lld x %lld pixels x %d channels would decode to %.3g bytes from a %lld-byte file (limit %.3g, "
+                "and %g x the file + %.3g; docs/limits.md)",
+                path, (long long)w64, (long long)h64, cl->num_channels, bytes, (long long)s.size, EXR_READ_MAX_BYTES,
+                EXR_READ_MAX_RATIO, EXR_READ_FREE_BYTES);
+    }
     img->width = (int)w64;
     img->height = (int)h64;
     img->channels = calloc((size_t)cl->num_channels, sizeof *img->channels);
