@@ -46,6 +46,10 @@ void gs_mesh_release(gs_mesh *m);
  * image and edge sample counts leave the integers they are kept in, and no radar target is that
  * large). */
 #define GS_MESH_MAX_COORD_M 1e5
+/* Material names of a mesh, and entries of a material file, at most (docs/limits.md): a lookup
+ * scans the names, so reading stays linear in the file with the count bounded; real models have
+ * tens. */
+#define GS_MESH_MAX_MATS 4096
 /* GS_OK, or GS_ERR_RANGE "WHAT: vertex N at (x, y, z) m is beyond +-1e5 m" for a coordinate
  * beyond GS_MESH_MAX_COORD_M or not finite; what names the model (its file). */
 gs_status gs_mesh_check_coords(const gs_mesh *m, const char *what, gs_err *err);

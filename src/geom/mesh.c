@@ -18,7 +18,7 @@
 #include <string.h>
 
 #define MESH_MIN_CAP 16         /* smallest allocation, elements */
-#define MESH_MAX_MATS 65536     /* material ids are uint16_t */
+#define MESH_MAX_MATS GS_MESH_MAX_MATS /* fits the uint16_t ids; mesh.h says why */
 #define NORMAL_SPLIT_RAD 1e-6   /* two vertex normals further apart than this are "split" */
 
 void gs_mesh_init(gs_mesh *m)

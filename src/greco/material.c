@@ -369,6 +369,11 @@ gs_status gs_mat_specs_load(gs_mat_specs *t, const char *path, gs_err *err)
             break;
         }
         at = gs_mat_specs_find(t, name);
+        if (at < 0 && t->n >= GS_MESH_MAX_MATS) {
+            st = gs_err_set(err, GS_ERR_PARSE, "%s:%ld: more than %d materials (limit: a mesh has at most that many; "
+                            "docs/limits.md)", path, lineno, GS_MESH_MAX_MATS);
+            break;
+        }
         if (at >= (long)first) {
             st = gs_err_set(err, GS_ERR_PARSE, "%s:%ld: material '%s' given twice (first at %s)", path, lineno, name,
                             t->v[at].origin);

@@ -288,7 +288,7 @@ static gs_status parse_line(const obj_ctx *cx, char *line, obj_data *d, gs_mesh 
             *--e = '\0';
         st = gs_mesh_material(out, *rest ? rest : "default", cur_mat);
         if (st == GS_ERR_RANGE)
-            return perr(cx, "more than 65536 materials");
+            return perr(cx, "more than 4096 material names (limit GS_MESH_MAX_MATS; docs/limits.md)");
         if (st)
             return gs_err_set(cx->err, st, "%s:%ld: out of memory", cx->path, cx->line);
         return GS_OK;
