@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #define STL_HEADER 80
 #define STL_FACET_BYTES 50
@@ -284,13 +285,13 @@ done:
     return st;
 }
 
-/* 1 if the data begin (after blanks) with the word "solid". */
+/* 1 if the data begin (after blanks) with the word "solid", in any case ("SOLID" too). */
 static int starts_with_solid(const char *d, size_t size)
 {
     size_t i = 0;
     while (i < size && (d[i] == ' ' || d[i] == '\t' || d[i] == '\r' || d[i] == '\n'))
         i++;
-    return size - i >= 5 && strncmp(d + i, "solid", 5) == 0 && (size - i == 5 || isspace((unsigned char)d[i + 5]));
+    return size - i >= 5 && strncasecmp(d + i, "solid", 5) == 0 && (size - i == 5 || isspace((unsigned char)d[i + 5]));
 }
 
 gs_status gs_stl_load(const char *path, gs_mesh *m, gs_err *err)
