@@ -247,6 +247,10 @@ fuzz: fuzz-build
 	    [ $$rc -eq 0 ] || { echo "fuzz $$n: failed (exit $$rc), see $(FUZZ_DIR)/$$n.log and $(FUZZ_DIR)/crash/$$n"; exit 1; }; \
 	done
 
+# test_oom fails the library's allocations one by one: every malloc, calloc, realloc and free of
+# the statically linked library goes through its counters.
+$(BUILD)/tests/test_oom: LDFLAGS += -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
+
 # The libraries a program linking build/libgrecosim.a needs (docs/library.md).
 print-libs:
 	@echo $(LDLIBS)

@@ -528,8 +528,8 @@ static gs_status read_directory(ig_file *f)
                                                     "truncated", nd);
     if (nd / 2 > (size_t)IG_MAX_PARAMS)
         return ig_error(f, f->recline[r0], "too many Directory Entries");
-    f->nde = (int)(nd / 2);
-    f->de = calloc(f->nde ? (size_t)f->nde : 1, sizeof *f->de);
+    f->de = calloc(nd / 2 ? (size_t)(nd / 2) : 1, sizeof *f->de);
+    f->nde = f->de ? (int)(nd / 2) : 0; /* ig_release frees nde entries: none without the array */
     if (!f->de)
         return gs_err_set(f->err, GS_ERR_NOMEM, "%s: out of memory", f->path);
     for (i = 0; i < f->nde; i++) {

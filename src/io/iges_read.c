@@ -60,6 +60,18 @@ typedef struct ig_reader {
     long expanded;     /* curves and faces made so far (IG_EXPAND_PER_DE) */
 } ig_reader;
 
+/* The status of a failed call reported through ig_error: GS_ERR_NOMEM stays GS_ERR_NOMEM (the
+ * file is not at fault), anything else is the parse error e. */
+static gs_status keep_nomem(gs_status st, gs_status e) { return st == GS_ERR_NOMEM ? st : e; }
+
+/* "FILE:LINE: entity T (DE N): MSG" for a failed check of entity i; its status, but
+ * GS_ERR_NOMEM stays GS_ERR_NOMEM (the file is not at fault). */
+static gs_status sub_error(ig_reader *r, int i, gs_status st, const char *msg)
+{
+    gs_status e = ig_error(&r->f, r->f.de[i].line, "entity %d (DE %ld): %s", r->f.de[i].type, ig_seq(i), msg);
+    return st == GS_ERR_NOMEM ? st : e;
+}
+
 /* Count one curve or face made from the file; an error beyond the expansion limit. */
 static gs_status count_expansion(ig_reader *r, int i)
 {
@@ -290,7 +302,7 @@ static gs_status read_surface(ig_reader *r, int i, gs_nurbs_surface *s)
     if ((st = need_params(r, i, total, "a 128 of this size")))
         return st;
     if ((st = gs_nurbs_surface_alloc(s, (int)M1, (int)M2, (int)(K1 + 1), (int)(K2 + 1), &e)))
-        return ig_error(f, f->de[i].line, "entity 128 (DE %ld): %s", ig_seq(i), e.msg);
+        return keep_nomem(st, ig_error(f, f->de[i].line, "entity 128 (DE %ld): %s", ig_seq(i), e.msg));
     kw = 10;
     if ((st = reals(r, i, kw, nku, s->knots_u)) || (st = fix_knots(r, i, kw, s->knots_u, (int)nku, "u")))
         return st;
@@ -325,7 +337,7 @@ static gs_status read_surface(ig_reader *r, int i, gs_nurbs_surface *s)
         if (!isfinite(s->cpw[k]))
             return ig_error(f, f->de[i].line, "entity 128 (DE %ld): control points overflow in metres", ig_seq(i));
     if ((st = gs_nurbs_surface_check(s, &e)))
-        return ig_error(f, f->de[i].line, "entity 128 (DE %ld): %s", ig_seq(i), e.msg);
+        return keep_nomem(st, ig_error(f, f->de[i].line, "entity 128 (DE %ld): %s", ig_seq(i), e.msg));
     /* the parameter range U0..U1 x V0..V1: cut out of the knot domain when it lies inside it */
     gs_nurbs_surface_domain(s, &dom[0], &dom[1], &dom[2], &dom[3]);
     for (k = 0; k < 2; k++) {
@@ -342,10 +354,10 @@ static gs_status read_surface(ig_reader *r, int i, gs_nurbs_surface *s)
         }
         gs_nurbs_surface_init(&tmp);
         if (u0 > a + eps && (st = gs_nurbs_surface_split(&tmp, s, s, dir, u0, &e)))
-            return ig_error(f, f->de[i].line, "entity 128 (DE %ld): cutting the parameter range: %s", ig_seq(i), e.msg);
+            return keep_nomem(st, ig_error(f, f->de[i].line, "entity 128 (DE %ld): cutting the parameter range: %s", ig_seq(i), e.msg));
         if (u1 < b - eps && (st = gs_nurbs_surface_split(s, &tmp, s, dir, u1, &e))) {
             gs_nurbs_surface_release(&tmp);
-            return ig_error(f, f->de[i].line, "entity 128 (DE %ld): cutting the parameter range: %s", ig_seq(i), e.msg);
+            return keep_nomem(st, ig_error(f, f->de[i].line, "entity 128 (DE %ld): cutting the parameter range: %s", ig_seq(i), e.msg));
         }
         gs_nurbs_surface_release(&tmp);
     }
@@ -373,7 +385,7 @@ static gs_status place_curve(ig_reader *r, int i, int param_space, gs_nurbs_curv
             return ig_error(&r->f, r->f.de[i].line, "entity %d (DE %ld): control points overflow", r->f.de[i].type,
                             ig_seq(i));
     if ((st = gs_nurbs_curve_check(c, &e)))
-        return ig_error(&r->f, r->f.de[i].line, "entity %d (DE %ld): %s", r->f.de[i].type, ig_seq(i), e.msg);
+        return sub_error(r, i, st, e.msg);
     return GS_OK;
 }
 
@@ -395,7 +407,7 @@ static gs_status read_126(ig_reader *r, int i, gs_nurbs_curve *c)
     if ((st = need_params(r, i, 6 + nk + 4 * (K + 1) + 2, "a 126 of this size")))
         return st;
     if ((st = gs_nurbs_curve_alloc(c, (int)M, (int)(K + 1), &e)))
-        return ig_error(f, f->de[i].line, "entity 126 (DE %ld): %s", ig_seq(i), e.msg);
+        return keep_nomem(st, ig_error(f, f->de[i].line, "entity 126 (DE %ld): %s", ig_seq(i), e.msg));
     if ((st = reals(r, i, kw, nk, c->knots)) || (st = fix_knots(r, i, kw, c->knots, (int)nk, "curve")))
         return st;
     kw += (int)nk;
@@ -418,7 +430,7 @@ static gs_status read_126(ig_reader *r, int i, gs_nurbs_curve *c)
     if ((st = reals(r, i, kw, 2, rng)))
         return st;
     if ((st = gs_nurbs_curve_check(c, &e)))
-        return ig_error(f, f->de[i].line, "entity 126 (DE %ld): %s", ig_seq(i), e.msg);
+        return keep_nomem(st, ig_error(f, f->de[i].line, "entity 126 (DE %ld): %s", ig_seq(i), e.msg));
     gs_nurbs_curve_domain(c, &a, &b);
     eps = 1e-12 * (b - a);
     if (fabs(rng[0] - a) > eps || fabs(rng[1] - b) > eps) {
@@ -426,10 +438,10 @@ static gs_status read_126(ig_reader *r, int i, gs_nurbs_curve *c)
             gs_nurbs_curve tmp;
             gs_nurbs_curve_init(&tmp);
             if (rng[0] > a + eps && (st = gs_nurbs_curve_split(&tmp, c, c, rng[0], &e)))
-                return ig_error(f, f->de[i].line, "entity 126 (DE %ld): cutting the range: %s", ig_seq(i), e.msg);
+                return keep_nomem(st, ig_error(f, f->de[i].line, "entity 126 (DE %ld): cutting the range: %s", ig_seq(i), e.msg));
             if (rng[1] < b - eps && (st = gs_nurbs_curve_split(c, &tmp, c, rng[1], &e))) {
                 gs_nurbs_curve_release(&tmp);
-                return ig_error(f, f->de[i].line, "entity 126 (DE %ld): cutting the range: %s", ig_seq(i), e.msg);
+                return keep_nomem(st, ig_error(f, f->de[i].line, "entity 126 (DE %ld): cutting the range: %s", ig_seq(i), e.msg));
             }
             gs_nurbs_curve_release(&tmp);
         } else {
@@ -449,7 +461,7 @@ static gs_status read_110(ig_reader *r, int i, gs_nurbs_curve *c)
     if ((st = reals(r, i, 1, 6, p)))
         return st;
     if ((st = gs_nurbs_curve_line(c, gs_v3(p[0], p[1], p[2]), gs_v3(p[3], p[4], p[5]), &e)))
-        return ig_error(&r->f, r->f.de[i].line, "entity 110 (DE %ld): %s", ig_seq(i), e.msg);
+        return keep_nomem(st, ig_error(&r->f, r->f.de[i].line, "entity 110 (DE %ld): %s", ig_seq(i), e.msg));
     return GS_OK;
 }
 
@@ -475,7 +487,7 @@ static gs_status read_100(ig_reader *r, int i, gs_nurbs_curve *c)
         while (a1 <= a0)
             a1 += 2 * GS_PI;
     if ((st = gs_nurbs_curve_arc(c, gs_v3(p[1], p[2], p[0]), gs_v3(1, 0, 0), gs_v3(0, 1, 0), rad, a0, a1, &e)))
-        return ig_error(&r->f, r->f.de[i].line, "entity 100 (DE %ld): %s", ig_seq(i), e.msg);
+        return keep_nomem(st, ig_error(&r->f, r->f.de[i].line, "entity 100 (DE %ld): %s", ig_seq(i), e.msg));
     return GS_OK;
 }
 
@@ -506,7 +518,7 @@ static gs_status read_106(ig_reader *r, int i, gs_nurbs_curve *c)
     if ((st = need_params(r, i, k0 - 1 + (long long)stride * n, "this copious data")))
         return st;
     if ((st = gs_nurbs_curve_alloc(c, 1, (int)n, &e)))
-        return ig_error(f, f->de[i].line, "entity 106 (DE %ld): %s", ig_seq(i), e.msg);
+        return keep_nomem(st, ig_error(f, f->de[i].line, "entity 106 (DE %ld): %s", ig_seq(i), e.msg));
     for (k = 0; k < n; k++) {
         double p[3] = {0, 0, zt};
         if ((st = reals(r, i, (int)(k0 + stride * k), ip == 1 ? 2 : 3, p)))
@@ -650,7 +662,7 @@ static gs_status project_curve(ig_reader *r, int de_i, const gs_nurbs_surface *s
     n = 8 * c->degree * spans + 1;
     n = n < IG_PROJ_MIN ? IG_PROJ_MIN : n > IG_PROJ_MAX ? IG_PROJ_MAX : n;
     if ((st = gs_nurbs_curve_alloc(uv, 1, n, &e)))
-        return ig_error(&r->f, r->f.de[de_i].line, "DE %ld: %s", ig_seq(de_i), e.msg);
+        return keep_nomem(st, ig_error(&r->f, r->f.de[de_i].line, "DE %ld: %s", ig_seq(de_i), e.msg));
     for (k = 0; k < s->ncp_u * s->ncp_v; k++) {
         double w = s->cpw[4 * k + 3];
         gs_vec3 q = gs_v3(s->cpw[4 * k] / w, s->cpw[4 * k + 1] / w, s->cpw[4 * k + 2] / w);
@@ -970,7 +982,7 @@ static gs_status finish_face(ig_reader *r, int i, gs_nurbs_face *face)
     one.mat_names = r->md->mat_names;
     if ((st = gs_nurbs_model_check(&one, &e))) {
         gs_nurbs_face_release(face);
-        return ig_error(&r->f, r->f.de[i].line, "entity %d (DE %ld): %s", r->f.de[i].type, ig_seq(i), e.msg);
+        return sub_error(r, i, st, e.msg);
     }
     if ((st = gs_nurbs_model_add_face(r->md, face, &e))) {
         gs_nurbs_face_release(face);
