@@ -50,6 +50,9 @@
 #define GS_SBR_MAX_BOUNCES 16
 #define GS_SBR_RAYS_PER_WAVELENGTH 10.0
 #define GS_SBR_MAX_SUB 16
+/* Rays launched for one frame, at most (covered pixels x sub-rays squared): beyond, GS_ERR_RANGE
+ * before any is traced (docs/limits.md: about a minute of tracing on two cores). */
+#define GS_SBR_MAX_RAYS 5e7
 
 typedef struct gs_sbr {
     size_t n, cap;             /* contributions (one per visible hit of bounce >= 2) */

@@ -443,6 +443,16 @@ gs_status gs_sbr_trace(gs_sbr *s, const gs_tracer *tr, const gs_mesh *m, const g
             smooth = a0.x != a1.x || a0.y != a1.y || a0.z != a1.z || a0.x != a2.x || a0.y != a2.y || a0.z != a2.z;
         }
     }
+    { /* the rays this frame launches, counted before any is traced (docs/limits.md) */
+        size_t pix, covered = 0, npix = (size_t)fb->width * (size_t)fb->height;
+        for (pix = 0; pix < npix; pix++)
+            covered += fb->z[pix] != zc;
+        if ((double)covered * nsub * nsub > GS_SBR_MAX_RAYS)
+            return gs_err_set(err, GS_ERR_RANGE,
+                              "multiple reflections: %.3g rays (%zu pixels x %d x %d sub-rays; limit %.3g, docs/limits.md): "
+                              "lower --ray-density or the image size",
+                              (double)covered * nsub * nsub, covered, nsub, nsub, GS_SBR_MAX_RAYS);
+    }
     for (j = 0; j < fb->height; j++)
         for (i = 0; i < fb->width; i++) {
             size_t pix = (size_t)j * fb->width + (size_t)i;
