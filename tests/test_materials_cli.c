@@ -8,6 +8,18 @@
 
 #include "testutil.h"
 
+
+/* The edge_material note (edge currents dropped on the resistive half: test_edge_materials) out of
+ * a command's messages, so that the checks below see the rest. */
+static void drop_edge_note(char *msg)
+{
+    char *p;
+    while ((p = strstr(msg, "grecosim: warning: edge currents: dropped"))) {
+        char *e = strchr(p, '\n');
+        memmove(p, e ? e + 1 : p + strlen(p), strlen(e ? e + 1 : p + strlen(p)) + 1);
+    }
+}
+
 static char out[1 << 16];
 
 
@@ -67,6 +79,7 @@ int main(void)
              "--out %s --quiet",
              gt_build_path("grecosim"), obj, csv1);
     rc = gt_run(cmd, out, sizeof out);
+    drop_edge_note(out);
     text = slurp(csv1);
     gt_check(rc == 0 && text && gt_count_lines(text) == 1 + 4 * 4 && strstr(text, ",HV,") && strstr(text, ",VH,") && out[0] == 0,
              "two --material flags on an OBJ with usemtl: exit %d, %d CSV lines (header + 4 aspects x 4 pols), no messages (%s)",
@@ -100,6 +113,7 @@ int main(void)
     snprintf(cmd, sizeof cmd, "%s rcs --model %s --freq 3e9 --theta 0:30:10 --pol all --materials %s --out %s --quiet",
              gt_build_path("grecosim"), obj, mat, csv2);
     rc = gt_run(cmd, out, sizeof out);
+    drop_edge_note(out);
     text = slurp(csv2);
     gt_check(rc == 0 && text && strcmp(text, first) == 0 && strstr(out, "'spare' is not in the model") && gt_count_lines(out) == 1,
              "--materials FILE gives the same CSV as the flags; one warning for the unused entry: %.*s", (int)strcspn(out, "\n"),
@@ -107,6 +121,7 @@ int main(void)
     snprintf(cmd, sizeof cmd, "%s rcs --model %s --freq 3e9 --pol all --material ram=resistive:rs=0.5 --out %s --quiet",
              gt_build_path("grecosim"), obj, csv2);
     rc = gt_run(cmd, out, sizeof out);
+    drop_edge_note(out);
     gt_check(rc == 0 && strstr(out, "'metal' of the model has no") && gt_count_lines(out) == 1,
              "a model material without an entry is PEC, with a warning: %.*s", (int)strcspn(out, "\n"), out);
     snprintf(cmd, sizeof cmd,

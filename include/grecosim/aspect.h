@@ -121,7 +121,8 @@ void gs_aspect_opts_init(gs_aspect_opts *o);
 #define GS_WARN_SILHOUETTE_KR 4u    /* silhouette term faded (k R below GS_SIL_KR1 on some segment) */
 #define GS_WARN_SUBPIX_PPW 8u       /* sub-pixel edges dropped (below GS_SUBPIX_MIN_PPW) */
 #define GS_WARN_PO_RES 16u         /* frame under GS_PO_MIN_RES pixels across: drawn again finer */
-#define GS_WARN_COUNT 5
+#define GS_WARN_EDGE_MATERIAL 32u  /* edge currents dropped on edges with a non-PEC face */
+#define GS_WARN_COUNT 6
 /* Name of warning bit i (0..GS_WARN_COUNT-1) as written in the CSV's warnings column. */
 const char *gs_warn_name(int i);
 /* The names of the bits set in w, joined by sep, into buf (empty for none). */
@@ -137,6 +138,7 @@ typedef struct gs_aspect_measures {
     double ppw;                /* fewest pixels per wavelength seen (GS_WARN_PO_PPW, _SUBPIX_PPW) */
     double sil_kr;             /* smallest k R of a faded silhouette segment (GS_WARN_SILHOUETTE_KR) */
     double px;                 /* fewest pixels across a first frame (GS_WARN_PO_RES) */
+    double edges_dropped;      /* most edges dropped at an aspect (GS_WARN_EDGE_MATERIAL) */
 } gs_aspect_measures;
 void gs_aspect_measures_init(gs_aspect_measures *m);
 void gs_aspect_measures_merge(gs_aspect_measures *into, const gs_aspect_measures *from);

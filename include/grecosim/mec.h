@@ -83,6 +83,9 @@ typedef struct gs_mec {
     size_t samples;    /* edge samples tested against the z-buffer */
     size_t hidden;     /* of which occluded */
     size_t skipped;    /* edges without a term at this aspect (re-entrant, along the radar) */
+    const gs_material *mats; /* set before gs_mec_extract (NULL: every face PEC): an edge with a
+                                non-PEC face is dropped, the coefficients being a PEC wedge's */
+    size_t dropped_mat;      /* edges dropped so (the edge_material warning) */
 } gs_mec;
 
 void gs_mec_init(gs_mec *mec);

@@ -57,7 +57,8 @@ const char *const *gs_aspect_term_names(void)
 
 /* ---- warnings ---- */
 
-static const char *const warn_names[GS_WARN_COUNT] = {"po_size", "po_ppw", "silhouette_kr", "subpixel_ppw", "po_res"};
+static const char *const warn_names[GS_WARN_COUNT] = {"po_size", "po_ppw", "silhouette_kr", "subpixel_ppw", "po_res",
+                                                             "edge_material"};
 
 const char *gs_warn_name(int i) { return i >= 0 && i < GS_WARN_COUNT ? warn_names[i] : "?"; }
 
@@ -93,6 +94,10 @@ void gs_warn_describe(int i, double x, char *buf, size_t n)
         snprintf(buf, n, "PO pixel sum: the frame is %.3g pixels across (under %d): drawn again at %d", x,
                  GS_PO_MIN_RES, GS_ASPECT_FINE_RES);
         break;
+    case 5:
+        snprintf(buf, n, "edge currents: dropped on %.0f edges with a non-PEC face (the equivalent currents are a PEC "
+                 "wedge's)", x);
+        break;
     default:
         snprintf(buf, n, "unknown warning %d", i);
         break;
@@ -103,6 +108,7 @@ void gs_aspect_measures_init(gs_aspect_measures *m)
 {
     m->warnings = 0;
     m->size_wavelengths = m->ppw = m->sil_kr = m->px = INFINITY;
+    m->edges_dropped = 0;
 }
 
 void gs_aspect_measures_merge(gs_aspect_measures *into, const gs_aspect_measures *from)
@@ -112,6 +118,7 @@ void gs_aspect_measures_merge(gs_aspect_measures *into, const gs_aspect_measures
     into->ppw = fmin(into->ppw, from->ppw);
     into->sil_kr = fmin(into->sil_kr, from->sil_kr);
     into->px = fmin(into->px, from->px);
+    into->edges_dropped = fmax(into->edges_dropped, from->edges_dropped);
 }
 
 double gs_aspect_measures_value(const gs_aspect_measures *m, int i)
@@ -122,6 +129,7 @@ double gs_aspect_measures_value(const gs_aspect_measures *m, int i)
     case 3: return m->ppw;
     case 2: return m->sil_kr;
     case 4: return m->px;
+    case 5: return m->edges_dropped;
     default: return NAN;
     }
 }

@@ -195,7 +195,7 @@ gs_status gs_mec_extract(gs_mec *mec, const gs_mesh *m, const gs_view *v, const 
     gs_status st;
 
     mec->n = 0;
-    mec->samples = mec->hidden = mec->skipped = 0;
+    mec->samples = mec->hidden = mec->skipped = mec->dropped_mat = 0;
     if (!(freq_max_hz > 0))
         return gs_err_set(err, GS_ERR_ARG, "edge currents: frequency %g Hz is not positive", freq_max_hz);
     step = GS_MEC_SAMPLE_LAMBDA * GS_C0 / freq_max_hz;
@@ -210,6 +210,12 @@ gs_status gs_mec_extract(gs_mec *mec, const gs_mesh *m, const gs_view *v, const 
         long ns, i, run = -1;
         if (!(L > 0) || ed->face[0] < 0)
             continue;
+        if (mec->mats && m->mat &&
+            (!gs_material_is_pec(&mec->mats[m->mat[ed->face[0]]]) ||
+             (has1 && !gs_material_is_pec(&mec->mats[m->mat[ed->face[1]]])))) {
+            mec->dropped_mat++; /* a PEC wedge's currents do not hold on a coated or resistive face */
+            continue;
+        }
         t = gs_v3_scale(gs_v3_sub(b, a), 1.0 / L);
         if (!into_face(m, ed->face[0], a, t, &d0) || (has1 && !into_face(m, ed->face[1], a, t, &d1))) {
             mec->skipped++;

@@ -9,6 +9,7 @@
 
 #include "grecosim/mec.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,6 +46,7 @@ static gs_status edge_prepare(void *state, gs_aspect_ctx *c, gs_err *err)
     edge_state *s = state;
     const gs_aspect_in *in = c->in;
     gs_status st;
+    s->mec.mats = c->o->materials.mats; /* edges with a non-PEC face are dropped, with a warning */
     st = c->o->edge_currents.mode == GS_EDGES_MEC ? gs_mec_extract(&s->mec, c->mesh, in->v, in->fb, in->freq_max_hz, err)
                                                  : gs_mec_extract_bitmap(&s->mec, in->v, in->fb, err);
     if (!st && second_order(c))
@@ -64,7 +66,14 @@ static gs_status edge_add(void *state, gs_aspect_ctx *c, gs_err *err)
         s->cap = 3 * nf;
     }
     memset(s->emec, 0, 3 * nf * sizeof *s->emec);
+    if (c->o->edge_currents.mode == GS_EDGES_BITMAP && gs_materials_active(c->mesh, c->o->materials.mats))
+        s->mec.n = 0, s->mec.dropped_mat = 1; /* image edges have no face to tell: none on a non-PEC model */
     gs_mec_integral(&s->mec, c->in->freq_hz, nf, s->emec);
+    if (s->mec.dropped_mat) {
+        for (f = 0; f < nf; f++)
+            c->rows[f].warnings |= GS_WARN_EDGE_MATERIAL;
+        c->out->meas.edges_dropped = fmax(c->out->meas.edges_dropped, (double)s->mec.dropped_mat);
+    }
     if (second_order(c))
         gs_mec2_integral(&s->mec2, c->in->freq_hz, nf, s->emec);
     for (f = 0; f < nf; f++) {
