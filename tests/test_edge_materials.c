@@ -6,10 +6,18 @@
  * power reflection of such a sheet, |Gamma|^2 = 1 / (1 + 2 R cos(theta_i))^2 with cos(theta_i) >=
  * 0.01 (a bound independent of the code: before, its edges alone gave -45 dBsm); the PEC cylinder
  * carries no such warning.
+ *
+ * And the silhouette term has no size-independent floor: a 1 um sphere at 1 GHz (k a = 2.1e-5;
+ * it read 0.0018 m^2) must read PO's small-sphere value pi a^2 (k a)^2 (1 - 2/9 (k a)^2) (the
+ * expansion of (1 - sin 2ka / ka + sin^2 ka / ka^2) pi a^2) within 5 %, flagged po_size (the
+ * physical answer, Rayleigh's 9 pi a^2 (k a)^4, is printed: PO does not hold there).
  */
 #include "testutil.h"
 
 #include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 #include <stdio.h>
 #include <string.h>
 
@@ -48,5 +56,17 @@ int main(void)
              "'%s', stderr names the drop",
              s_res, 10 * log10(s_res), s_pec, bound, wr);
     gt_check(!strstr(wp, "edge_material"), "PEC cylinder: no edge_material warning ('%s')", wp);
+    {
+        const double a = 1e-6, k = 2 * M_PI * 1e9 / 299792458.0, ka = k * a;
+        double po = M_PI * a * a * ka * ka * (1 - 2.0 / 9.0 * ka * ka), ray = 9 * M_PI * a * a * pow(ka, 4), s;
+        char w[128];
+        snprintf(cmd, sizeof cmd, "%s rcs --target sphere:r=1e-6 --freq 1e9 --pol VV", cli);
+        rc1 = gt_run2(cmd, out, sizeof out, NULL, 0);
+        s = sigma_of(out, w, sizeof w);
+        gt_check(rc1 == 0 && fabs(s / po - 1) <= 0.05 && strstr(w, "po_size"),
+                 "1 um sphere at 1 GHz: sigma %.4g m^2 vs PO pi a^2 (ka)^2 (1 - 2/9 (ka)^2) = %.4g (ratio %.4f, within 5 %%; "
+                 "Rayleigh %.3g; warnings '%s')",
+                 s, po, s / po, ray, w);
+    }
     return gt_finish("test_edge_materials");
 }
