@@ -154,6 +154,8 @@ static gs_status p_trace(gs_err *e)
     gs_machine_default(&m);
     st = gs_trace_read(trc, &b, e);
     if (!st)
+        st = gs_trace_check_work(trc, &b, e);
+    if (!st)
         st = gs_hw_execute(&m, &b, &fb, &s, e);
     gs_frame_release(&fb);
     gs_cmdbuf_release(&b);

@@ -115,10 +115,13 @@ gs_status gs_trace_write(const char *path, const gs_cmdbuf *b, gs_err *err);
 gs_status gs_trace_read(const char *path, gs_cmdbuf *b, gs_err *err);
 /* Pixel work a stream asks for, counted before it runs: every CLEAR and READBACK its viewport's
  * pixels, a new frame buffer its pixels, every triangle and line the pixels of its window-space
- * bounding box within the viewport.  gs_trace_read refuses a trace above GS_TRACE_MAX_WORK
- * (GS_ERR_RANGE "FILE: ... pixels of work (limit ...)"; docs/limits.md). */
-#define GS_TRACE_MAX_WORK 4e8
+ * bounding box within the viewport. */
 double gs_cmd_pixel_work(const gs_cmdbuf *b);
+/* Before replaying a trace read from path: GS_OK, or GS_ERR_RANGE "PATH: ... pixels of work
+ * (limit ...)" above GS_TRACE_MAX_WORK (docs/limits.md).  gs_trace_read itself reads any stream
+ * bit for bit. */
+#define GS_TRACE_MAX_WORK 4e8
+gs_status gs_trace_check_work(const char *path, const gs_cmdbuf *b, gs_err *err);
 
 /* ---- lines (vectors) on the functional path ---- */
 typedef struct gs_hw_line {

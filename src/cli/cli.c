@@ -288,7 +288,11 @@ gs_status cli_load_iges(const char *path, double chord_m, double fmax_hz, gs_mes
         return st;
     }
     st = gs_nurbs_model_tessellate(&md, cli_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
-    if (st && err) { /* name the file */
+    if (!st && m->nfaces == 0) {
+        gs_mesh_release(m);
+        st = gs_err_set(err, GS_ERR_PARSE, "%s: the model has no faces after tessellation", path);
+    }
+    if (st && err && !strstr(err->msg, path)) { /* name the file */
         char msg[GS_ERR_MSG_MAX];
         snprintf(msg, sizeof msg, "%s", err->msg);
         gs_err_set(err, st, "%s: %s", path, msg);

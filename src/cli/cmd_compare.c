@@ -105,6 +105,8 @@ int cmd_compare(cli_cmd *cmd)
         return rc;
     if (fs && (gs_parse_double(fs, &freq) || !(freq > 0)))
         return cli_usage_error("--freq: '%s' must be a positive frequency in Hz", fs);
+    if ((rc = cli_check_outputs(&json, 1)))
+        return rc;
     if ((st = cli_load_machine(cmd, &mach, &err)))
         return cli_fail(st, &err);
     gs_mesh_init(&mesh);

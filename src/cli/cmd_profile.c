@@ -71,7 +71,8 @@ static gs_status frame_stream(const cli_cmd *cmd, gs_cmdbuf *b, gs_err *err)
     if (trace) {
         if (cli_get(cmd, "target") || cli_get(cmd, "model"))
             return gs_err_set(err, GS_ERR_ARG, "%s: --trace replays a recorded frame: give no --target or --model", cmd->name);
-        return gs_trace_read(trace, b, err);
+        st = gs_trace_read(trace, b, err);
+        return st ? st : gs_trace_check_work(trace, b, err);
     }
     if (fs && (gs_parse_double(fs, &freq) || !(freq > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--freq: '%s' must be a positive frequency in Hz", fs);

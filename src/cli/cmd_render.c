@@ -44,6 +44,8 @@ static gs_status replay(const char *path, const gs_machine *mach, int sim, gs_fr
     gs_status st;
     gs_cmdbuf_init(&b);
     st = gs_trace_read(path, &b, err);
+    if (!st)
+        st = gs_trace_check_work(path, &b, err);
     if (!st) {
         if (sim) {
             gs_sim_stats ss;

@@ -683,11 +683,28 @@ static double pilot_min_sine(const ssi_ctx *x, const ipt *seed, double tol)
     return smin;
 }
 
+/* GS_ERR_RANGE when steps of rho on surfaces x->scale across would need more than
+ * GS_SSI_MAX_POINTS points for a curve as long as pi x the scale (docs/limits.md). */
+static gs_status check_steps(const ssi_ctx *x, double rho, gs_err *err)
+{
+    if (!(GS_PI * x->scale / rho <= GS_SSI_MAX_POINTS))
+        return gs_err_set(err, GS_ERR_RANGE,
+                          "ssi: steps of %.3g m on surfaces %.3g m across would need about %.3g points per component "
+                          "(limit %d): raise --eps",
+                          rho, x->scale, GS_PI * x->scale / rho, GS_SSI_MAX_POINTS);
+    return GS_OK;
+}
+
 static gs_status march_component(const ssi_ctx *x, const ipt *seed, double tol_c, dense_comp *dc, gs_err *err)
 {
-    double c = fmin(1.0, 0.9 * pilot_min_sine(x, seed, tol_c));
+    double c, L0, rho0;
     gs_status st = GS_OK;
     memset(dc, 0, sizeof *dc);
+    /* the largest step any sine allows, before the pilot march */
+    step_from_k1(x->kmax_a + x->kmax_b, tol_c, x->scale, &L0, &rho0);
+    if ((st = check_steps(x, rho0, err)) != GS_OK)
+        return st;
+    c = fmin(1.0, 0.9 * pilot_min_sine(x, seed, tol_c));
     if (c < GS_SSI_SIN_TANGENT)
         c = GS_SSI_SIN_TANGENT;
     for (;;) {
@@ -697,6 +714,10 @@ static gs_status march_component(const ssi_ctx *x, const ipt *seed, double tol_c
         memset(&fw, 0, sizeof fw);
         memset(&bw, 0, sizeof bw);
         step_from_k1(k1, tol_c, x->scale, &L, &rho);
+        /* a priori: a curve about as long as the smaller surface's box is round, pi x its
+         * diagonal, in steps of rho; counted again as the points are made */
+        if ((st = check_steps(x, rho, err)) != GS_OK)
+            return st;
         if ((st = march_branch(x, seed, seed->t, c, rho, k1, 1, &fw, err)) != GS_OK) {
             vec_free(&fw.pts);
             return st;

@@ -293,6 +293,17 @@ double gs_cmd_pixel_work(const gs_cmdbuf *b)
     return work;
 }
 
+gs_status gs_trace_check_work(const char *path, const gs_cmdbuf *b, gs_err *err)
+{
+    double w = gs_cmd_pixel_work(b);
+    if (!(w <= GS_TRACE_MAX_WORK))
+        return gs_err_set(err, GS_ERR_RANGE,
+                          "%s: the trace asks for %.3g pixels of work (clears, read-backs and primitives' boxes; limit "
+                          "%.3g, docs/limits.md)",
+                          path, w, GS_TRACE_MAX_WORK);
+    return GS_OK;
+}
+
 gs_status gs_trace_read(const char *path, gs_cmdbuf *b, gs_err *err)
 {
     char *data = NULL;
@@ -306,10 +317,6 @@ gs_status gs_trace_read(const char *path, gs_cmdbuf *b, gs_err *err)
     gs_cmdbuf_init(&tmp);
     rc = parse(path, (const unsigned char *)data, size, &tmp, err);
     free(data);
-    if (rc == GS_OK && !(gs_cmd_pixel_work(&tmp) <= GS_TRACE_MAX_WORK))
-        rc = gs_err_set(err, GS_ERR_RANGE, "%s: the trace asks for %.3g pixels of work (clears, read-backs and "
-                        "primitives' boxes; limit %.3g, docs/limits.md)", path, gs_cmd_pixel_work(&tmp),
-                        GS_TRACE_MAX_WORK);
     if (rc != GS_OK) {
         gs_cmdbuf_release(&tmp);
         return rc;

@@ -1,5 +1,6 @@
-/* Trace files (gs_trace_read), each one read replayed on the functional interpreter of the
- * default machine (gs_hw_execute). */
+/* Trace files (gs_trace_read), each one read and within the work limit (gs_trace_check_work)
+ * replayed on the functional interpreter of the default machine (gs_hw_execute), as
+ * render --trace does. */
 #include "fuzz.h"
 #include "grecosim/cmd.h"
 #include "grecosim/hw.h"
@@ -18,7 +19,7 @@ static int fuzz_trace(const uint8_t *data, size_t size)
         return 0;
     gs_cmdbuf_init(&b);
     gs_machine_default(&m);
-    if (gs_trace_read(p, &b, &err) == GS_OK)
+    if (gs_trace_read(p, &b, &err) == GS_OK && gs_trace_check_work(p, &b, &err) == GS_OK)
         (void)gs_hw_execute(&m, &b, &fb, &st, &err);
     gs_frame_release(&fb);
     gs_cmdbuf_release(&b);
