@@ -1,5 +1,6 @@
 # grecosim build.  `make` builds build/grecosim and build/libgrecosim.a; `make test` runs every
-# test; `make run` runs the default job; `make bench` the benchmarks.
+# test; `make run` runs the default job; `make bench` the benchmarks; `make fuzz [FUZZ_S=N]` the fuzzers
+# (tests/fuzz/, docs/limits.md; needs clang).
 #
 # Knobs:  WITH_PNG, WITH_OSMESA, WITH_OPENEXR, WITH_GLFW, WITH_OPENCL, WITH_EMBREE,
 #         WITH_FFTW, WITH_HDF5, WITH_NLOPT = yes|no|auto   NODEPS=1 (skip tools/install-deps.sh)

@@ -17,6 +17,7 @@
 
 #include "grecosim/driver.h"
 #include "grecosim/exr.h"
+#include "grecosim/file.h"
 #include "grecosim/material.h"
 #include "grecosim/nurbs_model.h"
 #include "grecosim/render.h"
@@ -53,19 +54,12 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* The file's bytes (gs_read_file: the caller frees), NULL if it cannot be read. */
 static unsigned char *slurp(const char *path, size_t *n)
 {
-    FILE *f = fopen(path, "rb");
-    unsigned char *b = NULL;
-    long sz;
-    if (!f)
-        return NULL;
-    if (fseek(f, 0, SEEK_END) == 0 && (sz = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0 &&
-        (b = malloc((size_t)sz + 1)) != NULL) {
-        *n = fread(b, 1, (size_t)sz, f);
-    }
-    fclose(f);
-    return b;
+    char *d = NULL;
+    gs_err e;
+    return gs_read_file(path, &d, n, &e) == GS_OK ? (unsigned char *)d : NULL;
 }
 
 static void put(const char *dir, const char *name, const void *data, size_t n)
