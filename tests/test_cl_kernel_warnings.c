@@ -73,7 +73,7 @@ int main(void)
     int v;
     snprintf(cache, sizeof cache, "%s/pocl-cache", gt_tmpdir());
     setenv("POCL_CACHE_DIR", cache, 1); /* cold: nothing built before */
-    snprintf(path, sizeof path, "%s/po.cl", GS_KERNEL_DIR);
+    snprintf(path, sizeof path, "src/greco/po.cl"); /* make test runs from the source tree */
     if (!(f = fopen(path, "rb")))
         return gt_check(0, "%s readable", path), gt_finish("test_cl_kernel_warnings");
     len = fread(src, 1, sizeof src - 1, f);

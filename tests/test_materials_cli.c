@@ -95,7 +95,9 @@ int main(void)
         const char *p = strchr(first, '\n');
         int rows = 0, recip = 1, split = 0;
         double vv = 0;
-        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,%31[^,],%lf,%lf", &th, &ph, &f, pol, &sig, db, &re, &im) == 8) {
+        /* rcs_dbsm is empty for a zero sigma (docs/conventions.md): parsed around */
+        while (p && sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,%31[^,],%lf,%lf", &th, &ph, &f, pol, &sig, db, &re, &im) +
+                            (sscanf(p + 1, "%lf,%lf,%lf,%2s,%lf,,%lf,%lf", &th, &ph, &f, pol, &sig, &re, &im) == 7 ? 8 : 0) >= 8) {
             rows++;
             if (strcmp(pol, "VV") == 0)
                 vv = sig;

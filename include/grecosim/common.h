@@ -60,9 +60,21 @@ gs_vec3 gs_radar_dir(double theta_rad, double phi_rad);   /* r: target -> radar 
 gs_vec3 gs_theta_hat(double theta_rad, double phi_rad);   /* V */
 gs_vec3 gs_phi_hat(double theta_rad, double phi_rad);     /* H */
 
-/* Parse a finite double / a (signed, decimal) integer fully, no trailing junk: 0 on success, -1 otherwise. */
+/* Parse a finite decimal double / a (signed, decimal) integer fully, no trailing junk: 0 on success,
+ * -1 otherwise.  Hex ("0x10"), "inf", "nan" and white space are not numbers; subnormals are. */
 int gs_parse_double(const char *s, double *out);
 int gs_parse_int(const char *s, long *out);
+/* A frequency in Hz: a decimal number with an optional unit Hz, kHz, MHz or GHz (any case, no
+ * space): "9.92GHz" gives the same double as "9.92e9". */
+int gs_parse_freq(const char *s, double *hz);
+
+/* sin and cos of x[0..n) into s, c (either may be NULL), in blocks the compiler can keep in
+ * vector registers: Cody-Waite reduction by pi/2 in three parts (exact products for |x| below
+ * GS_SINCOS_FAST_MAX) and the fdlibm kernel polynomials on [-pi/4, pi/4]; within 2^-52 absolute
+ * of libm (tests/test_po_unit.c checks it); beyond GS_SINCOS_FAST_MAX, and for non-finite x, libm.
+ * The same x gives the same bits whatever n and the position in the array. */
+#define GS_SINCOS_FAST_MAX 1.0e6
+void gs_sincos_n(const double *x, size_t n, double *s, double *c);
 
 /* Trim leading and trailing white space (isspace) in place; returns the new start. */
 char *gs_str_trim(char *s);

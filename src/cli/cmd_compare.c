@@ -14,7 +14,8 @@
 
 static cli_opt compare_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
     {"freq", "F", "frequency of the RCS, Hz; sizes pixels with --ppw (default 10e9, pixels from --res)", NULL, NULL},
@@ -22,7 +23,7 @@ static cli_opt compare_opts[] = {
     {"res", "N", "pixels across the larger projected extent (default 256 without --freq)", NULL, NULL},
     {"max-res", "N", "largest image width or height, pixels (default 4096, at most 8192)", NULL, NULL},
     {"chord", "M", "chordal error of built-in targets, m (default wavelength/300, or size/2000)", NULL, NULL},
-    {"machine", "FILE", "accelerator description (default hw/machines/default.ini, built in)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (default hw/machines/default.ini, built in)", NULL, NULL},
     {"a", "R", "first renderer: fast, sim, osmesa or osmesa-gl (default fast)", NULL, NULL},
     {"b", "R", "second renderer: fast, sim, osmesa or osmesa-gl (default osmesa)", NULL, NULL},
     CLI_TERM_OPTS,
@@ -32,7 +33,7 @@ static cli_opt compare_opts[] = {
 cli_cmd cli_cmd_compare = {
     "compare",
     "(--target SPEC | --model FILE) --theta T --phi P [--freq F] [--res N] --a R --b R\n"
-    "                        [--machine FILE] [--json FILE]",
+    "                        [--machine NAME|FILE] [--json FILE]",
     "two renderers on the same view: coverage, depth, colour and RCS differences",
     "Render the same view with renderers A and B (fast, sim, osmesa: Mesa's OpenGL off-screen,\n"
     "fed the hardware's snapped vertices; osmesa-gl: object metres through GL's own matrices) and\n"
@@ -103,7 +104,7 @@ int cmd_compare(cli_cmd *cmd)
 
     if ((rc = compare_renderer("a", na, &ra)) || (rc = compare_renderer("b", nb, &rb)))
         return rc;
-    if (fs && (gs_parse_double(fs, &freq) || !(freq > 0)))
+    if (fs && (gs_parse_freq(fs, &freq) || !(freq > 0)))
         return cli_usage_error("--freq: '%s' must be a positive frequency in Hz", fs);
     if ((rc = cli_check_outputs(&json, 1)))
         return rc;

@@ -9,9 +9,10 @@
 
 static cli_opt profile_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"trace", "FILE", "a recorded command stream (grecosim trace record) instead of a target", NULL, NULL},
-    {"machine", "FILE", "accelerator description, e.g. hw/machines/vgx.ini (required)", NULL, NULL},
+    {"machine", "NAME|FILE", "accelerator description: a name (vgx: machines/vgx.ini in the data folders) or a file (required)", NULL, NULL},
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
     {"freq", "F", "frequency, Hz: sizes pixels with --ppw and the chordal error", NULL, NULL},
@@ -37,7 +38,8 @@ cli_cmd cli_cmd_profile = {"profile",
 
 static cli_opt trace_opts[] = {
     {"target", "SPEC", "built-in target, e.g. sphere:r=1 (see 'grecosim targets')", NULL, NULL},
-    {"model", "FILE", "model file: .stl or .obj in metres, or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    {"model", "FILE", "model file: .stl or .obj (metres, or --unit), or .igs/.iges (IGES NURBS, its units)", NULL, NULL},
+    CLI_UNIT_OPTS,
     {"theta", "T", "theta of the radar direction, degrees (default 0)", NULL, NULL},
     {"phi", "P", "phi of the radar direction, degrees (default 0)", NULL, NULL},
     {"freq", "F", "frequency, Hz: sizes pixels with --ppw and the chordal error", NULL, NULL},
@@ -74,7 +76,7 @@ static gs_status frame_stream(const cli_cmd *cmd, gs_cmdbuf *b, gs_err *err)
         st = gs_trace_read(trace, b, err);
         return st ? st : gs_trace_check_work(trace, b, err);
     }
-    if (fs && (gs_parse_double(fs, &freq) || !(freq > 0)))
+    if (fs && (gs_parse_freq(fs, &freq) || !(freq > 0)))
         return gs_err_set(err, GS_ERR_ARG, "--freq: '%s' must be a positive frequency in Hz", fs);
     gs_mesh_init(&mesh);
     if (!(st = cli_load_target(cmd, freq, &mesh, err)) && !(st = cli_view(cmd, &mesh, 512, &v, &capped, err)))

@@ -181,7 +181,8 @@ static gs_status frame_reserve(gs_po_frame *pf, size_t n, double pixel_m, int wi
     return GS_OK;
 }
 
-gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err)
+static gs_status decode_one(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window,
+                            const unsigned char *map, gs_err *err)
 {
     size_t npix = (size_t)fb->width * (size_t)fb->height, p, n = 0;
     uint32_t zc = gs_frame_zclear(fb);
@@ -192,7 +193,7 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
     unsigned c;
 
     for (p = 0; p < npix; p++)
-        n += fb->z[p] != zc;
+        n += fb->z[p] != zc && !(map && (map[p] & GS_PIX_FACET));
     if (frame_reserve(pf, n, v->pixel_m, window, err))
         return GS_ERR_NOMEM;
     if (n == 0)
@@ -208,12 +209,18 @@ gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view 
         lut[c] = 2.0 * (double)c / cmax - 1.0;
     for (j = 0, p = 0; j < fb->height; j++)
         for (i = 0; i < fb->width; i++, p++) {
-            if (fb->z[p] == zc)
+            if (fb->z[p] == zc || (map && (map[p] & GS_PIX_FACET)))
                 continue;
-            pf->n += decode_pixel(fb, p, lut, window && curved[p], v->hmax_m, hscale, pf, pf->n);
+            pf->n += decode_pixel(fb, p, lut, window && curved[p] && !(map && (map[p] & GS_PIX_FLAT)), v->hmax_m,
+                                  hscale, pf, pf->n);
         }
     free(curved);
     return GS_OK;
+}
+
+gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err)
+{
+    return decode_one(pf, fb, v, window, NULL, err);
 }
 
 /* ---- gs_po_frame_decode_mt: the same decode in bands of rows ---- */
@@ -225,6 +232,7 @@ typedef struct dec_band {
     int j0, j1, window, phase;
     unsigned char *curved, *tmp, *pairs; /* width * height each (window) */
     const double *lut;
+    const unsigned char *map; /* GS_PIX_* per pixel, or NULL */
     double lim2, hscale;
     size_t ncov, off, nout; /* covered pixels of the band, where its entries start, how many it wrote */
 } dec_band;
@@ -239,7 +247,7 @@ static void dec_count(dec_band *b)
     uint32_t zc = gs_frame_zclear(fb);
     size_t p, p0 = (size_t)b->j0 * fb->width, p1 = (size_t)b->j1 * fb->width, n = 0;
     for (p = p0; p < p1; p++)
-        n += fb->z[p] != zc;
+        n += fb->z[p] != zc && !(b->map && (b->map[p] & GS_PIX_FACET));
     b->ncov = n;
 }
 
@@ -304,9 +312,10 @@ static void dec_decode(dec_band *b)
     uint32_t zc = gs_frame_zclear(fb);
     size_t p, p0 = (size_t)b->j0 * fb->width, p1 = (size_t)b->j1 * fb->width, q = b->off;
     for (p = p0; p < p1; p++) {
-        if (fb->z[p] == zc)
+        if (fb->z[p] == zc || (b->map && (b->map[p] & GS_PIX_FACET)))
             continue;
-        q += decode_pixel(fb, p, b->lut, b->window && b->curved[p], b->v->hmax_m, b->hscale, pf, q);
+        q += decode_pixel(fb, p, b->lut, b->window && b->curved[p] && !(b->map && (b->map[p] & GS_PIX_FLAT)),
+                          b->v->hmax_m, b->hscale, pf, q);
     }
     b->nout = q - b->off;
 }
@@ -334,6 +343,12 @@ static void dec_phase(dec_band *b, int n, int phase)
 gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, int threads,
                                 gs_err *err)
 {
+    return gs_po_frame_decode_map_mt(pf, fb, v, window, NULL, threads, err);
+}
+
+gs_status gs_po_frame_decode_map_mt(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window,
+                                    const unsigned char *map, int threads, gs_err *err)
+{
     dec_band b[GS_MAX_THREADS];
     size_t npix = (size_t)fb->width * (size_t)fb->height, n = 0, dst;
     double lut[1 << 12], cmax = (double)((1u << fb->colour_bits) - 1);
@@ -344,7 +359,7 @@ gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_vi
     if (nb > fb->height / 8)
         nb = fb->height / 8;
     if (nb <= 1 || npix < 65536)
-        return gs_po_frame_decode(pf, fb, v, window, err);
+        return decode_one(pf, fb, v, window, map, err);
     memset(b, 0, sizeof b);
     for (c = 0; c < (1u << fb->colour_bits) && c < (1u << 12); c++)
         lut[c] = 2.0 * (double)c / cmax - 1.0;
@@ -356,6 +371,7 @@ gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_vi
         b[k].j1 = (int)((long)fb->height * (k + 1) / nb);
         b[k].window = window;
         b[k].lut = lut;
+        b[k].map = map;
         b[k].lim2 = (2 - 2 * GS_PO_SMOOTH_COS) * half * half;
         b[k].hscale = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
     }
@@ -398,29 +414,50 @@ gs_status gs_po_frame_decode_mt(gs_po_frame *pf, const gs_frame *fb, const gs_vi
     return GS_OK;
 }
 
-static double sinc(double u)
+/* sin(u)/u from the sine s of u: 1 - u^2/6 for |u| < 1e-4 */
+static inline double sinc_of(double u, double s) { return fabs(u) < 1e-4 ? 1.0 - u * u / 6.0 : s / u; }
+
+void gs_po_block(const gs_po_frame *pf, gs_quad quad, double k, size_t i0, size_t n, double *t, double *u)
 {
-    if (fabs(u) < 1e-4)
-        return 1.0 - u * u / 6.0;
-    return sin(u) / u;
+    double ph[GS_PO_BLOCK], a[GS_PO_BLOCK], b[GS_PO_BLOCK], sa[GS_PO_BLOCK], sb[GS_PO_BLOCK];
+    double kd = k * pf->pixel_m;
+    size_t j;
+    if (n == 0 || n > GS_PO_BLOCK)
+        return;
+    for (j = 0; j < n; j++) {
+        ph[j] = 2.0 * k * pf->h_m[i0 + j];
+        a[j] = kd * pf->sx[i0 + j];
+        b[j] = kd * pf->sy[i0 + j];
+    }
+    gs_sincos_n(ph, n, u, t); /* u = sin, t = cos, weighted below */
+    if (quad == GS_QUAD_SINC) {
+        gs_sincos_n(a, n, sa, NULL);
+        gs_sincos_n(b, n, sb, NULL);
+    }
+    for (j = 0; j < n; j++) {
+        double w = quad == GS_QUAD_SINC ? sinc_of(a[j], sa[j]) * sinc_of(b[j], sb[j]) : 1.0;
+        if (pf->has_w)
+            w *= pf->w[i0 + j];
+        t[j] *= w;
+        u[j] *= w;
+    }
 }
 
 void gs_po_integral(const gs_po_frame *pf, gs_quad quad, const double *freq_hz, size_t nfreq,
                     double complex *I_out)
 {
-    size_t f, p;
-    double d2 = pf->pixel_m * pf->pixel_m;
+    size_t f, p, j;
+    double d2 = pf->pixel_m * pf->pixel_m, t[GS_PO_BLOCK], u[GS_PO_BLOCK];
     for (f = 0; f < nfreq; f++) {
         double k = 2.0 * GS_PI * freq_hz[f] / GS_C0;
-        double kd = k * pf->pixel_m;
         double re = 0, im = 0;
-        for (p = 0; p < pf->n; p++) {
-            double ph = 2.0 * k * pf->h_m[p];
-            double w = quad == GS_QUAD_SINC ? sinc(kd * pf->sx[p]) * sinc(kd * pf->sy[p]) : 1.0;
-            if (pf->has_w)
-                w *= pf->w[p];
-            re += w * cos(ph);
-            im += w * sin(ph);
+        for (p = 0; p < pf->n; p += GS_PO_BLOCK) {
+            size_t n = pf->n - p < GS_PO_BLOCK ? pf->n - p : GS_PO_BLOCK;
+            gs_po_block(pf, quad, k, p, n, t, u);
+            for (j = 0; j < n; j++) {
+                re += t[j];
+                im += u[j];
+            }
         }
         I_out[f] = d2 * (re + I * im);
     }
@@ -460,11 +497,9 @@ void gs_po_integral_mt(const gs_po_frame *pf, gs_quad quad, const double *freq_h
 
 double complex gs_po_pixel_term(const gs_po_frame *pf, gs_quad quad, double freq_hz, size_t i)
 {
-    double k = 2.0 * GS_PI * freq_hz / GS_C0, kd = k * pf->pixel_m, ph = 2.0 * k * pf->h_m[i];
-    double w = quad == GS_QUAD_SINC ? sinc(kd * pf->sx[i]) * sinc(kd * pf->sy[i]) : 1.0;
-    if (pf->has_w)
-        w *= pf->w[i];
-    return pf->pixel_m * pf->pixel_m * w * (cos(ph) + I * sin(ph));
+    double k = 2.0 * GS_PI * freq_hz / GS_C0, t, u;
+    gs_po_block(pf, quad, k, i, 1, &t, &u); /* the sum's term, bit for bit */
+    return pf->pixel_m * pf->pixel_m * (t + I * u);
 }
 
 void gs_po_smatrix_pec(double complex Ipo, double freq_hz, gs_smatrix *S)
