@@ -92,7 +92,7 @@ typedef struct gs_tess_report {
  * edges marked with gs_mesh_find_edges (crease angle as built-in targets).  rep may be NULL.
  * GS_ERR_ARG for a bad model or tolerance, GS_ERR_RANGE if a face would need more than
  * GS_TESS_MAX_TRIS triangles at this tolerance (message gives the count), GS_ERR_NOMEM. */
-#define GS_TESS_MAX_TRIS 5000000
+#define GS_TESS_MAX_TRIS 2000000
 gs_status gs_nurbs_model_tessellate(const gs_nurbs_model *md, double chord_m, gs_mesh *out,
                                     gs_tess_report *rep, gs_err *err);
 
