@@ -75,7 +75,8 @@ int main(void)
         /* a fresh XDG_CACHE_HOME is also PoCL's: its cold compile leaks inside libpocl, which a
          * sanitizer build would report (detect_leaks=0 for this run; ignored without ASan) */
         snprintf(cmd, sizeof cmd,
-                 "ASAN_OPTIONS=detect_leaks=0 XDG_CACHE_HOME=%s/xdg %s rcs --target sphere:r=0.5 --freq 3e9 --compute opencl",
+                 "ASAN_OPTIONS=detect_leaks=0 XDG_CACHE_HOME=%s/xdg env -u GS_CL_CACHE %s rcs --target sphere:r=0.5 --freq 3e9 "
+                 "--compute opencl",
                  gt_tmpdir(), cli);
         rc = gt_run(cmd, out, sizeof out);
         snprintf(cmd, sizeof cmd, "ls %s/xdg/grecosim/po-*.bin", gt_tmpdir());
