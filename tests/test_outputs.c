@@ -189,8 +189,17 @@ int main(void)
         } else {
             snprintf(cmd, sizeof cmd, "%s rcs --target sphere --freq 1e9 --phi 0:359:1 --pol all --out %s/x.csv", cli, full);
             rc = gt_run(cmd, out, sizeof out);
-            gt_check(rc == 2 && one_line(out) && strstr(out, "No space") && gt_count_files(full) == 0,
-                     "--out on a full 16 KiB tmpfs: exit %d (2), %d files left: %s", rc, gt_count_files(full), out);
+            {
+                /* the journal of the finished aspects (x.csv.part) stays for --resume by design
+                 * (docs/formats.md, The journal); no output and no temporary may */
+                char part[4300];
+                int left;
+                snprintf(part, sizeof part, "%s/x.csv.part", full);
+                left = gt_count_files(full) - gt_exists(part);
+                gt_check(rc == 2 && one_line(out) && strstr(out, "No space") && left == 0 && temps_in(full) == 0,
+                         "--out on a full 16 KiB tmpfs: exit %d (2), %d files left besides the journal (journal %s): %s",
+                         rc, left, gt_exists(part) ? "kept for --resume" : "none", out);
+            }
             umount(full);
         }
     }
