@@ -849,7 +849,6 @@ int cmd_rcs(cli_cmd *cmd)
     warn_list wl;
     double t0, wall_s;
     gs_outfile jf;
-    int wrote_exr = 0, wrote_json = 0;
     cli_progress prog;
     gs_outfile of;
     gs_material *mats = NULL;
@@ -901,6 +900,12 @@ int cmd_rcs(cli_cmd *cmd)
     if (exr && job.theta_deg.n * job.phi_deg.n != 1)
         return cli_usage_error("--exr: writes the frame of one aspect, but the sweep has %zu (%zu theta x %zu phi)",
                                job.theta_deg.n * job.phi_deg.n, job.theta_deg.n, job.phi_deg.n);
+    {
+        const char *outs[4];
+        outs[0] = out, outs[1] = plot, outs[2] = exr, outs[3] = json;
+        if ((rc = cli_check_outputs(outs, 4)))
+            return rc;
+    }
     if ((st = cli_load_machine(cmd, &mach, &err)))
         return cli_fail(st, &err);
     if ((st = cli_load_target(cmd, gs_sweep_max(&job.freq_hz), &mesh, &err)))
@@ -1062,7 +1067,6 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        wrote_exr = 1;
     }
     if (plot && (st = write_plot(plot, &job, rows, nrows, sel, &look, &err))) {
         rc = cli_fail(st, &err);
@@ -1078,28 +1082,21 @@ int cmd_rcs(cli_cmd *cmd)
             rc = cli_fail(st, &err);
             goto done;
         }
-        wrote_json = 1;
     }
     if (out) {
         if (!gs_path_has_ext(out, ".csv")) {
             if ((st = write_h5(out, &job, rows, nrows, sel, settings, target_attr(cmd, target_buf, sizeof target_buf),
-                               &err))) {
-                if (plot)
-                    remove(plot);
+                               &err))) { /* the plot, exr and json written stay */
                 rc = cli_fail(st, &err);
                 goto done;
             }
         } else {
-        if ((st = gs_outfile_open(&of, out, &err))) {
-            if (plot)
-                remove(plot);
+        if ((st = gs_outfile_open(&of, out, &err))) { /* the plot, exr and json written stay */
             rc = cli_fail(st, &err);
             goto done;
         }
         write_csv(of.f, rows, nrows, sel, job.terms.go_check.on, job.bistatic);
         if ((st = gs_outfile_commit(&of, &err))) {
-            if (plot)
-                remove(plot);
             rc = cli_fail(st, &err);
             goto done;
         }
@@ -1128,11 +1125,7 @@ int cmd_rcs(cli_cmd *cmd)
         if (fflush(stdout) != 0)
             rc = cli_usage_error("standard output: write failed");
     }
-done:
-    if (rc != CLI_EXIT_OK && wrote_exr)
-        remove(exr);
-    if (rc != CLI_EXIT_OK && wrote_json)
-        remove(json);
+done: /* a file written stays: a later output's failure never removes another flag's file */
     gs_journal_close(&jn);
     free(settings);
     free(rows);

@@ -18,7 +18,7 @@
 #include <string.h>
 
 #define MESH_MIN_CAP 16         /* smallest allocation, elements */
-#define MESH_MAX_MATS 65536     /* material ids are uint16_t */
+#define MESH_MAX_MATS GS_MESH_MAX_MATS /* fits the uint16_t ids; mesh.h says why */
 #define NORMAL_SPLIT_RAD 1e-6   /* two vertex normals further apart than this are "split" */
 
 void gs_mesh_init(gs_mesh *m)
@@ -38,6 +38,19 @@ void gs_mesh_release(gs_mesh *m)
     free(m->mat_names);
     free(m->edges);
     gs_mesh_init(m);
+}
+
+gs_status gs_mesh_check_coords(const gs_mesh *m, const char *what, gs_err *err)
+{
+    size_t i;
+    for (i = 0; i < m->nverts; i++) {
+        const gs_vec3 *q = &m->pos[i];
+        if (!(fabs(q->x) <= GS_MESH_MAX_COORD_M && fabs(q->y) <= GS_MESH_MAX_COORD_M &&
+              fabs(q->z) <= GS_MESH_MAX_COORD_M))
+            return gs_err_set(err, GS_ERR_RANGE, "%s: vertex %zu at (%g, %g, %g) m is beyond +-%g m (docs/limits.md)",
+                              what, i + 1, q->x, q->y, q->z, GS_MESH_MAX_COORD_M);
+    }
+    return GS_OK;
 }
 
 /* Power of two >= max(n, MESH_MIN_CAP); 0 on overflow. */

@@ -22,6 +22,16 @@ static void view_axes(gs_view *v, double t, double p)
     v->ey = gs_v3_scale(gs_theta_hat(t, p), -1.0);
 }
 
+long gs_view_pixel_floor(double x)
+{
+    x = floor(x);
+    if (!(x > -GS_VIEW_MAX_PIXELS))
+        return -(long)GS_VIEW_MAX_PIXELS;
+    if (x > GS_VIEW_MAX_PIXELS)
+        return (long)GS_VIEW_MAX_PIXELS;
+    return (long)x;
+}
+
 /*
  * PURPOSE  Size the image: pixel side, width, height and the window's lower-left corner.
  * INPUT    xlo..yhi: the extent to cover in screen units (metres orthographic, tangent units in
@@ -47,6 +57,9 @@ static gs_status view_size(gs_view *v, double xlo, double xhi, double ylo, doubl
     }
     if (!(d > 0))
         return gs_err_set(err, GS_ERR_ARG, "view: target has no extent seen from this direction");
+    if (!(fmax(wx, wy) / d <= GS_VIEW_MAX_PIXELS))
+        return gs_err_set(err, GS_ERR_RANGE, "view: the image would be %.3g pixels across (limit %g; docs/limits.md)",
+                          fmax(wx, wy) / d, GS_VIEW_MAX_PIXELS);
     w = (long)ceil(wx / d) + 2 * margin;
     h = (long)ceil(wy / d) + 2 * margin;
     if (w < 1 + 2 * margin)
@@ -84,9 +97,11 @@ gs_status gs_view_fit(gs_view *v, const gs_mesh *m, double theta_rad, double phi
     if (capped)
         *capped = 0;
     if (!m || m->nverts == 0)
-        return gs_err_set(err, GS_ERR_ARG, "view: empty mesh");
+        return gs_err_set(err, GS_ERR_ARG, "view: empty mesh (a model with no vertices)");
     if (!isfinite(theta_rad) || !isfinite(phi_rad))
         return gs_err_set(err, GS_ERR_ARG, "view: non-finite angle");
+    if ((rc = gs_mesh_check_coords(m, "view", err)) != GS_OK)
+        return rc;
     view_axes(v, theta_rad, phi_rad);
     v->perspective = 0;
     v->eye_m = gs_v3(0, 0, 0);
@@ -135,7 +150,9 @@ gs_status gs_view_fit_persp(gs_view *v, const gs_mesh *m, gs_vec3 eye, gs_vec3 a
     if (capped)
         *capped = 0;
     if (!m || m->nverts == 0)
-        return gs_err_set(err, GS_ERR_ARG, "view: empty mesh");
+        return gs_err_set(err, GS_ERR_ARG, "view: empty mesh (a model with no vertices)");
+    if ((rc = gs_mesh_check_coords(m, "view", err)) != GS_OK)
+        return rc;
     if (!isfinite(eye.x + eye.y + eye.z) || !isfinite(aim.x + aim.y + aim.z) || !(gs_v3_norm(aim) > 0))
         return gs_err_set(err, GS_ERR_ARG, "view: eye or aim not finite, or a zero aim");
     memset(v, 0, sizeof *v);

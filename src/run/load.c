@@ -43,7 +43,24 @@ gs_status gs_load_iges(const char *path, double chord_m, double fmax_hz, gs_mesh
     gs_nurbs_model_init(&md);
     if ((st = gs_nurbs_file_read(path, &md, warn, ud, err))) /* IGES or a model file (.gsm) */
         return st;
+    if (!(gs_nurbs_model_size(&md) <= 2 * GS_MESH_MAX_COORD_M)) { /* docs/limits.md */
+        st = gs_err_set(err, GS_ERR_RANGE, "%s: the model is %g m across (control points; limit %g m, docs/limits.md)",
+                        path, gs_nurbs_model_size(&md), 2 * GS_MESH_MAX_COORD_M);
+        gs_nurbs_model_release(&md);
+        return st;
+    }
     st = gs_nurbs_model_tessellate(&md, gs_load_nurbs_chord(&md, chord_m, fmax_hz), m, rep, err);
+    if (!st && m->nfaces == 0) {
+        gs_mesh_release(m);
+        st = gs_err_set(err, GS_ERR_PARSE, "%s: the model has no faces after tessellation", path);
+    }
+    if (st && err && !strstr(err->msg, path)) { /* name the file */
+        char msg[GS_ERR_MSG_MAX];
+        snprintf(msg, sizeof msg, "%s", err->msg);
+        gs_err_set(err, st, "%s: %s", path, msg);
+    }
+    if (!st && (st = gs_mesh_check_coords(m, path, err)))
+        gs_mesh_release(m);
     if (!st && keep)
         *keep = md;
     else
