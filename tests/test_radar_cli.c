@@ -31,7 +31,7 @@ static char *slurp(const char *path)
 int main(void)
 {
     const char *cli = gt_build_path("grecosim"), *tmp = gt_tmpdir();
-    char cmd[4096], path[1024], path2[1024];
+    char cmd[4096], path[1024], path2[1024], errbuf[4096];
     int rc;
 
     /* ---- bistatic CSV ---- */
@@ -39,7 +39,7 @@ int main(void)
              "%s rcs --target plate:a=0.5,b=0.5 --freq 3e9 --bistatic --tx-theta 20 --rx specular --rx-theta -2:2:2 "
              "--pol VV,HV",
              cli);
-    rc = gt_run(cmd, out, sizeof out);
+    rc = gt_run2(cmd, out, sizeof out, errbuf, sizeof errbuf); /* the CSV alone: the bistatic warning is on stderr */
     {
         const char *hdr = "theta_deg,phi_deg,rx_theta_deg,rx_phi_deg,freq_hz,pol,rcs_m2,rcs_dbsm,re,im,warnings\n",
                    *h = strstr(out, hdr), *l2 = h ? strchr(h, '\n') : NULL;
