@@ -68,11 +68,14 @@
 #define TESS_BOUNDARY_GRID 1.5 /* boundary segments at most this x the grid cell next to them */
 #define TESS_MATCH_REL 1e-6    /* boundary curves closer than this x model size are shared */
 /* Work budget of one triangulation of a face (docs/limits.md): point-location steps, scanned
- * triangles and flips, at most TESS_WORK_PER_POINT per point it is given plus TESS_WORK_BASE.
- * A sound face needs well under 100 per point (largest measured over the test suite: see
- * docs/limits.md); a degenerate one (a moved control point folding the domain, millions of
- * collinear boundary samples) goes quadratic and is stopped, with the face named. */
+ * triangles and flips, at most TESS_WORK_PER_POINT per point it is given, plus TESS_WORK_SQRT x
+ * n sqrt(n) for its n points, plus TESS_WORK_BASE.  A sound face with short boundaries needs well
+ * under 100 per point; one with a long trimming loop (a CSG face, 7815 loop points) walks further
+ * per insertion, as sqrt(n): measured 1716 per point = 9.2 sqrt(n) on 34,622 points (test_csg).
+ * A degenerate one (a moved control point folding the domain, collinear boundary samples) goes
+ * quadratic and is stopped, with the face named. */
 #define TESS_WORK_PER_POINT 400
+#define TESS_WORK_SQRT 16
 #define TESS_WORK_BASE 2000000LL
 /* Boundary samples of one face at most: each is a constrained vertex; more means a boundary
  * curve far finer than the chord needs (a degenerate curve or parameterisation). */
@@ -1147,8 +1150,10 @@ static gs_status build_face(face_pre *fp, bcurve *bc, cdt *c, face_mesh *fm, int
                   1.01 * (fc->u1 - fc->u0) * fp->su, 1.01 * (fc->v1 - fc->v0) * fp->sv);
     if (st != GS_OK)
         return st;
-    c->work_max = TESS_WORK_PER_POINT * ((long long)fp->us.n * (long long)fp->vs.n + boundary_samples(fp, bc)) +
-                  TESS_WORK_BASE;
+    {
+        double npts = (double)fp->us.n * (double)fp->vs.n + (double)boundary_samples(fp, bc);
+        c->work_max = (long long)(TESS_WORK_PER_POINT * npts + TESS_WORK_SQRT * npts * sqrt(npts)) + TESS_WORK_BASE;
+    }
     for (li = 0, ci = fp->first_curve; ci < fp->first_curve + fp->ncurves; li++) {
         int first_id = -1, prev_id = -1, last_curve;
         nids = 0;
