@@ -16,6 +16,10 @@
  *      10 GHz, one thread each (Mesa's llvmpipe may run its own threads: LP_NUM_THREADS).
  *      Prints the per-aspect ratio grecosim / baseline.
  * Medians of 7 aspects, interleaved.
+ *
+ * `bench_facets one sphere|almond|facets` runs one aspect of grecosim's chain alone (the first
+ * aspect of the peer comparison; for `facets`, one frequency of the facet path through gs_rcs_run),
+ * for profilers (callgrind, perf: docs/performance.md).
  */
 #include "benchutil.h"
 
@@ -206,9 +210,62 @@ static void facet_path(const gs_mesh *m)
            "  recurrence) %.2f ms: %.2f x one (at most 4 asked)\n", m->nfaces, NREP, 1e3 * a, 1e3 * b, b / a);
 }
 
+/* One aspect of grecosim's chain on mesh m (the profiling mode). */
+static int one_aspect(const gs_mesh *m, int facets)
+{
+    gs_machine mach;
+    gs_rcs_job job;
+    gs_err err;
+    double th, ph;
+    gs_machine_default(&mach);
+    gs_rcs_job_init(&job, m, &mach);
+    job.freq_hz = gs_sweep_point(10e9);
+    job.threads = 1;
+    aspect(0, &th, &ph);
+    if (facets) {
+        gs_rcs_row *rows = NULL;
+        size_t n = 0;
+        job.terms.edge_currents.mode = GS_EDGES_NONE;
+        job.theta_deg = gs_sweep_point(th);
+        job.phi_deg = gs_sweep_point(ph);
+        if (gs_rcs_run(&job, &rows, &n, NULL, &err)) {
+            fprintf(stderr, "bench_facets: %s\n", err.msg);
+            return 1;
+        }
+        free(rows);
+    } else {
+        gs_eval *e;
+        gs_rcs_row row;
+        job.req.res = 1024;
+        if (gs_eval_open(&e, &job, &err) || gs_eval_aspect(e, th, ph, NULL, &row, NULL, &err)) {
+            fprintf(stderr, "bench_facets: %s\n", err.msg);
+            return 1;
+        }
+        gs_eval_close(e);
+    }
+    printf("bench_facets one: %zu faces, one aspect (%.0f, %.0f)\n", m->nfaces, th, ph);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     gs_mesh ico, sph, alm;
+    if (argc > 2 && strcmp(argv[1], "one") == 0) {
+        gs_mesh m;
+        int rc;
+        gs_mesh_init(&m);
+        if (strcmp(argv[2], "facets") == 0)
+            rc = icosphere(&m, 0.5, 6) ? 1 : one_aspect(&m, 1);
+        else if (strcmp(argv[2], "sphere") == 0 || strcmp(argv[2], "almond") == 0)
+            rc = target_near(strcmp(argv[2], "sphere") == 0 ? "sphere:r=0.5" : "almond", 100000, &m) ? 1
+                                                                                            : one_aspect(&m, 0);
+        else {
+            fprintf(stderr, "bench_facets: one: unknown case '%s' (sphere, almond, facets)\n", argv[2]);
+            return 2;
+        }
+        gs_mesh_release(&m);
+        return rc;
+    }
     printf("bench_facets: per aspect, medians of %d aspects\n", NREP);
     if (icosphere(&ico, 0.5, 6))
         return 1;

@@ -35,7 +35,8 @@
  *     dvdx = round(dP/di), dvdy = round(dP/dj), v(ic,jc) = round(P(ic,jc)),
  *     v0 = v(ic,jc) - dvdx ic - dvdy jc,
  * where (ic,jc) is the centre pixel of the triangle's (viewport-clamped) bounding box, and rounds
- * to nearest, ties towards +infinity, from exact 128-bit numerators.  Then v(i,j) = v0 + dvdx i +
+ * to nearest, ties towards +infinity, from exact numerators (64-bit where the triangle's ranges
+ * allow, else 128-bit: gs_hw_plane_eq).  Then v(i,j) = v0 + dvdx i +
  * dvdy j is the same integer whether it is evaluated directly or iterated (adding dvdx per pixel
  * as the span DDA does).  Error budget, in units of 2^-frac LSB (frac = z_frac_bits or
  * colour_frac_bits):
@@ -178,29 +179,85 @@ uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3])
     return (uint32_t)(ix & (((uint64_t)1 << nb) - 1));
 }
 
-/* Plane coefficients of one attribute (see the file comment).
+/* |x| as unsigned (exact for every int64). */
+static inline uint64_t mag64(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
+
+/* The least b with u < 2^b (0 for 0). */
+static inline int bits_of(uint64_t u) { return u ? 64 - __builtin_clzll(u) : 0; }
+
+/*
+ * Plane coefficients of one attribute (see the file comment), in 64-bit arithmetic where the
+ * triangle's own ranges allow it and in 128-bit where they do not; both give the same integers.
+ *
+ * Range analysis.  After the guard-band check of gs_hw_setup, |X|, |Y| <= 2^14 2^8 = 2^22
+ * (GS_HW_GUARD_PX = 2^14 pixels, subpixel_bits s <= 8), so every vertex difference has
+ * |dx|, |dy| <= 2^23 and area2 <= 2 (2^23)^2 = 2^47.  Values are codes times 2^frac: z below
+ * (2^32 - 1) 2^16 < 2^48 (z_bits <= 32, z_frac_bits <= 16), colours below (2^12 - 1) 2^16 < 2^28,
+ * so |dv| < 2^48.  The anchor sample xs = 2^(s+1) ic + 2^s (ic <= 8191) is below 2^22, so
+ * |xs - 2 X0| < 2^22 + 2^23 < 2^24, and the same in y.  In the worst case therefore
+ * |nx|, |ny| < 2 2^48 2^23 = 2^72 and |num| < 2 2^72 2^24 = 2^97: no fixed 64-bit form holds the
+ * formats' extremes (a full-depth sliver across the guard band), and 128 bits always do.
+ *
+ * Per triangle, with D = max(|dx1|, |dy1|, |dx2|, |dy2|), W = max(|dv1|, |dv2|),
+ * A = max(|xs - 2 X0|, |ys - 2 Y0|) and b(x) the bits of |x| (|x| < 2^b(x)):
+ *     |nx|, |ny| <= 2 W D < 2^(1 + b(W) + b(D)),
+ *     |num| <= (|nx| + |ny|) A < 2^(2 + b(W) + b(D) + b(A)),
+ *     |nx 2^s|, |ny 2^s| < 2^(1 + b(W) + b(D) + s).
+ * If b(W) + b(D) + max(b(A), s) <= 58, every product and sum above is below 2^60, and the
+ * roundings' 2n + d (|n| < 2^60, d = 2 area2 <= 2^48) below 2^62: all exact in int64, so each
+ * intermediate equals the 128-bit one and so do the results (round_div128 itself divides in
+ * 64 bits for such n and d).  The small triangles of a tessellated mesh at screen resolution
+ * pass with a wide margin (b(D), b(A) ~ 8..12 and b(W) <= 36 with the default formats);
+ * tests/test_plane64.c compares the two forms bit for bit at the formats' extremes.
+ *
  * X, Y: vertex positions (sub-pixel units); V: vertex values (fixed point); area2 > 0: twice the
- * signed area; s: subpixel bits; (ic, jc) the anchor pixel. */
-static void plane_eq(const int64_t X[3], const int64_t Y[3], const i128 V[3], int64_t area2, int s,
-                     int64_t ic, int64_t jc, int64_t *v0, int64_t *dvdx, int64_t *dvdy)
+ * signed area; s: subpixel bits; (ic, jc) the anchor pixel.  path: GS_HW_PLANE_AUTO (64 bits
+ * where allowed), GS_HW_PLANE_64 (64 bits, or return 0 where not allowed) or GS_HW_PLANE_128.
+ */
+int gs_hw_plane_eq(const int64_t X[3], const int64_t Y[3], const int64_t V[3], int64_t area2, int s, int64_t ic,
+                   int64_t jc, int path, int64_t *v0, int64_t *dvdx, int64_t *dvdy)
 {
-    i128 dx1 = X[1] - X[0], dy1 = Y[1] - Y[0], dx2 = X[2] - X[0], dy2 = Y[2] - Y[0];
-    i128 dv1 = V[1] - V[0], dv2 = V[2] - V[0];
-    /* P(X,Y) = V0 + (nx (X - X0) + ny (Y - Y0)) / area2,  |nx|, |ny| < 2^73 */
-    i128 nx = dv1 * dy2 - dv2 * dy1;
-    i128 ny = dv2 * dx1 - dv1 * dx2;
-    i128 one = (i128)1 << s; /* sub-pixel units per pixel */
-    i128 xs = 2 * one * ic + one, ys = 2 * one * jc + one; /* anchor sample, half sub-pixels */
-    i128 num = nx * (xs - 2 * (i128)X[0]) + ny * (ys - 2 * (i128)Y[0]); /* < 2^99 */
-    i128 va = V[0] + round_div128(num, 2 * (i128)area2);
-    i128 sx = round_div128(nx * one, area2);
-    i128 sy = round_div128(ny * one, area2);
-    /* wrap to 64 bits (see the file comment, "Range") */
-    uint64_t ux = (uint64_t)(u128)sx, uy = (uint64_t)(u128)sy;
-    uint64_t u0 = (uint64_t)(u128)va - ux * (uint64_t)ic - uy * (uint64_t)jc;
-    *dvdx = (int64_t)ux;
-    *dvdy = (int64_t)uy;
-    *v0 = (int64_t)u0;
+    if (path != GS_HW_PLANE_128) {
+        int64_t dx1 = X[1] - X[0], dy1 = Y[1] - Y[0], dx2 = X[2] - X[0], dy2 = Y[2] - Y[0];
+        int64_t dv1 = V[1] - V[0], dv2 = V[2] - V[0];
+        int64_t one = (int64_t)1 << s;
+        int64_t ax = 2 * one * ic + one - 2 * X[0], ay = 2 * one * jc + one - 2 * Y[0];
+        /* the OR of magnitudes has the bits of their maximum */
+        int bd = bits_of(mag64(dx1) | mag64(dy1) | mag64(dx2) | mag64(dy2));
+        int bw = bits_of(mag64(dv1) | mag64(dv2)), ba = bits_of(mag64(ax) | mag64(ay));
+        if (bw + bd + (ba > s ? ba : s) <= 58) {
+            int64_t nx = dv1 * dy2 - dv2 * dy1, ny = dv2 * dx1 - dv1 * dx2;
+            int64_t num = nx * ax + ny * ay;
+            int64_t va = V[0] + floor_div64(2 * num + 2 * area2, 4 * area2); /* round(num / (2 area2)) */
+            int64_t sx = floor_div64(2 * nx * one + area2, 2 * area2), sy = floor_div64(2 * ny * one + area2, 2 * area2);
+            *dvdx = sx;
+            *dvdy = sy;
+            *v0 = (int64_t)((uint64_t)va - (uint64_t)sx * (uint64_t)ic - (uint64_t)sy * (uint64_t)jc);
+            return GS_HW_PLANE_64;
+        }
+        if (path == GS_HW_PLANE_64)
+            return 0;
+    }
+    {
+        i128 dx1 = X[1] - X[0], dy1 = Y[1] - Y[0], dx2 = X[2] - X[0], dy2 = Y[2] - Y[0];
+        i128 dv1 = (i128)V[1] - V[0], dv2 = (i128)V[2] - V[0];
+        /* P(X,Y) = V0 + (nx (X - X0) + ny (Y - Y0)) / area2,  |nx|, |ny| < 2^72 */
+        i128 nx = dv1 * dy2 - dv2 * dy1;
+        i128 ny = dv2 * dx1 - dv1 * dx2;
+        i128 one = (i128)1 << s; /* sub-pixel units per pixel */
+        i128 xs = 2 * one * ic + one, ys = 2 * one * jc + one; /* anchor sample, half sub-pixels */
+        i128 num = nx * (xs - 2 * (i128)X[0]) + ny * (ys - 2 * (i128)Y[0]); /* < 2^97 */
+        i128 va = V[0] + round_div128(num, 2 * (i128)area2);
+        i128 sx = round_div128(nx * one, area2);
+        i128 sy = round_div128(ny * one, area2);
+        /* wrap to 64 bits (see the file comment, "Range") */
+        uint64_t ux = (uint64_t)(u128)sx, uy = (uint64_t)(u128)sy;
+        uint64_t u0 = (uint64_t)(u128)va - ux * (uint64_t)ic - uy * (uint64_t)jc;
+        *dvdx = (int64_t)ux;
+        *dvdy = (int64_t)uy;
+        *v0 = (int64_t)u0;
+    }
+    return GS_HW_PLANE_128;
 }
 
 /*
@@ -223,7 +280,7 @@ int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[
     const gs_hw_wvert *p[3];
     int64_t X[3], Y[3], area2, minx, maxx, miny, maxy, lo, hi;
     int64_t cfull = ((((int64_t)1 << m->colour_bits) - 1)) << m->colour_frac_bits;
-    i128 V[3];
+    int64_t V[3];
     int k, ch;
 
     for (k = 0; k < 3; k++)
@@ -286,7 +343,7 @@ int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[
         int64_t ic = ((int64_t)t->xmin + t->xmax) / 2, jc = ((int64_t)t->ymin + t->ymax) / 2;
         for (k = 0; k < 3; k++)
             V[k] = p[k]->z;
-        plane_eq(X, Y, V, area2, s, ic, jc, &t->z0, &t->dzdx, &t->dzdy);
+        gs_hw_plane_eq(X, Y, V, area2, s, ic, jc, GS_HW_PLANE_AUTO, &t->z0, &t->dzdx, &t->dzdy);
         if (st->colour_index) {
             /* flat: v[0]'s index at every sample, no colour planes to set up */
             for (ch = 0; ch < 3; ch++) {
@@ -300,7 +357,7 @@ int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[
                 int64_t c = p[k]->c[ch];
                 V[k] = (t->back && st->two_sided) ? cfull - c : c;
             }
-            plane_eq(X, Y, V, area2, s, ic, jc, &t->c0[ch], &t->dcdx[ch], &t->dcdy[ch]);
+            gs_hw_plane_eq(X, Y, V, area2, s, ic, jc, GS_HW_PLANE_AUTO, &t->c0[ch], &t->dcdx[ch], &t->dcdy[ch]);
         }
     }
     return 1;

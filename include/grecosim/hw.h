@@ -24,7 +24,8 @@
 
 /* Largest viewport side (pixels) and the clipper's x/y guard band (pixels either side of the
  * viewport origin): with subpixel_bits <= 8 edge functions stay below 2^49 and the plane
- * numerators below 2^99 (computed in 128 bits); see hw/func/clip.c. */
+ * numerators below 2^99 (computed in 128 bits where a triangle's ranges do not allow 64: see
+ * gs_hw_plane_eq); see hw/func/clip.c. */
 #define GS_HW_MAX_VIEWPORT 8192
 #define GS_HW_GUARD_PX 16384
 
@@ -123,6 +124,16 @@ uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3]);
  * normal) when st->two_sided.  Colour-index mode (st->colour_index): flat, the colour planes
  * constant at v[0]'s codes (zero slopes, no complement), so every fragment shows v[0]'s index. */
 int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[3], gs_hw_tri *t);
+
+/* One attribute's plane equation as gs_hw_setup computes it (hw/func/setup.c: the rounding, the
+ * anchor pixel (ic, jc), the range analysis).  X, Y: the CCW vertices (sub-pixel units, within
+ * the guard band); V: their fixed-point values (0 .. 2^48 - 1); area2 > 0 twice the area; s the
+ * subpixel bits.  path: GS_HW_PLANE_AUTO takes 64-bit arithmetic where the triangle's ranges
+ * allow it, else 128-bit; GS_HW_PLANE_64 returns 0 where they do not; GS_HW_PLANE_128 always
+ * 128-bit.  Returns the path taken (64 or 128), and *v0, *dvdx, *dvdy (modulo 2^64). */
+enum { GS_HW_PLANE_AUTO = 0, GS_HW_PLANE_64 = 64, GS_HW_PLANE_128 = 128 };
+int gs_hw_plane_eq(const int64_t X[3], const int64_t Y[3], const int64_t V[3], int64_t area2, int s, int64_t ic,
+                   int64_t jc, int path, int64_t *v0, int64_t *dvdx, int64_t *dvdy);
 
 /* Edge processor (edge.c): walks the triangle's edges at row y; the covered pixels of the row are
  * x0..x1 inclusive; returns 0 if none. */
