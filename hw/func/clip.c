@@ -73,6 +73,19 @@ static int finite_vert(const gs_hw_cvert *v)
     return 1;
 }
 
+/* 1 if v is finite and inside all six planes (outcode 0): a triangle of three such vertices is
+ * passed through unchanged. */
+int gs_hw_clip_inside(const gs_hw_cvert *v)
+{
+    int p;
+    if (!finite_vert(v))
+        return 0;
+    for (p = 0; p < CLIP_PLANES; p++)
+        if (!(plane_dist(v, p) >= 0.0f))
+            return 0;
+    return 1;
+}
+
 /*
  * PURPOSE  Clip a triangle to depth [0,1] and the x/y guard band.
  * INPUT    st: register state (unused by the band, which is absolute; kept for the interface);

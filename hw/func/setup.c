@@ -133,14 +133,26 @@ static int32_t snap_xy(float w, int s)
  */
 void gs_hw_snap(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out)
 {
+    gs_hw_snap_pos(m, in, out);
+    gs_hw_snap_colour(m, in->col, out->c);
+}
+
+/* gs_hw_snap's x, y and z alone. */
+void gs_hw_snap_pos(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out)
+{
     uint64_t zmax = ((uint64_t)1 << m->z_bits) - 1;
-    uint64_t cmax = ((uint64_t)1 << m->colour_bits) - 1;
-    int k;
     out->x = snap_xy(in->win[0], m->subpixel_bits);
     out->y = snap_xy(in->win[1], m->subpixel_bits);
     out->z = (int64_t)snap_unit(in->win[2], zmax, m->z_frac_bits);
+}
+
+/* gs_hw_snap's colour codes of col alone. */
+void gs_hw_snap_colour(const gs_machine *m, const float col[3], int32_t c[3])
+{
+    uint64_t cmax = ((uint64_t)1 << m->colour_bits) - 1;
+    int k;
     for (k = 0; k < 3; k++)
-        out->c[k] = (int32_t)snap_unit(in->col[k], cmax, m->colour_frac_bits);
+        c[k] = (int32_t)snap_unit(col[k], cmax, m->colour_frac_bits);
 }
 
 int gs_hw_index_bits(const gs_machine *m)
@@ -159,17 +171,22 @@ int gs_hw_index_bits(const gs_machine *m)
  */
 void gs_hw_snap_index(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out)
 {
+    gs_hw_snap_pos(m, in, out);
+    gs_hw_index_codes(m, in->col[0], out->c);
+}
+
+/* gs_hw_snap_index's colour codes of index f alone. */
+void gs_hw_index_codes(const gs_machine *m, float f, int32_t c[3])
+{
     const int b = m->colour_bits, nb = gs_hw_index_bits(m);
     const uint32_t imax = (uint32_t)(((uint64_t)1 << nb) - 1), cmax = ((uint32_t)1 << b) - 1;
-    float f = in->col[0];
     uint32_t ix;
     int k;
-    gs_hw_snap(m, in, out);
     if (!(f >= 0.0f))
         f = 0.0f;
     ix = f >= (float)imax ? imax : (uint32_t)f;
     for (k = 0; k < 3; k++)
-        out->c[k] = (int32_t)((k * b < 32 ? (ix >> (k * b)) & cmax : 0u) << m->colour_frac_bits);
+        c[k] = (int32_t)((k * b < 32 ? (ix >> (k * b)) & cmax : 0u) << m->colour_frac_bits);
 }
 
 uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3])

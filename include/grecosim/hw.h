@@ -102,6 +102,10 @@ void gs_hw_transform_index(const gs_hw_state *st, const float pos[3], float inde
  * polygon of 0..9 vertices into out (fan order), returns the count. */
 int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cvert out[9]);
 
+/* 1 if vertex v is finite and inside every clip plane; gs_hw_clip_triangle returns a triangle of
+ * three such vertices unchanged (3 vertices, the same bits). */
+int gs_hw_clip_inside(const gs_hw_cvert *v);
+
 /* Line clipper: clip segment v[0] -> v[1] in place to depth 0..1, then to the x/y guard band, each
  * cut from the inside end towards the outside one with the cut coordinate set exactly onto the
  * plane; returns 0 if nothing is left or a coordinate is not finite. */
@@ -110,12 +114,18 @@ int gs_hw_clip_line(gs_hw_cvert v[2]);
 /* Viewport snap: float window vertex to fixed point (round to nearest). */
 void gs_hw_snap(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
 
+/* Its two halves: x, y, z alone; the colour codes of col alone (gs_hw_snap = both). */
+void gs_hw_snap_pos(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
+void gs_hw_snap_colour(const gs_machine *m, const float col[3], int32_t c[3]);
+
 /* Index bits a frame of machine m holds in colour-index mode: min(index_bits, 3 colour_bits). */
 int gs_hw_index_bits(const gs_machine *m);
 /* Viewport snap in colour-index mode: x, y, z as gs_hw_snap; the index i = col[0] (truncated,
  * clamped to 0 .. 2^gs_hw_index_bits - 1) packed into the colour codes, low bits first:
  * c[k] = ((i >> (k colour_bits)) & (2^colour_bits - 1)) 2^colour_frac_bits. */
 void gs_hw_snap_index(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
+/* gs_hw_snap_index's colour codes of index f alone (gs_hw_snap_index = gs_hw_snap_pos + these). */
+void gs_hw_index_codes(const gs_machine *m, float f, int32_t c[3]);
 /* The index packed in colour codes rgb (gs_hw_snap_index's packing), as the host decodes it. */
 uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3]);
 

@@ -21,13 +21,37 @@ static gs_status frame_prepare(gs_frame *fb, int width, int height, const gs_mac
     return gs_frame_alloc(fb, width, height, m);
 }
 
+/* A frame's per-vertex work, done once per vertex rather than once per corner: the transformed
+ * vertices cv; their snapped positions sw (with the colour codes too for a lit smooth mesh,
+ * whose corners carry the vertex colour); in[i] = 1 where vertex i is finite and inside every
+ * clip plane (gs_hw_clip_inside), so that a face of three such corners is passed through the
+ * clipper unchanged and its snapped corners are sw's (plus the face's colour codes for a flat or
+ * colour-index frame): the same bits as clip + snap per face. */
+typedef struct frame_verts {
+    gs_hw_cvert *cv;
+    gs_hw_wvert *sw;
+    unsigned char *in;
+} frame_verts;
+
+static void frame_verts_free(frame_verts *fv)
+{
+    free(fv->cv);
+    free(fv->sw);
+    free(fv->in);
+    fv->cv = NULL;
+    fv->sw = NULL;
+    fv->in = NULL;
+}
+
 /* The start of a frame: the view checked, its state in *st, fb cleared (or allocated) in m's
- * formats, and *cv an array for the mesh's transformed vertices (NULL for none). */
+ * formats, and fv's arrays for the mesh's vertices (NULL for none). */
 static gs_status render_begin(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, gs_frame *fb,
-                              gs_hw_state *st, gs_hw_cvert **cv, gs_err *err)
+                              gs_hw_state *st, frame_verts *fv, gs_err *err)
 {
     gs_status rc;
-    *cv = NULL;
+    fv->cv = NULL;
+    fv->sw = NULL;
+    fv->in = NULL;
     if (v->width < 1 || v->height < 1 || v->width > GS_HW_MAX_VIEWPORT || v->height > GS_HW_MAX_VIEWPORT)
         return gs_err_set(err, GS_ERR_RANGE, "render: view size %dx%d out of range (1..%d a side)",
                           v->width, v->height, GS_HW_MAX_VIEWPORT);
@@ -40,42 +64,28 @@ static gs_status render_begin(const gs_machine *m, const gs_mesh *mesh, const gs
         return gs_err_set(err, rc, "render: cannot allocate a %dx%d frame buffer (z %d, colour %d bits)",
                           v->width, v->height, m->z_bits, m->colour_bits);
     if (mesh->nverts > 0) {
-        if (mesh->nverts > SIZE_MAX / sizeof **cv)
+        if (mesh->nverts > SIZE_MAX / sizeof *fv->sw)
             return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
-        *cv = malloc(mesh->nverts * sizeof **cv);
-        if (!*cv)
+        fv->cv = malloc(mesh->nverts * sizeof *fv->cv);
+        fv->sw = malloc(mesh->nverts * sizeof *fv->sw);
+        fv->in = malloc(mesh->nverts);
+        if (!fv->cv || !fv->sw || !fv->in) {
+            frame_verts_free(fv);
             return gs_err_set(err, GS_ERR_NOMEM, "render: %zu vertices: out of memory", mesh->nverts);
+        }
     }
     return GS_OK;
 }
 
-/* Rasterise one clipped polygon (fan) into fb; updates the counters. */
-static void raster_polygon(const gs_machine *m, const gs_hw_state *st, const gs_hw_cvert *poly, int n,
-                           gs_frame *fb, gs_render_stats *s)
+/* Rasterise set-up triangle t into fb; updates the counters. */
+static void raster_tri(const gs_machine *m, const gs_hw_tri *t, gs_frame *fb, gs_render_stats *s)
 {
-    gs_hw_wvert w[9];
-    gs_hw_wvert tri[3];
-    gs_hw_tri t;
-    int i, y, x0, x1;
-
-    for (i = 0; i < n; i++)
-        if (st->colour_index)
-            gs_hw_snap_index(m, &poly[i], &w[i]);
-        else
-            gs_hw_snap(m, &poly[i], &w[i]);
-    tri[0] = w[0];
-    for (i = 1; i + 1 < n; i++) {
-        tri[1] = w[i];
-        tri[2] = w[i + 1];
-        if (!gs_hw_setup(m, st, tri, &t))
+    int y, x0, x1;
+    for (y = t->ymin; y <= t->ymax; y++) {
+        if (!gs_hw_edge_span(t, y, &x0, &x1))
             continue;
-        s->tris_setup++;
-        for (y = t.ymin; y <= t.ymax; y++) {
-            if (!gs_hw_edge_span(&t, y, &x0, &x1))
-                continue;
-            s->fragments += (uint64_t)(x1 - x0 + 1);
-            s->writes += (uint64_t)gs_hw_raster_span(m, &t, y, x0, x1, fb);
-        }
+        s->fragments += (uint64_t)(x1 - x0 + 1);
+        s->writes += (uint64_t)gs_hw_raster_span(m, t, y, x0, x1, fb);
     }
 }
 
@@ -106,6 +116,23 @@ static void transform_range(const gs_hw_state *st, const gs_mesh *mesh, gs_hw_cv
         to_float(mesh->pos[i], p);
         to_float(mesh->nrm[i], n);
         gs_hw_transform_light(st, p, n, &cv[i]);
+    }
+}
+
+/* Vertices [v0, v1) transformed (transform_range), snapped and tested against the clip planes
+ * into fv (see frame_verts). */
+static void prepare_range(const gs_machine *m, const gs_hw_state *st, const gs_mesh *mesh, const frame_verts *fv,
+                          size_t v0, size_t v1)
+{
+    size_t i;
+    int lit = mesh->nrm && !st->colour_index;
+    transform_range(st, mesh, fv->cv, v0, v1);
+    for (i = v0; i < v1; i++) {
+        fv->in[i] = (unsigned char)gs_hw_clip_inside(&fv->cv[i]);
+        if (lit)
+            gs_hw_snap(m, &fv->cv[i], &fv->sw[i]);
+        else
+            gs_hw_snap_pos(m, &fv->cv[i], &fv->sw[i]);
     }
 }
 
@@ -156,6 +183,58 @@ static int frame_corners(const gs_hw_state *st, const gs_mesh *mesh, const gs_hw
     return 1;
 }
 
+/* Face f set up for the frame: its triangles (a clipped polygon gives up to 7, a fan) into
+ * t[0 .. *nt - 1].  Returns 0, or -1 if a vertex index is out of range.  A face whose three
+ * corners are inside every clip plane takes its snapped corners from fv (the same bits as the
+ * clipper's pass-through and gs_hw_snap / gs_hw_snap_index per corner); others are clipped and
+ * snapped corner by corner. */
+static int face_tris(const gs_machine *m, const gs_hw_state *st, const gs_mesh *mesh, const frame_verts *fv,
+                     size_t f, gs_hw_tri t[7], int *nt)
+{
+    const uint32_t *ix = mesh->tri[f];
+    gs_hw_cvert tri[3], poly[9];
+    gs_hw_wvert w[9], t3[3];
+    int i, k, np;
+    *nt = 0;
+    if (ix[0] >= mesh->nverts || ix[1] >= mesh->nverts || ix[2] >= mesh->nverts)
+        return -1;
+    if (fv->in[ix[0]] && fv->in[ix[1]] && fv->in[ix[2]]) {
+        int32_t c[3];
+        for (k = 0; k < 3; k++)
+            w[k] = fv->sw[ix[k]];
+        if (st->colour_index || !mesh->nrm) {
+            if (st->colour_index) {
+                gs_hw_index_codes(m, (float)(f + 1), c); /* frame_corners' index, exact in float */
+            } else {
+                if (!gs_render_face_corners(st, mesh, fv->cv, f, tri))
+                    return -1;
+                gs_hw_snap_colour(m, tri[0].col, c); /* the face's one lit colour */
+            }
+            for (k = 0; k < 3; k++)
+                memcpy(w[k].c, c, sizeof c);
+        }
+        *nt = gs_hw_setup(m, st, w, &t[0]);
+        return 0;
+    }
+    if (!frame_corners(st, mesh, fv->cv, f, tri))
+        return -1;
+    np = gs_hw_clip_triangle(st, tri, poly);
+    if (np < 3)
+        return 0;
+    for (i = 0; i < np; i++)
+        if (st->colour_index)
+            gs_hw_snap_index(m, &poly[i], &w[i]);
+        else
+            gs_hw_snap(m, &poly[i], &w[i]);
+    t3[0] = w[0];
+    for (i = 1; i + 1 < np; i++) {
+        t3[1] = w[i];
+        t3[2] = w[i + 1];
+        *nt += gs_hw_setup(m, st, t3, &t[*nt]);
+    }
+    return 0;
+}
+
 uint32_t gs_render_face_capacity(const gs_machine *m)
 {
     uint32_t n = (uint32_t)(((uint64_t)1 << gs_hw_index_bits(m)) - 1);
@@ -189,33 +268,34 @@ static gs_status render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_
 {
     gs_render_stats s;
     gs_hw_state st;
-    gs_hw_cvert *cv = NULL;
-    gs_hw_cvert tri[3], poly[9];
+    frame_verts fv;
+    gs_hw_tri t[7];
     gs_status rc;
     size_t f;
 
     memset(&s, 0, sizeof s);
     if (faces && (rc = gs_render_face_check(m, mesh, err)) != GS_OK)
         return rc;
-    if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
+    if ((rc = render_begin(m, mesh, v, fb, &st, &fv, err)) != GS_OK)
         return rc;
     st.colour_index = faces;
-    gs_render_transform_mesh(&st, mesh, cv);
+    prepare_range(m, &st, mesh, &fv, 0, mesh->nverts);
 
     for (f = 0; f < mesh->nfaces; f++) {
-        int np;
-        if (!frame_corners(&st, mesh, cv, f, tri)) {
+        int nt, k;
+        if (face_tris(m, &st, mesh, &fv, f, t, &nt)) {
             rc = gs_err_set(err, GS_ERR_ARG, "render: face %zu has a vertex index out of range", f);
             goto done;
         }
-        np = gs_hw_clip_triangle(&st, tri, poly);
-        if (np >= 3)
-            raster_polygon(m, &st, poly, np, fb, &s);
+        for (k = 0; k < nt; k++) {
+            s.tris_setup++;
+            raster_tri(m, &t[k], fb, &s);
+        }
     }
     s.tris_in = mesh->nfaces;
     rc = GS_OK;
 done:
-    free(cv);
+    frame_verts_free(&fv);
     if (stats)
         *stats = s;
     return rc;
@@ -248,7 +328,7 @@ typedef struct mt_share {
     const gs_machine *m;
     const gs_mesh *mesh;
     const gs_hw_state *st;
-    gs_hw_cvert *cv;
+    const frame_verts *fv;
     size_t v0, v1, f0, f1;
     gs_hw_tri *tris;
     size_t ntris, cap;
@@ -264,7 +344,7 @@ typedef struct mt_share {
 static void *mt_transform(void *arg)
 {
     mt_share *sh = arg;
-    transform_range(sh->st, sh->mesh, sh->cv, sh->v0, sh->v1);
+    prepare_range(sh->m, sh->st, sh->mesh, sh->fv, sh->v0, sh->v1);
     return NULL;
 }
 
@@ -272,39 +352,23 @@ static void *mt_triangles(void *arg)
 {
     mt_share *sh = arg;
     size_t f;
-    int i, np;
-    gs_hw_cvert tri[3], poly[9];
-    gs_hw_wvert w[9], t3[3];
+    int nt;
     for (f = sh->f0; f < sh->f1; f++) {
-        if (!frame_corners(sh->st, sh->mesh, sh->cv, f, tri)) {
+        if (sh->ntris + 7 > sh->cap) {
+            size_t nc = sh->cap ? 2 * sh->cap : 1024;
+            gs_hw_tri *q = realloc(sh->tris, nc * sizeof *q);
+            if (!q) {
+                sh->nomem = 1;
+                return NULL;
+            }
+            sh->tris = q;
+            sh->cap = nc;
+        }
+        if (face_tris(sh->m, sh->st, sh->mesh, sh->fv, f, &sh->tris[sh->ntris], &nt)) {
             sh->bad_face = f;
             return NULL;
         }
-        np = gs_hw_clip_triangle(sh->st, tri, poly);
-        if (np < 3)
-            continue;
-        for (i = 0; i < np; i++)
-            if (sh->st->colour_index)
-                gs_hw_snap_index(sh->m, &poly[i], &w[i]);
-            else
-                gs_hw_snap(sh->m, &poly[i], &w[i]);
-        t3[0] = w[0];
-        for (i = 1; i + 1 < np; i++) {
-            t3[1] = w[i];
-            t3[2] = w[i + 1];
-            if (sh->ntris == sh->cap) {
-                size_t nc = sh->cap ? 2 * sh->cap : 1024;
-                gs_hw_tri *q = realloc(sh->tris, nc * sizeof *q);
-                if (!q) {
-                    sh->nomem = 1;
-                    return NULL;
-                }
-                sh->tris = q;
-                sh->cap = nc;
-            }
-            if (gs_hw_setup(sh->m, sh->st, t3, &sh->tris[sh->ntris]))
-                sh->ntris++;
-        }
+        sh->ntris += (size_t)nt;
     }
     return NULL;
 }
@@ -347,7 +411,7 @@ static gs_status render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const 
 {
     mt_share sh[GS_RENDER_MAX_THREADS];
     gs_hw_state st;
-    gs_hw_cvert *cv = NULL;
+    frame_verts fv;
     gs_render_stats s;
     gs_status rc;
     int n = threads > GS_RENDER_MAX_THREADS ? GS_RENDER_MAX_THREADS : threads, k;
@@ -357,14 +421,14 @@ static gs_status render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const 
     memset(&s, 0, sizeof s);
     if (faces && (rc = gs_render_face_check(m, mesh, err)) != GS_OK)
         return rc;
-    if ((rc = render_begin(m, mesh, v, fb, &st, &cv, err)) != GS_OK)
+    if ((rc = render_begin(m, mesh, v, fb, &st, &fv, err)) != GS_OK)
         return rc;
     memset(sh, 0, sizeof sh);
     for (k = 0; k < n; k++) {
         sh[k].m = m;
         sh[k].mesh = mesh;
         sh[k].st = &st;
-        sh[k].cv = cv;
+        sh[k].fv = &fv;
         sh[k].v0 = mesh->nverts * (size_t)k / (size_t)n;
         sh[k].v1 = mesh->nverts * (size_t)(k + 1) / (size_t)n;
         sh[k].f0 = mesh->nfaces * (size_t)k / (size_t)n;
@@ -401,7 +465,7 @@ static gs_status render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const 
     }
     for (k = 0; k < n; k++)
         free(sh[k].tris);
-    free(cv);
+    frame_verts_free(&fv);
     if (stats)
         *stats = s;
     return rc;
