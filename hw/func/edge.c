@@ -44,3 +44,66 @@ int gs_hw_edge_span(const gs_hw_tri *t, int y, int *x0, int *x1)
     *x1 = (int)hi;
     return 1;
 }
+
+/*
+ * PURPOSE  gs_hw_edge_span row after row without a division per row and edge: the same spans.
+ * METHOD   Every bound of gs_hw_edge_span is q_k = floor(b_k / A_k), A_k = |ea_k| (a lower bound
+ *          -q_k where ea_k > 0, an upper bound q_k where ea_k < 0), with b_k(y) = eb_k y + ec_k +
+ *          ebias_k.  Keep b = q A + r, 0 <= r < A; from row y to y + 1, b grows by eb = dq A + dr
+ *          (dq = floor(eb / A), 0 <= dr < A, found once), so q grows by dq, r by dr, and by one
+ *          more (r - A) where r reaches A: exact integers, two divisions per edge per triangle.
+ *          |b| < 2^49 and |q| <= |b|, far inside int64.
+ */
+void gs_hw_edge_walk_start(const gs_hw_tri *t, int y, gs_hw_edge_walk *w)
+{
+    int k;
+    w->y = y;
+    for (k = 0; k < 3; k++) {
+        int64_t a = t->ea[k], b = t->eb[k] * (int64_t)y + t->ec[k] + t->ebias[k];
+        w->A[k] = a < 0 ? -a : a;
+        if (a == 0) {
+            w->q[k] = b; /* the row's b itself: all (b >= 0) or nothing */
+            w->r[k] = 0;
+            w->dq[k] = t->eb[k];
+            w->dr[k] = 0;
+            continue;
+        }
+        w->q[k] = floor_div64(b, w->A[k]);
+        w->r[k] = b - w->q[k] * w->A[k];
+        w->dq[k] = floor_div64(t->eb[k], w->A[k]);
+        w->dr[k] = t->eb[k] - w->dq[k] * w->A[k];
+    }
+}
+
+int gs_hw_edge_walk_row(const gs_hw_tri *t, gs_hw_edge_walk *w, int *x0, int *x1)
+{
+    int64_t lo = t->xmin, hi = t->xmax;
+    int k, any = 1;
+    if (w->y < t->ymin || w->y > t->ymax)
+        any = 0;
+    for (k = 0; k < 3; k++) {
+        int64_t a = t->ea[k];
+        if (a > 0) {
+            if (-w->q[k] > lo)
+                lo = -w->q[k];
+        } else if (a < 0) {
+            if (w->q[k] < hi)
+                hi = w->q[k];
+        } else if (w->q[k] < 0) {
+            any = 0;
+        }
+        /* on to the next row */
+        w->q[k] += w->dq[k];
+        w->r[k] += w->dr[k];
+        if (a != 0 && w->r[k] >= w->A[k]) {
+            w->r[k] -= w->A[k];
+            w->q[k]++;
+        }
+    }
+    w->y++;
+    if (!any || lo > hi)
+        return 0;
+    *x0 = (int)lo;
+    *x1 = (int)hi;
+    return 1;
+}

@@ -41,22 +41,12 @@ void gs_hw_frag(const gs_machine *m, const gs_hw_tri *t, int x, int y, uint32_t 
         rgb[k] = (uint16_t)fixed_code(plane_at(t->c0[k], t->dcdx[k], t->dcdy[k], x, y), cf, ch, cmax);
 }
 
-/* Pixels per block of the span loop: the depth codes of a block are computed first (a loop
- * without calls or branches on the data, fixed-width integer steps, which the compiler can
- * vectorise), then tested and written. */
-#define SPAN_BLOCK 64
-
-/* The depth codes of n <= SPAN_BLOCK pixels from plane value v stepping by dv:
- * zc[i] = fixed_code(v + i dv) (modulo 2^64: the same integers as the DDA's repeated adds). */
-static inline void span_zcodes(uint64_t v, uint64_t dv, int n, int zf, uint64_t zh, uint32_t zmax,
-                               uint32_t *restrict zc)
+/* Depth code of plane value v: fixed_code without branches on the data (the same integer). */
+static inline uint32_t zcode(uint64_t v, int zf, uint64_t zh, uint32_t zmax)
 {
-    int i;
-    for (i = 0; i < n; i++) {
-        int64_t w = (int64_t)(v + (uint64_t)i * dv + zh);
-        uint64_t c = (uint64_t)(w < 0 ? 0 : w) >> zf;
-        zc[i] = c > zmax ? zmax : (uint32_t)c;
-    }
+    int64_t w = (int64_t)(v + zh);
+    uint64_t c = (uint64_t)(w < 0 ? 0 : w) >> zf;
+    return c > zmax ? zmax : (uint32_t)c;
 }
 
 /*
@@ -66,10 +56,12 @@ static inline void span_zcodes(uint64_t v, uint64_t dv, int n, int zf, uint64_t 
  *          m's).  The range is clipped to the frame buffer.
  * OUTPUT   fb updated; returns the number of fragments written.
  * METHOD   The DDA: the plane values at x0 once, then + dvdx per pixel (modulo 2^64, the same
- *          integers as direct evaluation), in blocks of SPAN_BLOCK pixels, the block's depth
- *          codes first (span_zcodes), then the test and the writes; colours are only converted
- *          for fragments that pass, and once per span where their slopes are 0 (a flat-shaded or
- *          colour-index triangle: the same code at every pixel).
+ *          integers as direct evaluation), the depth code without data branches; colours are
+ *          only converted for fragments that pass, and once per span where their slopes are 0 (a
+ *          flat-shaded or colour-index triangle: the same code at every pixel).  (A form that
+ *          computed a block of 64 depth codes first, for the compiler to vectorise, took 32 %
+ *          more instructions on the 100k-triangle meshes' spans of about 6 pixels, and gcc 12 at
+ *          -O2 for x86-64 baseline did not vectorise its 64-bit lanes: docs/performance.md.)
  */
 int gs_hw_raster_span(const gs_machine *m, const gs_hw_tri *t, int y, int x0, int x1, gs_frame *fb)
 {
@@ -79,13 +71,10 @@ int gs_hw_raster_span(const gs_machine *m, const gs_hw_tri *t, int y, int x0, in
     const uint32_t cmax = ((uint32_t)1 << m->colour_bits) - 1;
     const uint64_t dz = (uint64_t)t->dzdx;
     const uint64_t dc0 = (uint64_t)t->dcdx[0], dc1 = (uint64_t)t->dcdx[1], dc2 = (uint64_t)t->dcdx[2];
-    const int flat = (dc0 | dc1 | dc2) == 0;
     uint64_t vz, vc0, vc1, vc2;
     uint32_t *restrict zrow;
     uint16_t *restrict crow;
-    uint32_t zc[SPAN_BLOCK];
-    uint16_t k0 = 0, k1 = 0, k2 = 0;
-    int x, i, n, written = 0;
+    int x, written = 0;
 
     if (y < 0 || y >= fb->height)
         return 0;
@@ -101,40 +90,36 @@ int gs_hw_raster_span(const gs_machine *m, const gs_hw_tri *t, int y, int x0, in
     vc0 = plane_at(t->c0[0], t->dcdx[0], t->dcdy[0], x0, y);
     vc1 = plane_at(t->c0[1], t->dcdx[1], t->dcdy[1], x0, y);
     vc2 = plane_at(t->c0[2], t->dcdx[2], t->dcdy[2], x0, y);
-    if (flat) {
-        k0 = (uint16_t)fixed_code(vc0, cf, ch, cmax);
-        k1 = (uint16_t)fixed_code(vc1, cf, ch, cmax);
-        k2 = (uint16_t)fixed_code(vc2, cf, ch, cmax);
-    }
-    for (x = x0; x <= x1; x += n) {
-        n = x1 - x + 1 < SPAN_BLOCK ? x1 - x + 1 : SPAN_BLOCK;
-        span_zcodes(vz, dz, n, zf, zh, zmax, zc);
-        vz += (uint64_t)n * dz;
-        if (flat) {
-            for (i = 0; i < n; i++)
-                if (zc[i] < zrow[x + i]) {
-                    uint16_t *c = crow + 3 * (size_t)(x + i);
-                    zrow[x + i] = zc[i];
-                    c[0] = k0;
-                    c[1] = k1;
-                    c[2] = k2;
-                    written++;
-                }
-            continue;
-        }
-        for (i = 0; i < n; i++) {
-            if (zc[i] < zrow[x + i]) {
-                uint16_t *c = crow + 3 * (size_t)(x + i);
-                zrow[x + i] = zc[i];
-                c[0] = (uint16_t)fixed_code(vc0, cf, ch, cmax);
-                c[1] = (uint16_t)fixed_code(vc1, cf, ch, cmax);
-                c[2] = (uint16_t)fixed_code(vc2, cf, ch, cmax);
+    if ((dc0 | dc1 | dc2) == 0) {
+        const uint16_t k0 = (uint16_t)fixed_code(vc0, cf, ch, cmax), k1 = (uint16_t)fixed_code(vc1, cf, ch, cmax),
+                       k2 = (uint16_t)fixed_code(vc2, cf, ch, cmax);
+        for (x = x0; x <= x1; x++, vz += dz) {
+            uint32_t zc = zcode(vz, zf, zh, zmax);
+            if (zc < zrow[x]) {
+                uint16_t *c = crow + 3 * (size_t)x;
+                zrow[x] = zc;
+                c[0] = k0;
+                c[1] = k1;
+                c[2] = k2;
                 written++;
             }
-            vc0 += dc0;
-            vc1 += dc1;
-            vc2 += dc2;
         }
+        return written;
+    }
+    for (x = x0; x <= x1; x++) {
+        uint32_t zc = zcode(vz, zf, zh, zmax);
+        if (zc < zrow[x]) {
+            uint16_t *c = crow + 3 * (size_t)x;
+            zrow[x] = zc;
+            c[0] = (uint16_t)fixed_code(vc0, cf, ch, cmax);
+            c[1] = (uint16_t)fixed_code(vc1, cf, ch, cmax);
+            c[2] = (uint16_t)fixed_code(vc2, cf, ch, cmax);
+            written++;
+        }
+        vz += dz;
+        vc0 += dc0;
+        vc1 += dc1;
+        vc2 += dc2;
     }
     return written;
 }

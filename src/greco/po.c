@@ -70,51 +70,21 @@ static double window_weight(double nz)
  * of each other.  For unit normals |n_a - n_b|^2 = 2 - 2 cos(angle), and n = 2 c / (2^b - 1) - 1
  * per channel, so the test is on the code difference alone: |c_a - c_b|^2 <= lim2 with
  * lim2 = (2 - 2 GS_PO_SMOOTH_COS) ((2^b - 1) / 2)^2 (to within the one-code rounding, far below
- * the 30 degrees that separate curvature from a crease). */
-static int smooth_pair(const gs_frame *fb, size_t a, size_t b, double lim2)
+ * the 30 degrees that separate curvature from a crease).  The squared difference is an integer
+ * (below 3 4095^2 < 2^26), so d <= lim2 is d <= ilim = floor(lim2), in integers. */
+static inline int smooth_pair(const uint16_t *restrict rgb, size_t a, size_t b, int64_t ilim)
 {
-    const uint16_t *x = fb->rgb + 3 * a, *y = fb->rgb + 3 * b;
-    double d0 = (double)x[0] - y[0], d1 = (double)x[1] - y[1], d2 = (double)x[2] - y[2], d = d0 * d0 + d1 * d1 + d2 * d2;
-    return d > 0 && d <= lim2;
+    const uint16_t *x = rgb + 3 * a, *y = rgb + 3 * b;
+    int32_t d0 = (int32_t)x[0] - y[0], d1 = (int32_t)x[1] - y[1], d2 = (int32_t)x[2] - y[2];
+    int64_t d = (int64_t)d0 * d0 + (int64_t)d1 * d1 + (int64_t)d2 * d2;
+    return d > 0 && d <= ilim;
 }
 
-/* The "curved" map: 1 where a pair of 4-adjacent covered pixels with different colour codes but
- * normals within 30 degrees (smooth_pair) lies within 2 pixels (Chebyshev) of the pixel.  Flat
- * facets (one normal) are 0 inside, and so are flat faces beside a crease.  One pass for the
- * pairs, then a separable 5 x 5 dilation.  curved and tmp hold width*height bytes. */
-static void curved_map(const gs_frame *fb, unsigned char *curved, unsigned char *tmp)
-{
-    int w = fb->width, h = fb->height, i, j, d;
-    uint32_t zc = gs_frame_zclear(fb);
-    double half = 0.5 * (double)((1u << fb->colour_bits) - 1), lim2 = (2 - 2 * GS_PO_SMOOTH_COS) * half * half;
-    memset(curved, 0, (size_t)w * (size_t)h);
-    for (j = 0; j < h; j++)
-        for (i = 0; i < w; i++) {
-            size_t p = (size_t)j * w + i;
-            if (fb->z[p] == zc)
-                continue;
-            if (i + 1 < w && fb->z[p + 1] != zc && smooth_pair(fb, p, p + 1, lim2))
-                curved[p] = curved[p + 1] = 1;
-            if (j + 1 < h && fb->z[p + w] != zc && smooth_pair(fb, p, p + w, lim2))
-                curved[p] = curved[p + w] = 1;
-        }
-    for (j = 0; j < h; j++)
-        for (i = 0; i < w; i++) {
-            unsigned char c = 0;
-            for (d = -2; d <= 2 && !c; d++)
-                if (i + d >= 0 && i + d < w)
-                    c = curved[(size_t)j * w + i + d];
-            tmp[(size_t)j * w + i] = c;
-        }
-    for (j = 0; j < h; j++)
-        for (i = 0; i < w; i++) {
-            unsigned char c = 0;
-            for (d = -2; d <= 2 && !c; d++)
-                if (j + d >= 0 && j + d < h)
-                    c = tmp[(size_t)(j + d) * w + i];
-            curved[(size_t)j * w + i] = c;
-        }
-}
+/* The "curved" map (where the window may taper): 1 where a pair of 4-adjacent covered pixels
+ * with different colour codes but normals within 30 degrees (smooth_pair) lies within 2 pixels
+ * (Chebyshev) of the pixel.  Flat facets (one normal) are 0 inside, and so are flat faces beside a
+ * crease.  Computed in separable passes over bands of rows (dec_pairs, dec_curved, dec_dilate_x,
+ * dec_dilate_y below), on one thread or several. */
 
 /* Covered pixel p of fb into pf's slot q: height, slopes, window weight (tapered where tapered
  * is set and the normal leans past GS_PO_WIN_NZ1); returns 0 if its weight is 0 (nothing
@@ -181,46 +151,9 @@ static gs_status frame_reserve(gs_po_frame *pf, size_t n, double pixel_m, int wi
     return GS_OK;
 }
 
-static gs_status decode_one(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window,
-                            const unsigned char *map, gs_err *err)
-{
-    size_t npix = (size_t)fb->width * (size_t)fb->height, p, n = 0;
-    uint32_t zc = gs_frame_zclear(fb);
-    unsigned char *curved = NULL;
-    double lut[1 << 12], cmax = (double)((1u << fb->colour_bits) - 1);
-    double hscale = (v->hmax_m - v->hmin_m) / (double)zc;
-    int i, j;
-    unsigned c;
-
-    for (p = 0; p < npix; p++)
-        n += fb->z[p] != zc && !(map && (map[p] & GS_PIX_FACET));
-    if (frame_reserve(pf, n, v->pixel_m, window, err))
-        return GS_ERR_NOMEM;
-    if (n == 0)
-        return GS_OK;
-    if (window) {
-        curved = malloc(2 * npix);
-        if (!curved)
-            return gs_err_set(err, GS_ERR_NOMEM, "PO: out of memory for %zu pixels", npix);
-        curved_map(fb, curved, curved + npix);
-    }
-    /* the decode of gs_hw_decode_normal, channel by channel from a table (same arithmetic) */
-    for (c = 0; c < (1u << fb->colour_bits) && c < (1u << 12); c++)
-        lut[c] = 2.0 * (double)c / cmax - 1.0;
-    for (j = 0, p = 0; j < fb->height; j++)
-        for (i = 0; i < fb->width; i++, p++) {
-            if (fb->z[p] == zc || (map && (map[p] & GS_PIX_FACET)))
-                continue;
-            pf->n += decode_pixel(fb, p, lut, window && curved[p] && !(map && (map[p] & GS_PIX_FLAT)), v->hmax_m,
-                                  hscale, pf, pf->n);
-        }
-    free(curved);
-    return GS_OK;
-}
-
 gs_status gs_po_frame_decode(gs_po_frame *pf, const gs_frame *fb, const gs_view *v, int window, gs_err *err)
 {
-    return decode_one(pf, fb, v, window, NULL, err);
+    return gs_po_frame_decode_map_mt(pf, fb, v, window, NULL, 1, err);
 }
 
 /* ---- gs_po_frame_decode_mt: the same decode in bands of rows ---- */
@@ -233,12 +166,13 @@ typedef struct dec_band {
     unsigned char *curved, *tmp, *pairs; /* width * height each (window) */
     const double *lut;
     const unsigned char *map; /* GS_PIX_* per pixel, or NULL */
-    double lim2, hscale;
+    int64_t ilim;
+    double hscale;
     size_t ncov, off, nout; /* covered pixels of the band, where its entries start, how many it wrote */
 } dec_band;
 
 /* The phases, each over the band's rows: 0 the covered count; 1 the smooth pairs (bit 0 the pair
- * (p, p + 1), bit 1 the pair (p, p + w), as curved_map); 2 the curved map before the dilation;
+ * (p, p + 1), bit 1 the pair (p, p + w)); 2 the curved map before the dilation;
  * 3 its horizontal and 4 its vertical dilation; 5 the decode into the band's slots from b->off on
  * (as gs_po_frame_decode). */
 static void dec_count(dec_band *b)
@@ -254,55 +188,96 @@ static void dec_count(dec_band *b)
 static void dec_pairs(dec_band *b)
 {
     const gs_frame *fb = b->fb;
-    int w = fb->width, h = fb->height, i, j;
-    uint32_t zc = gs_frame_zclear(fb);
-    for (j = b->j0; j < b->j1; j++)
+    const int w = fb->width, h = fb->height;
+    const uint32_t zc = gs_frame_zclear(fb);
+    const uint32_t *restrict z = fb->z;
+    const uint16_t *restrict rgb = fb->rgb;
+    unsigned char *restrict pairs = b->pairs;
+    int i, j;
+    for (j = b->j0; j < b->j1; j++) {
+        size_t p0 = (size_t)j * w;
+        int up = j + 1 < h;
         for (i = 0; i < w; i++) {
-            size_t p = (size_t)j * w + i;
+            size_t p = p0 + (size_t)i;
             int r = 0, u = 0;
-            if (fb->z[p] != zc) {
-                r = i + 1 < w && fb->z[p + 1] != zc && smooth_pair(fb, p, p + 1, b->lim2);
-                u = j + 1 < h && fb->z[p + w] != zc && smooth_pair(fb, p, p + w, b->lim2);
+            if (z[p] != zc) {
+                r = i + 1 < w && z[p + 1] != zc && smooth_pair(rgb, p, p + 1, b->ilim);
+                u = up && z[p + w] != zc && smooth_pair(rgb, p, p + w, b->ilim);
             }
-            b->pairs[p] = (unsigned char)(r | u << 1);
+            pairs[p] = (unsigned char)(r | u << 1);
         }
+    }
 }
 
 static void dec_curved(dec_band *b)
 {
-    int w = b->fb->width, i, j;
-    for (j = b->j0; j < b->j1; j++)
-        for (i = 0; i < w; i++) {
-            size_t p = (size_t)j * w + i;
-            b->curved[p] = (unsigned char)((b->pairs[p] & 3) != 0 || (i > 0 && (b->pairs[p - 1] & 1)) ||
-                                           (j > 0 && (b->pairs[p - w] & 2)));
-        }
+    const int w = b->fb->width;
+    const unsigned char *restrict pairs = b->pairs;
+    unsigned char *restrict curved = b->curved;
+    int i, j;
+    for (j = b->j0; j < b->j1; j++) {
+        const unsigned char *pr = pairs + (size_t)j * w, *pd = j > 0 ? pr - w : NULL;
+        unsigned char *out = curved + (size_t)j * w;
+        for (i = 0; i < w; i++)
+            out[i] = (unsigned char)((pr[i] & 3) != 0 || (i > 0 && (pr[i - 1] & 1)) || (pd && (pd[i] & 2)));
+    }
 }
 
+/* The map's values are 0 or 1, so the 5-wide dilation (the first non-zero of the window, as
+ * before) is the OR of the window: branch-free in the interior of a row. */
 static void dec_dilate_x(dec_band *b)
 {
-    int w = b->fb->width, i, j, d;
-    for (j = b->j0; j < b->j1; j++)
-        for (i = 0; i < w; i++) {
+    const int w = b->fb->width;
+    const unsigned char *restrict in = b->curved;
+    unsigned char *restrict out = b->tmp;
+    int i, j, d;
+    for (j = b->j0; j < b->j1; j++) {
+        const unsigned char *r = in + (size_t)j * w;
+        unsigned char *o = out + (size_t)j * w;
+        for (i = 0; i < w && i < 2; i++) {
             unsigned char c = 0;
-            for (d = -2; d <= 2 && !c; d++)
+            for (d = -2; d <= 2; d++)
                 if (i + d >= 0 && i + d < w)
-                    c = b->curved[(size_t)j * w + i + d];
-            b->tmp[(size_t)j * w + i] = c;
+                    c |= r[i + d];
+            o[i] = c;
         }
+        for (; i < w - 2; i++)
+            o[i] = r[i - 2] | r[i - 1] | r[i] | r[i + 1] | r[i + 2];
+        for (; i < w; i++) {
+            unsigned char c = 0;
+            for (d = -2; d <= 2; d++)
+                if (i + d >= 0 && i + d < w)
+                    c |= r[i + d];
+            o[i] = c;
+        }
+    }
 }
 
 static void dec_dilate_y(dec_band *b)
 {
-    int w = b->fb->width, h = b->fb->height, i, j, d;
-    for (j = b->j0; j < b->j1; j++)
-        for (i = 0; i < w; i++) {
-            unsigned char c = 0;
-            for (d = -2; d <= 2 && !c; d++)
-                if (j + d >= 0 && j + d < h)
-                    c = b->tmp[(size_t)(j + d) * w + i];
-            b->curved[(size_t)j * w + i] = c;
+    const int w = b->fb->width, h = b->fb->height;
+    const unsigned char *restrict in = b->tmp;
+    unsigned char *restrict out = b->curved;
+    int i, j, d;
+    for (j = b->j0; j < b->j1; j++) {
+        unsigned char *o = out + (size_t)j * w;
+        const unsigned char *r[5];
+        int nr = 0;
+        for (d = -2; d <= 2; d++)
+            if (j + d >= 0 && j + d < h)
+                r[nr++] = in + (size_t)(j + d) * w;
+        if (nr == 5) {
+            for (i = 0; i < w; i++)
+                o[i] = r[0][i] | r[1][i] | r[2][i] | r[3][i] | r[4][i];
+        } else {
+            for (i = 0; i < w; i++) {
+                unsigned char c = 0;
+                for (d = 0; d < nr; d++)
+                    c |= r[d][i];
+                o[i] = c;
+            }
         }
+    }
 }
 
 static void dec_decode(dec_band *b)
@@ -358,8 +333,8 @@ gs_status gs_po_frame_decode_map_mt(gs_po_frame *pf, const gs_frame *fb, const g
     int nb = threads > GS_MAX_THREADS ? GS_MAX_THREADS : threads, k;
     if (nb > fb->height / 8)
         nb = fb->height / 8;
-    if (nb <= 1 || npix < 65536)
-        return decode_one(pf, fb, v, window, map, err);
+    if (nb < 1 || npix < 65536)
+        nb = 1; /* one band: the same passes on this thread */
     memset(b, 0, sizeof b);
     for (c = 0; c < (1u << fb->colour_bits) && c < (1u << 12); c++)
         lut[c] = 2.0 * (double)c / cmax - 1.0;
@@ -372,7 +347,7 @@ gs_status gs_po_frame_decode_map_mt(gs_po_frame *pf, const gs_frame *fb, const g
         b[k].window = window;
         b[k].lut = lut;
         b[k].map = map;
-        b[k].lim2 = (2 - 2 * GS_PO_SMOOTH_COS) * half * half;
+        b[k].ilim = (int64_t)floor((2 - 2 * GS_PO_SMOOTH_COS) * half * half);
         b[k].hscale = (v->hmax_m - v->hmin_m) / (double)gs_frame_zclear(fb);
     }
     dec_phase(b, nb, 0);

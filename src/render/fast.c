@@ -77,12 +77,17 @@ static gs_status render_begin(const gs_machine *m, const gs_mesh *mesh, const gs
     return GS_OK;
 }
 
-/* Rasterise set-up triangle t into fb; updates the counters. */
-static void raster_tri(const gs_machine *m, const gs_hw_tri *t, gs_frame *fb, gs_render_stats *s)
+/* Rasterise rows ya..yb (within t's box) of set-up triangle t into fb; updates the counters.  The
+ * rows' spans by the edge walk (gs_hw_edge_walk_row: gs_hw_edge_span's spans, incrementally). */
+static void raster_rows(const gs_machine *m, const gs_hw_tri *t, int ya, int yb, gs_frame *fb, gs_render_stats *s)
 {
+    gs_hw_edge_walk ew;
     int y, x0, x1;
-    for (y = t->ymin; y <= t->ymax; y++) {
-        if (!gs_hw_edge_span(t, y, &x0, &x1))
+    if (ya > yb)
+        return;
+    gs_hw_edge_walk_start(t, ya, &ew);
+    for (y = ya; y <= yb; y++) {
+        if (!gs_hw_edge_walk_row(t, &ew, &x0, &x1))
             continue;
         s->fragments += (uint64_t)(x1 - x0 + 1);
         s->writes += (uint64_t)gs_hw_raster_span(m, t, y, x0, x1, fb);
@@ -289,7 +294,7 @@ static gs_status render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_
         }
         for (k = 0; k < nt; k++) {
             s.tris_setup++;
-            raster_tri(m, &t[k], fb, &s);
+            raster_rows(m, &t[k], t[k].ymin, t[k].ymax, fb, &s);
         }
     }
     s.tris_in = mesh->nfaces;
@@ -376,19 +381,14 @@ static void *mt_triangles(void *arg)
 static void *mt_raster(void *arg)
 {
     mt_share *sh = arg;
-    int k, y, x0, x1;
+    int k;
     size_t i;
     for (k = 0; k < sh->nshare; k++) {
         const mt_share *o = &sh->all[k];
         for (i = 0; i < o->ntris; i++) {
             const gs_hw_tri *t = &o->tris[i];
             int ya = t->ymin > sh->y0 ? t->ymin : sh->y0, yb = t->ymax < sh->y1 - 1 ? t->ymax : sh->y1 - 1;
-            for (y = ya; y <= yb; y++) {
-                if (!gs_hw_edge_span(t, y, &x0, &x1))
-                    continue;
-                sh->s.fragments += (uint64_t)(x1 - x0 + 1);
-                sh->s.writes += (uint64_t)gs_hw_raster_span(sh->m, t, y, x0, x1, sh->fb);
-            }
+            raster_rows(sh->m, t, ya, yb, sh->fb, &sh->s);
         }
     }
     return NULL;
