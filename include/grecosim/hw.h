@@ -149,16 +149,6 @@ int gs_hw_plane_eq(const int64_t X[3], const int64_t Y[3], const int64_t V[3], i
  * x0..x1 inclusive; returns 0 if none. */
 int gs_hw_edge_span(const gs_hw_tri *t, int y, int *x0, int *x1);
 
-/* The edge processor walking rows: gs_hw_edge_walk_start(t, y, w) at row y, then each
- * gs_hw_edge_walk_row gives row w->y's span exactly as gs_hw_edge_span(t, w->y, ...) does and
- * moves to the next row (no division per row: edge.c). */
-typedef struct gs_hw_edge_walk {
-    int64_t q[3], r[3], A[3], dq[3], dr[3];
-    int y;
-} gs_hw_edge_walk;
-void gs_hw_edge_walk_start(const gs_hw_tri *t, int y, gs_hw_edge_walk *w);
-int gs_hw_edge_walk_row(const gs_hw_tri *t, gs_hw_edge_walk *w, int *x0, int *x1);
-
 /* Span processor: depth code and colour codes of pixel (x,y) (which must be covered). */
 void gs_hw_frag(const gs_machine *m, const gs_hw_tri *t, int x, int y, uint32_t *z, uint16_t rgb[3]);
 

@@ -77,17 +77,15 @@ static gs_status render_begin(const gs_machine *m, const gs_mesh *mesh, const gs
     return GS_OK;
 }
 
-/* Rasterise rows ya..yb (within t's box) of set-up triangle t into fb; updates the counters.  The
- * rows' spans by the edge walk (gs_hw_edge_walk_row: gs_hw_edge_span's spans, incrementally). */
+/* Rasterise rows ya..yb (within t's box) of set-up triangle t into fb; updates the counters.  (An
+ * incremental edge walk, two divisions per edge and triangle instead of one per edge and row,
+ * gave the same spans but took 2.1 x gs_hw_edge_span's CPU time on 6-row triangles on this
+ * machine's Xeon, whose 64-bit division is fast: docs/performance.md.) */
 static void raster_rows(const gs_machine *m, const gs_hw_tri *t, int ya, int yb, gs_frame *fb, gs_render_stats *s)
 {
-    gs_hw_edge_walk ew;
     int y, x0, x1;
-    if (ya > yb)
-        return;
-    gs_hw_edge_walk_start(t, ya, &ew);
     for (y = ya; y <= yb; y++) {
-        if (!gs_hw_edge_walk_row(t, &ew, &x0, &x1))
+        if (!gs_hw_edge_span(t, y, &x0, &x1))
             continue;
         s->fragments += (uint64_t)(x1 - x0 + 1);
         s->writes += (uint64_t)gs_hw_raster_span(m, t, y, x0, x1, fb);
@@ -263,10 +261,11 @@ gs_status gs_render_face_check(const gs_machine *m, const gs_mesh *mesh, gs_err 
  *          NULL): tris_in faces, tris_setup triangles set up (after clipping), fragments covered
  *          pixels, writes fragments that passed the z test.  GS_ERR_RANGE for a bad view size,
  *          GS_ERR_ARG for a face index out of range, GS_ERR_NOMEM.
- * METHOD   Transform every vertex once per frame into a scratch array (flat meshes: the face
- *          normal from gs_mesh_face_normal is lit once per face and given to its three corners;
- *          their window positions do not depend on the normal), then per face: clip, snap,
- *          setup, span and raster, as the hardware does.
+ * METHOD   Transform, snap and clip-test every vertex once per frame into scratch arrays
+ *          (frame_verts; flat meshes: the face normal from gs_mesh_face_normal is lit once per
+ *          face and given to its three corners; their window positions do not depend on the
+ *          normal), then per face: clip (or the pass-through of a face inside every plane),
+ *          snap, setup, span and raster, as the hardware does, the same bits.
  */
 static gs_status render_fast(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, int faces, gs_frame *fb,
                              gs_render_stats *stats, gs_err *err)
@@ -398,12 +397,12 @@ static void mt_run(mt_share *sh, int n, void *(*fn)(void *)) { gs_run_parallel(n
 
 /*
  * PURPOSE  gs_render_fast on up to `threads` threads, the same frame and counts bit for bit.
- * METHOD   Vertices transformed in contiguous shares; then each thread sets up the triangles of
- *          a contiguous share of the faces (clip, snap, setup: the per-triangle cost, with its
- *          exact 128-bit plane equations) into its own list; then each thread rasterises a band
- *          of rows from all the lists in face order, so every pixel sees its fragments in the
- *          order of the one-thread renderer (the covered span of a row is computed from the
- *          row itself, gs_hw_edge_span).  A face index out of range is reported for the first such
+ * METHOD   Vertices transformed, snapped and tested against the clip planes in contiguous
+ *          shares; then each thread sets up the triangles of a contiguous share of the faces
+ *          (clip, snap, setup: the per-triangle cost) into its own list; then each thread
+ *          rasterises a band of rows from all the lists in face order, so every pixel sees its
+ *          fragments in the order of the one-thread renderer (the covered span of a row is
+ *          computed from the row itself, gs_hw_edge_span).  A face index out of range is reported for the first such
  *          face, before anything is drawn.
  */
 static gs_status render_fast_mt(const gs_machine *m, const gs_mesh *mesh, const gs_view *v, int faces, gs_frame *fb,
