@@ -24,7 +24,8 @@
 
 /* Largest viewport side (pixels) and the clipper's x/y guard band (pixels either side of the
  * viewport origin): with subpixel_bits <= 8 edge functions stay below 2^49 and the plane
- * numerators below 2^99 (computed in 128 bits); see hw/func/clip.c. */
+ * numerators below 2^99 (computed in 128 bits where a triangle's ranges do not allow 64: see
+ * gs_hw_plane_eq); see hw/func/clip.c. */
 #define GS_HW_MAX_VIEWPORT 8192
 #define GS_HW_GUARD_PX 16384
 
@@ -112,6 +113,10 @@ int gs_hw_clip_triangle(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cve
 /* The same, and *cut = 1 when a plane actually cut the triangle (not trivially accepted). */
 int gs_hw_clip_triangle_cut(const gs_hw_state *st, const gs_hw_cvert v[3], gs_hw_cvert out[9], int *cut);
 
+/* 1 if vertex v is finite and inside every clip plane; gs_hw_clip_triangle returns a triangle of
+ * three such vertices unchanged (3 vertices, the same bits). */
+int gs_hw_clip_inside(const gs_hw_cvert *v);
+
 /* Line clipper: clip segment v[0] -> v[1] in place to depth 0..1, then to the x/y guard band, each
  * cut from the inside end towards the outside one with the cut coordinate set exactly onto the
  * plane; returns 0 if nothing is left or a coordinate is not finite. */
@@ -123,12 +128,18 @@ int gs_hw_clip_line_persp(gs_hw_cvert v[2], int *cut);
 /* Viewport snap: float window vertex to fixed point (round to nearest). */
 void gs_hw_snap(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
 
+/* Its two halves: x, y, z alone; the colour codes of col alone (gs_hw_snap = both). */
+void gs_hw_snap_pos(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
+void gs_hw_snap_colour(const gs_machine *m, const float col[3], int32_t c[3]);
+
 /* Index bits a frame of machine m holds in colour-index mode: min(index_bits, 3 colour_bits). */
 int gs_hw_index_bits(const gs_machine *m);
 /* Viewport snap in colour-index mode: x, y, z as gs_hw_snap; the index i = col[0] (truncated,
  * clamped to 0 .. 2^gs_hw_index_bits - 1) packed into the colour codes, low bits first:
  * c[k] = ((i >> (k colour_bits)) & (2^colour_bits - 1)) 2^colour_frac_bits. */
 void gs_hw_snap_index(const gs_machine *m, const gs_hw_cvert *in, gs_hw_wvert *out);
+/* gs_hw_snap_index's colour codes of index f alone (gs_hw_snap_index = gs_hw_snap_pos + these). */
+void gs_hw_index_codes(const gs_machine *m, float f, int32_t c[3]);
 /* The index packed in colour codes rgb (gs_hw_snap_index's packing), as the host decodes it. */
 uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3]);
 
@@ -137,6 +148,16 @@ uint32_t gs_hw_decode_index(const gs_machine *m, const uint16_t rgb[3]);
  * normal) when st->two_sided.  Colour-index mode (st->colour_index): flat, the colour planes
  * constant at v[0]'s codes (zero slopes, no complement), so every fragment shows v[0]'s index. */
 int gs_hw_setup(const gs_machine *m, const gs_hw_state *st, const gs_hw_wvert v[3], gs_hw_tri *t);
+
+/* One attribute's plane equation as gs_hw_setup computes it (hw/func/setup.c: the rounding, the
+ * anchor pixel (ic, jc), the range analysis).  X, Y: the CCW vertices (sub-pixel units, within
+ * the guard band); V: their fixed-point values (0 .. 2^48 - 1); area2 > 0 twice the area; s the
+ * subpixel bits.  path: GS_HW_PLANE_AUTO takes 64-bit arithmetic where the triangle's ranges
+ * allow it, else 128-bit; GS_HW_PLANE_64 returns 0 where they do not; GS_HW_PLANE_128 always
+ * 128-bit.  Returns the path taken (64 or 128), and *v0, *dvdx, *dvdy (modulo 2^64). */
+enum { GS_HW_PLANE_AUTO = 0, GS_HW_PLANE_64 = 64, GS_HW_PLANE_128 = 128 };
+int gs_hw_plane_eq(const int64_t X[3], const int64_t Y[3], const int64_t V[3], int64_t area2, int s, int64_t ic,
+                   int64_t jc, int path, int64_t *v0, int64_t *dvdx, int64_t *dvdy);
 
 /* Edge processor (edge.c): walks the triangle's edges at row y; the covered pixels of the row are
  * x0..x1 inclusive; returns 0 if none. */
