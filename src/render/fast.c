@@ -24,7 +24,8 @@ static gs_status frame_prepare(gs_frame *fb, int width, int height, const gs_mac
 /* A frame's per-vertex work, done once per vertex rather than once per corner: the transformed
  * vertices cv; their snapped positions sw (with the colour codes too for a lit smooth mesh,
  * whose corners carry the vertex colour); in[i] = 1 where vertex i is finite and inside every
- * clip plane (gs_hw_clip_inside), so that a face of three such corners is passed through the
+ * clip plane (gs_hw_clip_inside) of an orthographic frame (never in perspective, whose clipper
+ * also divides by w), so that a face of three such corners is passed through the
  * clipper unchanged and its snapped corners are sw's (plus the face's colour codes for a flat or
  * colour-index frame): the same bits as clip + snap per face. */
 typedef struct frame_verts {
@@ -131,7 +132,8 @@ static void prepare_range(const gs_machine *m, const gs_hw_state *st, const gs_m
     int lit = mesh->nrm && !st->colour_index;
     transform_range(st, mesh, fv->cv, v0, v1);
     for (i = v0; i < v1; i++) {
-        fv->in[i] = (unsigned char)gs_hw_clip_inside(&fv->cv[i]);
+        /* perspective: the clipper divides by w on the way through, so every face goes through it */
+        fv->in[i] = (unsigned char)(!st->perspective && gs_hw_clip_inside(&fv->cv[i]));
         if (lit)
             gs_hw_snap(m, &fv->cv[i], &fv->sw[i]);
         else
