@@ -29,6 +29,17 @@ CFLAGS  ?= $(OPT) -g
 # -fPIC: the same objects make libgrecosim.a and libgrecosim.so
 ALL_CFLAGS = -std=c11 -D_XOPEN_SOURCE=700 -pthread -fPIC $(WARN) $(CFLAGS) -Iinclude -I$(BUILD)/gen -MMD -MP
 LDLIBS  := -lm -pthread -ldl
+# Sanitizer test runs: ASan keeps no alternate signal stack of its own.  A cold OpenCL build runs
+# PoCL's LLVM in-process, which gives each compiling thread its own sigaltstack from malloc
+# (64 KiB + MINSIGSTKSZ = 79,040 bytes here); ASan would munmap that stack at the thread's end and
+# abort with "unable to unmap" (test_compute_cli on an empty kernel cache).
+SAN_TEST_ENV :=
+ifneq ($(SANITIZE),)
+# A cold build also leaves PoCL's and LLVM's own allocations behind: tests/lsan.supp names those
+# two libraries, and leaks anywhere else still fail.
+SAN_TEST_ENV := ASAN_OPTIONS="use_sigaltstack=0$${ASAN_OPTIONS:+:$$ASAN_OPTIONS}" \
+                LSAN_OPTIONS="suppressions=$(CURDIR)/tests/lsan.supp$${LSAN_OPTIONS:+:$$LSAN_OPTIONS}"
+endif
 ifneq ($(SANITIZE),)
 ALL_CFLAGS += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
 LDFLAGS    += -fsanitize=$(SANITIZE)
@@ -199,7 +210,7 @@ endif
 # Re-run the make with the freshly installed packages visible to pkg-config.
 test: deps
 	@$(MAKE) --no-print-directory NODEPS=1 all tests
-	@sh tests/run.sh $(BUILD)
+	@$(SAN_TEST_ENV) sh tests/run.sh $(BUILD)
 
 tests: $(TESTS) $(BUILD)/tests/test_layers $(BUILD)/tests/test_install $(BUILD)/tests/test_readme $(BUILD)/tests/test_python $(EXAMPLES)
 

@@ -61,7 +61,7 @@ int main(void)
             preview = 1;
         else if (system("command -v xvfb-run >/dev/null 2>&1") == 0) {
             preview = 1;
-            snprintf(prefix, sizeof prefix, "ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s \"-screen 0 640x480x24\" ");
+            snprintf(prefix, sizeof prefix, "ASAN_OPTIONS=\"detect_leaks=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}\" xvfb-run -a -s \"-screen 0 640x480x24\" ");
         }
     }
     if (!preview)

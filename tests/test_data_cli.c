@@ -75,7 +75,7 @@ int main(void)
         /* a fresh XDG_CACHE_HOME is also PoCL's: its cold compile leaks inside libpocl, which a
          * sanitizer build would report (detect_leaks=0 for this run; ignored without ASan) */
         snprintf(cmd, sizeof cmd,
-                 "ASAN_OPTIONS=detect_leaks=0 XDG_CACHE_HOME=%s/xdg env -u GS_CL_CACHE %s rcs --target sphere:r=0.5 --freq 3e9 "
+                 "ASAN_OPTIONS=\"detect_leaks=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}\" XDG_CACHE_HOME=%s/xdg env -u GS_CL_CACHE %s rcs --target sphere:r=0.5 --freq 3e9 "
                  "--compute opencl",
                  gt_tmpdir(), cli);
         rc = gt_run(cmd, out, sizeof out);

@@ -51,7 +51,12 @@ int main(void)
     /* root in a container: Open MPI refuses without these; its leaks are not ours (sanitizer builds) */
     setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
     setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-    setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
+    {
+        const char *o = getenv("ASAN_OPTIONS");
+        char asan[512];
+        snprintf(asan, sizeof asan, "detect_leaks=0%s%s", o && *o ? ":" : "", o ? o : "");
+        setenv("ASAN_OPTIONS", asan, 1);
+    }
 
     snprintf(ref, sizeof ref, "%s/ref.csv", dir);
     snprintf(cmd, sizeof cmd, "%s rcs %s --threads 2 --out %s --quiet", cli, args, ref);

@@ -76,7 +76,7 @@ int main(void)
     /* Under the sanitizer build, LeakSanitizer reports what the dlopen'ed GL driver keeps until
      * exit, from a module already unloaded when it reports (no suppression can name it): leak
      * checking is off for the preview process only (address and undefined checks stay on). */
-    snprintf(env, sizeof env, "ASAN_OPTIONS=detect_leaks=0 ");
+    snprintf(env, sizeof env, "ASAN_OPTIONS=\"detect_leaks=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}\" ");
     snprintf(shot, sizeof shot, "%s/shot.ppm", gt_tmpdir());
     snprintf(cmd, sizeof cmd,
              "%s%s%s preview --target %s --freq %g --res 100 --size %dx%d --theta %g --phi %g --frames %d --screenshot %s",
