@@ -601,12 +601,12 @@ static const char *write_tmp(const char *name, const char *text)
     return p;
 }
 
-/* the model files in models/ against the built-in targets they describe, and the closed forms */
+/* the model files in docs/models/ against the built-in targets they describe, and the closed forms */
 static void model_files(void)
 {
-    static const char *const pairs[][2] = {{"models/double-ogive.gsm", "double-ogive"},
-                                           {"models/cone-sphere.gsm", "cone-sphere"},
-                                           {"models/cone-sphere-gap.gsm", "cone-sphere-gap"}};
+    static const char *const pairs[][2] = {{"docs/models/double-ogive.gsm", "double-ogive"},
+                                           {"docs/models/cone-sphere.gsm", "cone-sphere"},
+                                           {"docs/models/cone-sphere-gap.gsm", "cone-sphere-gap"}};
     char src[512];
     size_t k;
     for (k = 0; k < sizeof pairs / sizeof *pairs; k++) {
@@ -653,7 +653,7 @@ static void model_files(void)
         gs_nurbs_model md;
         gs_mesh m;
         gs_err e;
-        snprintf(src, sizeof src, "models/fuselage.gsm");
+        snprintf(src, sizeof src, "docs/models/fuselage.gsm");
         gs_nurbs_model_init(&md);
         gs_mesh_init(&m);
         if (gs_gsm_read(src, &md, &e) || gs_nurbs_model_tessellate(&md, 2e-3, &m, NULL, &e)) {
@@ -778,8 +778,8 @@ static void model_cli(void)
     snprintf(stl, sizeof stl, "%s/cs.stl", gt_tmpdir());
     snprintf(obj, sizeof obj, "%s/cs.obj", gt_tmpdir());
     snprintf(cmd, sizeof cmd,
-             "%s model build models/cone-sphere.gsm --out %s && %s model build models/cone-sphere.gsm --out %s "
-             "--chord 5e-4 && %s model build models/cone-sphere.gsm --out %s --chord 5e-4 2>&1",
+             "%s model build docs/models/cone-sphere.gsm --out %s && %s model build docs/models/cone-sphere.gsm --out %s "
+             "--chord 5e-4 && %s model build docs/models/cone-sphere.gsm --out %s --chord 5e-4 2>&1",
              gt_build_path("grecosim"), igs, gt_build_path("grecosim"), stl, gt_build_path("grecosim"), obj);
     rc = gt_run(cmd, out, sizeof out);
     gt_check(rc == 0 && gt_file_size(igs) > 0 && gt_file_size(stl) > 0 && gt_file_size(obj) > 0,
@@ -803,10 +803,10 @@ static void model_cli(void)
     gt_check(rc == 0 && strstr(out, "\"volume_m3\": 0.00453231") && strstr(out, "\"open_edges\": 0") &&
                  strstr(out, "\"faces\": 2") && strstr(out, "\"tolerance_m\": 0.0001") && strstr(out, "\"area_m2\": "),
              "model check cs.igs --json (the IGES written by build): %s", out);
-    snprintf(cmd, sizeof cmd, "%s rcs --model models/fuselage.gsm --freq 3e8 --theta 90 --phi 0:90:90 2>&1",
+    snprintf(cmd, sizeof cmd, "%s rcs --model docs/models/fuselage.gsm --freq 3e8 --theta 90 --phi 0:90:90 2>&1",
              gt_build_path("grecosim"));
     rc = gt_run(cmd, out, sizeof out);
-    gt_check(rc == 0 && gt_count_lines(out) >= 3, "rcs --model models/fuselage.gsm: exit %d: %.300s", rc, out);
+    gt_check(rc == 0 && gt_count_lines(out) >= 3, "rcs --model docs/models/fuselage.gsm: exit %d: %.300s", rc, out);
 }
 
 int main(void)
